@@ -1,0 +1,35 @@
+# Set-up is part of every target: a fresh machine needs only `make run` or `make test`.
+PYTHON ?= python3.11
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test test-slow bench setup clean-cache
+
+run: $(STAMP)
+	$(BIN)/tba -m stage=babble tool=bare,I,T scale=quick
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+test-slow: $(STAMP)
+	$(BIN)/python -m pytest -m slow
+
+bench: $(STAMP)
+	$(BIN)/python -m tba.bench.babble
+
+setup: $(STAMP)
+
+# torch first, pinned to the CPU build on this disk: an unpinned torch pulls a CUDA build
+$(STAMP): pyproject.toml
+	@command -v $(PYTHON) >/dev/null || { echo "needs $(PYTHON) on PATH (or make PYTHON=...)"; exit 1; }
+	@ldconfig -p | grep -q libEGL.so.1 || { echo "MuJoCo renders offscreen through EGL (Mesa):"; \
+	  echo "  apt-get install -y libegl1 libgl1-mesa-dri"; exit 1; }
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet torch==2.13.0
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+clean-cache:
+	rm -rf cache runs outputs multirun

@@ -1,0 +1,3 @@
+# The bare hand: no tool segments.
+name: bare
+segments: []

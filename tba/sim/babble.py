@@ -1,0 +1,125 @@
+"""Body babbling: random smooth arm motions over the desk, recorded as joints and images.
+
+Each sequence starts at one of the configured initial poses (left and right of the
+object) and visits babble.random_poses random poses along quintic legs. Sequence i of
+initial pose p draws its poses from its own generator seeded by (seed, p, i), and the
+simulation restarts from a reset state for every sequence, so a sequence's data depend
+on nothing but the config: the result is the same in one process or many, in any order.
+The tool does not enter the seed: the same seed moves the arm the same way with every
+tool, so differences between tools' data sets come from the tools.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+from typing import Callable, Optional
+
+import numpy as np
+
+from tba.config import ConfigError
+from tba.sim import physics
+from tba.sim.scene import compile_scene
+from tba.sim.trajectory import waypoints
+
+Progress = Callable[[int, int], None]  # (sequences done, sequences total)
+
+
+def plan(cfg) -> tuple[np.ndarray, np.ndarray]:
+    """Every sequence's waypoints (N, random_poses + 1, J) and initial-pose index (N,)."""
+    b = cfg.babble
+    moving = [j for j in cfg.scene.arm.joints if j.moving]
+    J = len(moving)
+    for key in ("pose_low", "pose_high"):
+        if len(b[key]) != J:
+            raise ConfigError(f"babble.{key} has {len(b[key])} values; the scene has {J} moving joints")
+    low, high = np.array(b.pose_low, float), np.array(b.pose_high, float)
+    if not np.all(low < high):
+        raise ConfigError("babble.pose_low must be below babble.pose_high for every moving joint")
+    for j, lo, hi in zip(moving, low, high):
+        if lo < j.range[0] or hi > j.range[1]:
+            raise ConfigError(f"babble pose range [{lo}, {hi}] of {j.name} leaves its joint range {list(j.range)}")
+    if b.sequences_per_pose < 1 or b.samples < 2 or b.random_poses < 1:
+        raise ConfigError("babble.sequences_per_pose and babble.random_poses must be >= 1, babble.samples >= 2")
+    points, pose_index = [], []
+    for p, initial in enumerate(b.initial_poses):
+        if len(initial) != J:
+            raise ConfigError(f"babble.initial_poses[{p}] has {len(initial)} values; the scene has {J} moving joints")
+        for i in range(b.sequences_per_pose):
+            rng = np.random.default_rng([cfg.seed, p, i])
+            points.append(waypoints(np.array(initial, float), low, high, b.random_poses, rng))
+            pose_index.append(p)
+    return np.stack(points), np.array(pose_index, np.int16)
+
+
+# One simulator per scene and worker process, built on first use: building the renderer
+# (an EGL context) costs more than a sequence.
+_WORKER_SIMS: dict[str, physics.Sim] = {}
+
+
+def _simulate_chunk(xml: str, scene, babble, items: list[tuple[int, np.ndarray]]):
+    key = physics.sim_key(xml)
+    if key not in _WORKER_SIMS:
+        _WORKER_SIMS[key] = physics.make_sim(xml, scene)
+    sim = _WORKER_SIMS[key]
+    return [(i, physics.run_sequence(sim, pts, babble, scene)) for i, pts in items]
+
+
+def worker_count(babble) -> int:
+    if babble.workers < 0:
+        raise ConfigError(f"babble.workers must be >= 0 (0 = one per core), got {babble.workers}")
+    return babble.workers or len(os.sched_getaffinity(0))
+
+
+def make_pool(workers: int) -> ProcessPoolExecutor:
+    # spawn, not fork: a forked child must not inherit the parent's GL or MLflow threads
+    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"))
+
+
+def simulate(cfg, pool: Optional[ProcessPoolExecutor] = None,
+             progress: Optional[Progress] = None) -> dict[str, np.ndarray]:
+    """Babble with cfg.tool in cfg.scene; arrays indexed [sequence, sample, ...].
+
+    Uses `pool` when given (callers that babble several tools share one), otherwise
+    babble.workers processes, or this process alone when that is 1.
+    """
+    from omegaconf import OmegaConf
+
+    points, pose_index = plan(cfg)
+    xml = compile_scene(cfg.scene, cfg.tool)
+    physics.timing(cfg.babble, cfg.scene)  # fail on bad timing before starting workers
+    # plain containers travel to spawned workers without OmegaConf's node machinery
+    scene = OmegaConf.create(OmegaConf.to_container(cfg.scene, resolve=True))
+    babble = OmegaConf.create(OmegaConf.to_container(cfg.babble, resolve=True))
+    n, chunk = len(points), max(1, cfg.babble.chunk)
+    items = [(i, points[i]) for i in range(n)]
+    chunks = [items[s:s + chunk] for s in range(0, n, chunk)]
+    results: dict[int, dict] = {}
+    start = time.perf_counter()
+    own_pool = None
+    workers = worker_count(cfg.babble)
+    if pool is None and workers > 1:
+        pool = own_pool = make_pool(min(workers, len(chunks)))
+    try:
+        if pool is None:
+            for c in chunks:
+                results.update(_simulate_chunk(xml, scene, babble, c))
+                if progress:
+                    progress(len(results), n)
+        else:
+            futures = [pool.submit(_simulate_chunk, xml, scene, babble, c) for c in chunks]
+            for fut in futures:
+                results.update(fut.result())
+                if progress:
+                    progress(len(results), n)
+    finally:
+        if own_pool is not None:
+            own_pool.shutdown(cancel_futures=True)
+    seconds = time.perf_counter() - start
+    data = {k: np.stack([results[i][k] for i in range(n)]) for k in results[0]}
+    data["waypoints"] = points.astype(np.float32)
+    data["pose_index"] = pose_index
+    data["seconds"] = np.float64(seconds)
+    return data

@@ -1,0 +1,80 @@
+"""The babbling data set: one tool's sequences, as a pickle-free `.npz` file.
+
+Load it with `tba.sim.dataset.load(path)` or plain `numpy.load(path)`. N sequences of T
+samples, J moving joints, images H x W:
+
+| array        | dtype   | shape          | meaning                                                  |
+|--------------|---------|----------------|----------------------------------------------------------|
+| joints       | float32 | (N, T, J)      | measured angles of the moving joints (rad)               |
+| targets      | float32 | (N, T, J)      | servo set-points at the samples (rad)                    |
+| images       | uint8   | (N, T, H, W)   | grayscale head-camera frames, 0 = black                  |
+| object_pos   | float32 | (N, T, 3)      | object centre in the world (m); evaluation only          |
+| object_quat  | float32 | (N, T, 4)      | object orientation (w, x, y, z); evaluation only         |
+| object_px    | float32 | (N, T, 2)      | object centre projected into the image (u right, v down) |
+| contact      | bool    | (N, T)         | hand or tool touched the object since the last sample    |
+| waypoints    | float32 | (N, P+1, J)    | initial pose and the P random poses of each sequence     |
+| pose_index   | int16   | (N,)           | which initial pose the sequence started from             |
+| joint_range  | float32 | (J, 2)         | the moving joints' ranges, for normalisation to [0, 1]   |
+
+The `__meta__` member is JSON: `format` ("tba.babble"), `version`, `tool`, `joint_names`,
+`sample_period_s`, `cache_key` and `config` (the resolved config that produced the file).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from tba.artifacts import ArtifactError, load_arrays, save_arrays
+
+FORMAT = "tba.babble"
+VERSION = 1
+# array -> (dtype, number of dimensions)
+SCHEMA = {
+    "joints": ("float32", 3),
+    "targets": ("float32", 3),
+    "images": ("uint8", 4),
+    "object_pos": ("float32", 3),
+    "object_quat": ("float32", 3),
+    "object_px": ("float32", 3),
+    "contact": ("bool", 2),
+    "waypoints": ("float32", 3),
+    "pose_index": ("int16", 1),
+    "joint_range": ("float32", 2),
+}
+
+
+def save(path: str | Path, arrays: dict[str, np.ndarray], meta: dict) -> Path:
+    arrays = {k: np.asarray(arrays[k]).astype(dt, copy=False) for k, (dt, _) in SCHEMA.items()}
+    _check(Path(path), arrays)
+    return save_arrays(path, arrays, {**meta, "format": FORMAT, "version": VERSION})
+
+
+def load(path: str | Path) -> tuple[dict[str, np.ndarray], dict]:
+    """(arrays, meta); ArtifactError with the file's name if it is not a valid data set."""
+    path = Path(path)
+    arrays, meta = load_arrays(path, what="babbling data set")
+    if meta.get("format") != FORMAT:
+        raise ArtifactError(f"{path} is a {meta.get('format')!r} file, not a babbling data set")
+    if meta.get("version") != VERSION:
+        raise ArtifactError(f"{path} is babbling data set version {meta.get('version')}; this tba reads "
+                            f"version {VERSION}: delete it and rerun to regenerate")
+    _check(path, arrays)
+    return arrays, meta
+
+
+def _check(path: Path, arrays: dict[str, np.ndarray]) -> None:
+    missing = sorted(set(SCHEMA) - set(arrays))
+    if missing:
+        raise ArtifactError(f"babbling data set {path} lacks arrays {missing}")
+    for name, (dtype, ndim) in SCHEMA.items():
+        a = arrays[name]
+        if str(a.dtype) != dtype or a.ndim != ndim:
+            raise ArtifactError(f"babbling data set {path}: {name} is {a.dtype}{list(a.shape)}, "
+                                f"expected {dtype} with {ndim} dimensions")
+    n, t = arrays["joints"].shape[:2]
+    for name in ("targets", "images", "object_pos", "object_quat", "object_px", "contact"):
+        if arrays[name].shape[:2] != (n, t):
+            raise ArtifactError(f"babbling data set {path}: {name} has shape {list(arrays[name].shape)}, "
+                                f"not {n} sequences x {t} samples like joints")

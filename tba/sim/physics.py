@@ -1,0 +1,168 @@
+"""The hot loop: run one babbling sequence on the raw MuJoCo model and render its frames.
+
+dm_control builds the model (tba.sim.scene); this module compiles its XML with mujoco
+and steps `mujoco.mj_step` and `mujoco.Renderer` directly, which were several times
+faster here than dm_control's Physics wrappers on the same model.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+
+import numpy as np
+
+import tba  # noqa: F401  (sets MUJOCO_GL before mujoco loads)
+import mujoco
+
+from tba.config import ConfigError
+from tba.sim.trajectory import reference
+
+GRAY = np.array([0.299, 0.587, 0.114], np.float32)  # ITU-R 601 luma
+
+
+@dataclass
+class Sim:
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    renderer: mujoco.Renderer
+    camera: int
+    width: int
+    height: int
+    supersample: int
+    moving_qpos: np.ndarray  # qpos addresses of the moving joints, in config order
+    fixed_qpos: np.ndarray  # qpos addresses of the held joints
+    fixed_value: np.ndarray
+    object_qpos: int  # address of the object's free joint (x y z qw qx qy qz)
+    object_geom: int
+    is_effector: np.ndarray  # (ngeom,) bool: hand and tool geoms
+
+
+def make_sim(xml: str, scene) -> Sim:
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    cam = scene.camera
+    try:
+        renderer = mujoco.Renderer(model, height=cam.height * cam.supersample, width=cam.width * cam.supersample)
+    except mujoco.FatalError as err:
+        raise RuntimeError(
+            f"MuJoCo could not open an offscreen GL context ({err}). MuJoCo fixes its GL backend "
+            "when first imported: import tba before mujoco or dm_control, or export MUJOCO_GL=egl"
+        ) from err
+    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = 0
+    joints = scene.arm.joints
+    addr = lambda name: int(model.joint(name).qposadr[0])  # noqa: E731
+    names = [model.geom(i).name for i in range(model.ngeom)]
+    return Sim(
+        model=model, data=data, renderer=renderer,
+        camera=int(model.camera("head").id), width=cam.width, height=cam.height, supersample=cam.supersample,
+        moving_qpos=np.array([addr(j.name) for j in joints if j.moving], int),
+        fixed_qpos=np.array([addr(j.name) for j in joints if not j.moving], int),
+        fixed_value=np.array([j.fixed for j in joints if not j.moving], float),
+        object_qpos=addr("object"),
+        object_geom=int(model.geom("object").id),
+        is_effector=np.array([n == "hand" or n.startswith("tool_") for n in names], bool),
+    )
+
+
+def sim_key(xml: str) -> str:
+    return hashlib.sha256(xml.encode()).hexdigest()
+
+
+def render_gray(sim: Sim) -> np.ndarray:
+    """(height, width) uint8: the head camera's frame, rendered supersampled, area-averaged."""
+    sim.renderer.update_scene(sim.data, camera=sim.camera)
+    rgb = sim.renderer.render()  # (H*s, W*s, 3) uint8
+    s = sim.supersample
+    gray = rgb.astype(np.float32) @ GRAY  # (H*s, W*s)
+    small = gray.reshape(sim.height, s, sim.width, s).mean(axis=(1, 3))  # (H, W) area average
+    return np.clip(np.rint(small), 0, 255).astype(np.uint8)
+
+
+def object_touched(sim: Sim) -> bool:
+    # hand and tool collide with the object alone (scene.EFFECTOR's bits), so any contact
+    # of theirs is a touch of the object
+    n = sim.data.ncon
+    return n > 0 and bool(sim.is_effector[sim.data.contact.geom[:n]].any())
+
+
+def project(sim: Sim, points: np.ndarray) -> np.ndarray:
+    """World points (..., 3) -> pixel coordinates (..., 2) as (u, v) in the small image.
+
+    u runs right and v down from the image's top-left corner, pixel i covering [i, i+1).
+    Pinhole model of MuJoCo's camera, which looks along its frame's -z with y up:
+    p_c = R^T (p - c);  u = W/2 + f x_c / -z_c;  v = H/2 - f y_c / -z_c;  f = (H/2) / tan(fovy/2).
+    """
+    c = sim.data.cam_xpos[sim.camera]
+    R = sim.data.cam_xmat[sim.camera].reshape(3, 3)
+    pc = (np.asarray(points, float) - c) @ R  # (..., 3) in camera frame
+    f = 0.5 * sim.height / np.tan(np.deg2rad(sim.model.cam_fovy[sim.camera]) / 2)
+    depth = -pc[..., 2]
+    u = 0.5 * sim.width + f * pc[..., 0] / depth
+    v = 0.5 * sim.height - f * pc[..., 1] / depth
+    return np.stack([u, v], axis=-1)
+
+
+def timing(babble, scene) -> tuple[int, int]:
+    """(physics steps per control update, control updates per sample), checked to divide."""
+    dt = scene.physics.timestep
+    steps = babble.control_period_s / dt
+    controls = babble.sample_period_s / babble.control_period_s
+    if abs(steps - round(steps)) > 1e-6 or round(steps) < 1:
+        raise ConfigError(f"babble.control_period_s={babble.control_period_s} must be a whole number of "
+                          f"scene.physics.timestep={dt}")
+    if abs(controls - round(controls)) > 1e-6 or round(controls) < 1:
+        raise ConfigError(f"babble.sample_period_s={babble.sample_period_s} must be a whole number of "
+                          f"babble.control_period_s={babble.control_period_s}")
+    return int(round(steps)), int(round(controls))
+
+
+SETTLE_S = 0.2  # the object settles on the desk before the first sample
+
+
+def run_sequence(sim: Sim, points: np.ndarray, babble, scene) -> dict[str, np.ndarray]:
+    """Drive the arm through `points` (poses of the moving joints) and sample it.
+
+    Returns per-sample arrays over babble.samples samples at babble.sample_period_s: the
+    first sample is the initial pose at rest, the last the final pose at rest.
+    """
+    m, d = sim.model, sim.data
+    steps, controls = timing(babble, scene)
+    T = babble.samples
+    duration = (T - 1) * babble.sample_period_s
+    t_ctrl = (np.arange((T - 1) * controls) + 1) * babble.control_period_s
+    ref = reference(points, t_ctrl, duration)  # (controls*(T-1), J): set-point at each update's end
+
+    mujoco.mj_resetData(m, d)
+    d.qpos[sim.moving_qpos] = points[0]
+    d.qpos[sim.fixed_qpos] = sim.fixed_value
+    d.ctrl[:] = points[0]
+    mujoco.mj_step(m, d, nstep=int(round(SETTLE_S / m.opt.timestep)))
+    mujoco.mj_forward(m, d)
+
+    J = len(sim.moving_qpos)
+    out = {
+        "joints": np.empty((T, J), np.float32),
+        "targets": np.empty((T, J), np.float32),
+        "object_pos": np.empty((T, 3), np.float32),
+        "object_quat": np.empty((T, 4), np.float32),
+        "contact": np.zeros(T, bool),
+        "images": np.empty((T, sim.height, sim.width), np.uint8),
+    }
+    for k in range(T):
+        if k > 0:
+            touched = False
+            for c in range((k - 1) * controls, k * controls):
+                d.ctrl[:] = ref[c]
+                mujoco.mj_step(m, d, nstep=steps)
+                touched = touched or object_touched(sim)
+            out["contact"][k] = touched
+        out["joints"][k] = d.qpos[sim.moving_qpos]
+        out["targets"][k] = ref[k * controls - 1] if k > 0 else points[0]
+        out["object_pos"][k] = d.qpos[sim.object_qpos:sim.object_qpos + 3]
+        out["object_quat"][k] = d.qpos[sim.object_qpos + 3:sim.object_qpos + 7]
+        mujoco.mj_kinematics(m, d)  # mj_step leaves geom poses one step behind qpos
+        out["images"][k] = render_gray(sim)
+    out["object_px"] = project(sim, out["object_pos"]).astype(np.float32)  # (T, 2)
+    return out

@@ -1,0 +1,54 @@
+"""Tools as data: a list of boxes in the hand frame (conf/tool/NAME.yaml).
+
+A segment starts at (x, y) and runs `length` metres in direction `angle` (degrees,
+counter-clockwise from the hand's x axis), `width` metres wide. This module checks a
+tool's numbers and turns its segments into box centres, half-sizes and yaws.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from tba.config import ConfigError
+
+
+@dataclass(frozen=True)
+class Box:
+    center: tuple[float, float]  # hand frame (m)
+    half_length: float
+    half_width: float
+    yaw: float  # radians
+
+
+def validate_tool(tool) -> None:
+    """Raise ConfigError naming the first key whose value cannot describe a tool."""
+    if not str(tool.name).strip():
+        raise ConfigError("tool.name is empty: give the tool a name")
+    for key in ("thickness", "mass"):
+        if not tool[key] > 0:
+            raise ConfigError(f"tool.{key} must be positive, got {tool[key]}")
+    if not 0.0 <= tool.gray <= 1.0:
+        raise ConfigError(f"tool.gray must lie in [0, 1], got {tool.gray}")
+    for i, seg in enumerate(tool.segments):
+        for key in ("length", "width"):
+            value = seg[key]
+            if not (isinstance(value, (int, float)) and value > 0 and math.isfinite(value)):
+                raise ConfigError(
+                    f"tool.segments[{i}].{key} must be a positive number of metres, got {value!r}"
+                    f" (tool '{tool.name}')"
+                )
+        for key in ("x", "y", "angle"):
+            if not math.isfinite(seg[key]):
+                raise ConfigError(f"tool.segments[{i}].{key} must be finite, got {seg[key]!r}")
+
+
+def segment_boxes(tool) -> list[Box]:
+    boxes = []
+    for seg in tool.segments:
+        yaw = math.radians(seg.angle)
+        # centre = start + (length / 2) * direction
+        cx = seg.x + 0.5 * seg.length * math.cos(yaw)
+        cy = seg.y + 0.5 * seg.length * math.sin(yaw)
+        boxes.append(Box((cx, cy), 0.5 * seg.length, 0.5 * seg.width, yaw))
+    return boxes

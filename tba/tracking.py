@@ -1,0 +1,182 @@
+"""MLflow tracking: one run per stage execution (DESIGN.md section 8).
+
+Runs are made with an explicit MlflowClient rather than MLflow's process-global "active
+run", so a stage that calls an upstream stage gets two independent runs. A run that
+raises is marked FAILED (KILLED for Ctrl-C) before the error propagates. In a Hydra
+multirun the `MultirunParent` callback opens a parent run and every stage run of the
+sweep becomes its nested child.
+"""
+
+from __future__ import annotations
+
+import atexit
+import logging
+import os
+import subprocess
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator, Optional
+
+from hydra.experimental.callback import Callback
+from omegaconf import DictConfig
+
+from tba.config import flatten, to_container
+
+PARENT_ENV = "TBA_PARENT_RUN_ID"  # how a multirun's parent run reaches its jobs
+# MLflow's schema migrations on a new SQLite store are noise to a user
+for _name in ("alembic", "mlflow.store.db.utils"):
+    logging.getLogger(_name).setLevel(logging.WARNING)
+
+
+@dataclass
+class StageRun:
+    client: "mlflow.MlflowClient"  # noqa: F821
+    run_id: str
+    experiment_id: str
+    experiment: str
+    uri: str
+    files: Path  # where the stage writes files before logging them as artifacts
+
+
+def _retry(fn, *args, attempts: int = 8, **kwargs):
+    """SQLite admits one writer: a second process briefly sees 'database is locked'."""
+    from mlflow.exceptions import MlflowException
+
+    for i in range(attempts):
+        try:
+            return fn(*args, **kwargs)
+        except MlflowException as err:
+            if "locked" not in str(err).lower() or i == attempts - 1:
+                raise
+            time.sleep(0.1 * 2**i)
+
+
+def client_for(tracking) -> "mlflow.MlflowClient":  # noqa: F821
+    import mlflow
+
+    return mlflow.MlflowClient(tracking_uri=tracking.uri)
+
+
+def artifact_location(tracking) -> Optional[str]:
+    """Artifacts of a new experiment go beside the SQLite file unless configured."""
+    if tracking.artifact_location:
+        return Path(tracking.artifact_location).expanduser().resolve().as_uri()
+    if tracking.uri.startswith("sqlite:///"):
+        db = Path(tracking.uri[len("sqlite:///"):]).expanduser().resolve()
+        return (db.parent / "mlartifacts").as_uri()
+    return None
+
+
+def experiment_id(client, tracking) -> str:
+    exp = _retry(client.get_experiment_by_name, tracking.experiment)
+    if exp is not None:
+        return exp.experiment_id
+    try:
+        return _retry(client.create_experiment, tracking.experiment, artifact_location=artifact_location(tracking))
+    except Exception:  # another process created it first
+        exp = _retry(client.get_experiment_by_name, tracking.experiment)
+        if exp is None:
+            raise
+        return exp.experiment_id
+
+
+def git_commit() -> str:
+    here = Path(__file__).resolve().parent
+    try:
+        out = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
+        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=5)
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    if out.returncode != 0:
+        return "unknown"
+    return out.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+
+
+@contextmanager
+def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] = None,
+              run_name: Optional[str] = None) -> Iterator[StageRun]:
+    """Open an MLflow run for one stage execution; close it FINISHED, FAILED or KILLED."""
+    from mlflow.entities import Param
+
+    client = client_for(cfg.tracking)
+    exp_id = experiment_id(client, cfg.tracking)
+    tags = {"tba.stage": stage, "tba.cache_key": cache_key, "tba.git_commit": git_commit()}
+    if tool is not None:
+        tags["tba.tool"] = tool
+    parent = os.environ.get(PARENT_ENV)
+    if parent:
+        tags["mlflow.parentRunId"] = parent
+    name = run_name or (f"{stage}-{tool}" if tool else stage)
+    run = _retry(client.create_run, exp_id, tags=tags, run_name=name)
+    run_id = run.info.run_id
+    params = [Param(k, v[:6000]) for k, v in sorted(flatten(to_container(cfg)).items())]
+    for i in range(0, len(params), 100):  # MLflow takes at most 100 params per batch
+        _retry(client.log_batch, run_id, params=params[i:i + 100])
+    files = Path(cfg.paths.runs).expanduser().resolve() / run_id
+    files.mkdir(parents=True, exist_ok=True)
+    sr = StageRun(client, run_id, exp_id, cfg.tracking.experiment, cfg.tracking.uri, files)
+    try:
+        yield sr
+    except KeyboardInterrupt:
+        _retry(client.set_terminated, run_id, "KILLED")
+        raise
+    except BaseException as err:
+        _retry(client.set_tag, run_id, "tba.error", f"{type(err).__name__}: {err}"[:5000])
+        _retry(client.set_terminated, run_id, "FAILED")
+        raise
+    _retry(client.set_terminated, run_id, "FINISHED")
+
+
+def log_metrics(sr: StageRun, metrics: dict[str, float], step: int = 0) -> None:
+    from mlflow.entities import Metric
+
+    now = int(time.time() * 1000)
+    batch = [Metric(k, float(v), now, step) for k, v in metrics.items()]
+    for i in range(0, len(batch), 1000):
+        _retry(sr.client.log_batch, sr.run_id, metrics=batch[i:i + 1000])
+
+
+def log_artifact(sr: StageRun, path: str | Path, artifact_path: Optional[str] = None) -> None:
+    _retry(sr.client.log_artifact, sr.run_id, str(path), artifact_path)
+
+
+def describe(sr: StageRun) -> str:
+    return f"run {sr.run_id} in experiment '{sr.experiment}' at {sr.uri}"
+
+
+class MultirunParent(Callback):
+    """Hydra callback: a parent MLflow run around a multirun, its jobs nested inside it."""
+
+    def __init__(self) -> None:
+        self._run = None
+        self._client = None
+        self._closed = False
+
+    def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
+        self._client = client_for(config.tracking)
+        exp_id = experiment_id(self._client, config.tracking)
+        sweep = " ".join(config.hydra.overrides.task) if "hydra" in config else ""
+        self._run = _retry(self._client.create_run, exp_id, run_name=f"multirun {config.stage}",
+                           tags={"tba.stage": config.stage, "tba.multirun": "parent",
+                                 "tba.sweep": sweep[:5000], "tba.git_commit": git_commit()})
+        os.environ[PARENT_ENV] = self._run.info.run_id
+        # a sweep that dies (a failed job, sys.exit, Ctrl-C) never reaches on_multirun_end
+        atexit.register(self._close, "FAILED")
+
+    def _close(self, status: str) -> None:
+        if self._run is not None and not self._closed:
+            self._closed = True
+            _retry(self._client.set_terminated, self._run.info.run_id, status)
+        os.environ.pop(PARENT_ENV, None)
+
+    def on_job_end(self, config: DictConfig, job_return, **kwargs) -> None:
+        from hydra.core.utils import JobStatus
+
+        if job_return.status == JobStatus.FAILED:
+            self._close("FAILED")
+
+    def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
+        self._close("FINISHED")

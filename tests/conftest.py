@@ -1,0 +1,44 @@
+"""Shared fixtures: the real configs, composed with Hydra at tiny scale, in a temp dir."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+import tba  # noqa: F401  (GL settings first)
+from tba.cli import CONF_DIR
+from tba.config import register_configs
+
+register_configs()
+
+
+def compose_config(*overrides: str):
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        return compose("config", overrides=list(overrides))
+
+
+@pytest.fixture(scope="session")
+def tracking_uri(tmp_path_factory) -> str:
+    # one SQLite store for the session: creating MLflow's schema costs seconds
+    return f"sqlite:///{tmp_path_factory.mktemp('mlflow') / 'mlflow.db'}"
+
+
+@pytest.fixture
+def make_cfg(tmp_path: Path, tracking_uri: str):
+    """make_cfg('tool=I', ...) -> the composed config at tiny scale, writing under tmp_path."""
+
+    def make(*overrides: str):
+        return compose_config(
+            "scale=tiny",
+            "babble.workers=1",
+            f"paths.cache={tmp_path / 'cache'}",
+            f"paths.runs={tmp_path / 'runs'}",
+            f"tracking.uri={tracking_uri}",
+            f"tracking.artifact_location={tmp_path.parent / 'artifacts'}",
+            "tracking.record_sequences=2",
+            *overrides,
+        )
+
+    return make

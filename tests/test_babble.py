@@ -1,0 +1,115 @@
+"""Babbling: trajectories, determinism, physics, and the data set file."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tba.sim import babble, dataset, physics
+from tba.sim.scene import compile_scene
+from tba.sim.trajectory import quintic, reference
+from tba.stages import babble as stage
+
+
+def test_quintic_legs_start_and_end_at_rest():
+    points = np.array([[0.0, 1.0, 0.0], [-1.0, 0.5, 0.8], [0.2, 1.8, -0.9]])
+    duration, dt = 6.0, 1e-4
+    t = np.arange(0, duration + dt / 2, dt)
+    q = reference(points, t, duration)
+    vel = np.gradient(q, dt, axis=0)
+    acc = np.gradient(vel, dt, axis=0)
+    for when in (0.0, duration / 2, duration):  # both ends and the via pose
+        i = int(round(when / dt))
+        assert np.abs(vel[max(i - 1, 0):i + 2]).max() < 1e-3
+        assert np.abs(acc[max(i - 2, 0):i + 3]).max() < 0.1
+    assert np.allclose(q[0], points[0]) and np.allclose(q[-1], points[-1])
+    assert np.allclose(reference(points, np.array([duration / 2]), duration)[0], points[1])
+    # a quintic leg never overshoots its end poses
+    assert np.all(q.min(0) >= points.min(0) - 1e-12) and np.all(q.max(0) <= points.max(0) + 1e-12)
+    assert quintic(np.array([0.5]))[0] == pytest.approx(0.5)
+
+
+def test_babbling_starts_and_ends_at_rest_within_joint_ranges(make_cfg):
+    cfg = make_cfg("tool=I", "babble.samples=30")
+    data = babble.simulate(cfg)
+    moving = [j for j in cfg.scene.arm.joints if j.moving]
+    lo = np.array([j.range[0] for j in moving])
+    hi = np.array([j.range[1] for j in moving])
+    assert np.all(data["joints"] >= lo) and np.all(data["joints"] <= hi)
+    assert np.all(data["waypoints"][:, 1:] >= np.array(cfg.babble.pose_low))
+    assert np.all(data["waypoints"][:, 1:] <= np.array(cfg.babble.pose_high))
+    # first sample: the configured initial pose; last: the final random pose, reached and held
+    initial = np.array(cfg.babble.initial_poses)[data["pose_index"]]
+    assert np.allclose(data["joints"][:, 0], initial, atol=0.02)
+    assert np.allclose(data["joints"][:, -1], data["waypoints"][:, -1], atol=0.03)
+    assert np.allclose(data["targets"][:, -1], data["waypoints"][:, -1], atol=1e-6)
+    assert np.abs(data["joints"] - data["targets"]).max() < 0.1  # the servos track the quintics
+    assert np.all(data["object_pos"][:, 0, 2] == pytest.approx(cfg.scene.object.height / 2, abs=2e-3))
+
+
+def test_both_initial_poses_are_babbled_and_sequences_differ(make_cfg):
+    cfg = make_cfg("tool=bare")
+    points, pose = babble.plan(cfg)
+    assert list(pose) == [0, 0, 1, 1]
+    assert not np.allclose(points[0, 1:], points[1, 1:])
+    # the tool is not in the seed: the same seed moves the arm the same way with every tool
+    assert np.array_equal(points, babble.plan(make_cfg("tool=T"))[0])
+    assert not np.array_equal(points, babble.plan(make_cfg("tool=bare", "seed=1"))[0])
+
+
+def test_same_config_and_seed_give_a_byte_identical_data_set(make_cfg, tmp_path):
+    a = stage.run(make_cfg("tool=T", f"paths.cache={tmp_path / 'a'}"), quiet=True)
+    b = stage.run(make_cfg("tool=T", f"paths.cache={tmp_path / 'b'}"), quiet=True)
+    assert not a.cache_hit and not b.cache_hit and a.path != b.path
+    assert a.path.read_bytes() == b.path.read_bytes()
+    c = stage.run(make_cfg("tool=T", "seed=7", f"paths.cache={tmp_path / 'c'}"), quiet=True)
+    assert c.cache_key != a.cache_key
+    assert not np.array_equal(c.arrays["joints"], a.arrays["joints"])
+
+
+def test_parallel_workers_give_the_single_process_result(make_cfg):
+    one = babble.simulate(make_cfg("tool=T", "babble.workers=1"))
+    two = babble.simulate(make_cfg("tool=T", "babble.workers=2", "babble.chunk=1"))
+    for key in one:
+        if key != "seconds":
+            assert np.array_equal(one[key], two[key]), key
+
+
+def test_the_object_moves_when_the_tool_is_driven_through_it(make_cfg):
+    cfg = make_cfg("tool=T", "babble.samples=30")
+    sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
+    left, right = np.array(cfg.babble.initial_poses)
+    through = physics.run_sequence(sim, np.stack([right, left]), cfg.babble, cfg.scene)  # sweep across it
+    shift = np.linalg.norm(through["object_px"][-1] - through["object_px"][0])
+    assert through["contact"].any()
+    assert shift >= 1.0, f"the object moved only {shift:.2f} px"
+    assert through["object_pos"][-1, 2] > 0  # still on the desk
+    # the hand pulled back towards the body stays clear: no contact, no motion
+    clear = np.array([[-0.2, 2.3, 0.0], [-0.6, 2.3, 0.0]])
+    away = physics.run_sequence(sim, clear, cfg.babble, cfg.scene)
+    assert not away["contact"].any()
+    assert np.linalg.norm(away["object_px"][-1] - away["object_px"][0]) < 0.05
+
+
+def test_data_set_file_loads_without_pickle_and_keeps_its_config(make_cfg):
+    result = stage.run(make_cfg("tool=I"), quiet=True)
+    with np.load(result.path, allow_pickle=False) as npz:
+        assert set(dataset.SCHEMA) <= set(npz.files)
+        assert npz["images"].dtype == np.uint8 and npz["images"].shape == (4, 10, 24, 32)
+    arrays, meta = dataset.load(result.path)
+    assert meta["format"] == "tba.babble" and meta["tool"] == "I"
+    assert meta["config"]["tool"]["name"] == "I" and meta["config"]["babble"]["samples"] == 10
+    assert meta["joint_names"] == ["shoulder_yaw", "elbow", "wrist_yaw"]
+    assert (result.path.parent / "config.yaml").read_text().count("sequences_per_pose: 2") == 1
+
+
+def test_rerunning_a_finished_stage_is_a_cache_hit(make_cfg):
+    first = stage.run(make_cfg("tool=bare"), quiet=True)
+    mtime = first.path.stat().st_mtime_ns
+    # worker count and chunk size only change speed: still the same entry
+    again = stage.run(make_cfg("tool=bare", "babble.workers=2", "babble.chunk=3"), quiet=True)
+    assert again.cache_hit and again.path == first.path and again.cache_key == first.cache_key
+    assert first.path.stat().st_mtime_ns == mtime
+    assert np.array_equal(again.arrays["images"], first.arrays["images"])
+    changed = stage.run(make_cfg("tool=bare", "babble.samples=11"), quiet=True)
+    assert not changed.cache_hit and changed.cache_key != first.cache_key

@@ -1,0 +1,68 @@
+"""Every stage execution is one MLflow run with params, tags, metrics, artifacts and an .rrd."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import mlflow
+import pytest
+
+from tba.recording import entity_rows
+from tba.stages import babble as stage
+
+
+@pytest.fixture
+def finished(make_cfg):
+    cfg = make_cfg("tool=T")
+    result = stage.run(cfg, quiet=True)
+    client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
+    return cfg, result, client, client.get_run(result.run_id)
+
+
+def test_babble_run_logs_config_tags_and_metrics(finished):
+    cfg, result, _, run = finished
+    assert run.info.status == "FINISHED"
+    tags = run.data.tags
+    assert tags["tba.stage"] == "babble" and tags["tba.tool"] == "T"
+    assert tags["tba.cache_key"] == result.cache_key
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(stage.__file__).parent, capture_output=True, text=True)
+    expected = head.stdout.strip() if head.returncode == 0 else "unknown"
+    assert tags["tba.git_commit"].removesuffix("-dirty") == expected
+    params = run.data.params
+    assert params["babble.samples"] == "10" and params["tool.name"] == "T" and params["seed"] == "0"
+    assert params["scene.camera.width"] == "32"
+    m = run.data.metrics
+    for name in ("babble.frames_per_s", "babble.contact_fraction", "babble.moved_fraction"):
+        assert name in m
+    assert m["babble.frames"] == 40 and m["babble.frames_per_s"] > 0
+    assert 0.0 <= m["babble.contact_fraction"] <= 1.0 and 0.0 <= m["babble.moved_fraction"] <= 1.0
+    touched = result.arrays["contact"].any(axis=1).mean()
+    assert m["babble.contact_fraction"] == pytest.approx(touched)
+
+
+def test_babble_run_logs_contact_sheet_and_recording(finished):
+    cfg, result, client, run = finished
+    logged = {a.path for a in client.list_artifacts(run.info.run_id, "figures")}
+    logged |= {a.path for a in client.list_artifacts(run.info.run_id, "recordings")}
+    assert {"figures/contact_sheet_T.png", "recordings/babble_T.rrd"} <= logged
+    local = client.download_artifacts(run.info.run_id, "recordings/babble_T.rrd")
+    rows = entity_rows(local)
+    frames = cfg.tracking.record_sequences * cfg.babble.samples
+    assert rows["/camera/image"] == frames
+    assert rows["/joints/elbow"] == frames and rows["/targets/wrist_yaw"] == frames
+    assert rows["/scene/object"] == frames and rows["/scene/hand"] == frames
+    assert rows["/scene/tool_1"] == frames and rows["/scene/desk"] >= 1
+    png = client.download_artifacts(run.info.run_id, "figures/contact_sheet_T.png")
+    with open(png, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_cache_hit_is_still_one_run_tagged_as_such(finished, make_cfg):
+    cfg, result, client, _ = finished
+    again = stage.run(make_cfg("tool=T"), quiet=True)
+    run = client.get_run(again.run_id)
+    assert again.run_id != result.run_id
+    assert run.data.tags["tba.cache_hit"] == "true" and run.info.status == "FINISHED"
+    assert run.data.metrics["babble.contact_fraction"] == pytest.approx(
+        client.get_run(result.run_id).data.metrics["babble.contact_fraction"])
