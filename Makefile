@@ -4,10 +4,10 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-slow bench setup clean-cache
+.PHONY: run test test-slow bench compare-features setup clean-cache
 
 run: $(STAMP)
-	$(BIN)/tba -m stage=babble tool=bare,I,T scale=quick
+	$(BIN)/tba stage=features scale=quick
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
@@ -17,6 +17,10 @@ test-slow: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python -m tba.bench.babble
+
+# DNN vs SOM and HF vs Adam at paper scale (about 15 minutes)
+compare-features: $(STAMP)
+	$(BIN)/python -m tba.bench.features
 
 setup: $(STAMP)
 

@@ -6,6 +6,7 @@ defaults:
   - scene: humanoid_desk
   - tool: T
   - babble: default
+  - features: dnn
   - scale: quick
   - _self_
 

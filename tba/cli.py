@@ -7,22 +7,18 @@
 from __future__ import annotations
 
 import sys
-from pathlib import Path
-
 import hydra
 from omegaconf import DictConfig
 
 import tba  # noqa: F401  (GL settings before anything loads mujoco)
 from tba.artifacts import ArtifactError
-from tba.config import ConfigError, register_configs
-
-CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
+from tba.config import CONF_DIR, ConfigError, register_configs
 
 
 def stages() -> dict:
-    from tba.stages import babble
+    from tba.stages import babble, features
 
-    return {"babble": babble.run}
+    return {"babble": babble.run, "features": features.run}
 
 
 def run_stage(cfg: DictConfig):

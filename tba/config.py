@@ -8,10 +8,14 @@ value. Defaults here are only the schema's; the numbers a user sees live in conf
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Optional
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, DictConfig, OmegaConf
+
+
+CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
 
 
 class ConfigError(ValueError):
@@ -128,6 +132,56 @@ class BabbleConfig:
     chunk: int = 5  # sequences per work item
 
 
+# --------------------------------------------------------------------------- features
+@dataclass
+class HFConfig:
+    damping: float = 1.0  # initial Levenberg-Marquardt lambda
+    max_cg: int = 250
+    cg_eps: float = 5e-4  # Martens' relative-progress tolerance
+    warm_decay: float = 0.95
+    precond_exponent: float = 0.75
+    backtrack: float = 1.3
+    weight_decay: float = 2e-5
+    grad_batch: int = 0  # images for the gradient; 0 = the whole training set
+    curv_batch: int = 1000  # images for the Gauss-Newton products
+    precond_cases: int = 256  # images for the preconditioner's squared gradients; 0 = none
+
+
+@dataclass
+class AdamConfig:
+    lr: float = 1e-3
+    batch: int = 128
+    weight_decay: float = 0.0
+
+
+@dataclass
+class SOMConfig:
+    rows: int = 5
+    cols: int = 5
+    sigma_start: float = 0.0  # 0: half the map's larger side
+    sigma_end: float = 0.5
+
+
+@dataclass
+class FeaturesConfig:
+    kind: str = "dnn"  # dnn | som
+    tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])  # trained on
+    eval_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # evaluated only
+    hidden: list[int] = field(default_factory=lambda: [1000, 500, 250])
+    n_features: int = 25
+    optimizer: str = "hf"  # hf | adam (DNN only)
+    init: str = "sparse"  # sparse (Martens 2010) | xavier
+    iterations: int = 50  # HF iterations, Adam epochs or SOM batch iterations
+    time_budget_s: float = 0.0  # stop training after this many seconds; 0 = no limit
+    eval_every: int = 1
+    heldout_fraction: float = 0.1  # of each trained tool's sequences, never trained on
+    seed: int = 0
+    hf: HFConfig = field(default_factory=HFConfig)
+    adam: AdamConfig = field(default_factory=AdamConfig)
+    som: SOMConfig = field(default_factory=SOMConfig)
+    record_sequences: int = 2  # per tool, in the .rrd
+
+
 # --------------------------------------------------------------------------- tracking
 @dataclass
 class TrackingConfig:
@@ -151,6 +205,7 @@ class Config:
     tool: ToolConfig = field(default_factory=ToolConfig)
     scene: SceneConfig = field(default_factory=SceneConfig)
     babble: BabbleConfig = field(default_factory=BabbleConfig)
+    features: FeaturesConfig = field(default_factory=FeaturesConfig)
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
     paths: PathsConfig = field(default_factory=PathsConfig)
 

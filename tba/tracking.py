@@ -97,8 +97,11 @@ def git_commit() -> str:
 
 @contextmanager
 def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] = None,
-              run_name: Optional[str] = None) -> Iterator[StageRun]:
-    """Open an MLflow run for one stage execution; close it FINISHED, FAILED or KILLED."""
+              run_name: Optional[str] = None, parent: Optional[str] = None) -> Iterator[StageRun]:
+    """Open an MLflow run for one stage execution; close it FINISHED, FAILED or KILLED.
+
+    The run is nested under `parent` (the run of a stage that needed this one), else under
+    the multirun's parent when there is one."""
     from mlflow.entities import Param
 
     client = client_for(cfg.tracking)
@@ -106,7 +109,7 @@ def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] =
     tags = {"tba.stage": stage, "tba.cache_key": cache_key, "tba.git_commit": git_commit()}
     if tool is not None:
         tags["tba.tool"] = tool
-    parent = os.environ.get(PARENT_ENV)
+    parent = parent or os.environ.get(PARENT_ENV)
     if parent:
         tags["mlflow.parentRunId"] = parent
     name = run_name or (f"{stage}-{tool}" if tool else stage)

@@ -1,4 +1,8 @@
 # @package _global_
-# The paper's sizes: 75 babbling sequences per initial pose and tool.
+# The paper's sizes: 75 babbling sequences per initial pose and tool; the feature
+# extractor trains on all of them (13,500 images) within a 9.5-minute budget on 2 cores.
 babble:
   sequences_per_pose: 75
+features:
+  iterations: 1000
+  time_budget_s: 570

@@ -3,3 +3,12 @@
 babble:
   sequences_per_pose: 2
   samples: 10
+features:
+  hidden: [64, 32]
+  iterations: 3
+  hf:
+    max_cg: 20
+    curv_batch: 40
+    precond_cases: 16
+  adam:
+    batch: 16

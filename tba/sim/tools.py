@@ -9,8 +9,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
-from tba.config import ConfigError
+from omegaconf import OmegaConf
+
+from tba.config import CONF_DIR, ConfigError, ToolConfig
 
 
 @dataclass(frozen=True)
@@ -52,3 +55,34 @@ def segment_boxes(tool) -> list[Box]:
         cy = seg.y + 0.5 * seg.length * math.sin(yaw)
         boxes.append(Box((cx, cy), 0.5 * seg.length, 0.5 * seg.width, yaw))
     return boxes
+
+
+def tool_dirs() -> list[Path]:
+    """conf/tool/ plus the tool/ folder of every config directory on Hydra's search path."""
+    dirs = [Path(CONF_DIR) / "tool"]
+    from hydra.core.hydra_config import HydraConfig
+
+    if HydraConfig.initialized():
+        for entry in HydraConfig.get().searchpath:
+            if entry.startswith("file://"):
+                dirs.append(Path(entry[len("file://"):]) / "tool")
+    return dirs
+
+
+def known_tools() -> list[str]:
+    return sorted({p.stem for d in tool_dirs() for p in d.glob("*.yaml")})
+
+
+def load_tool(name: str, key: str = "tool"):
+    """The ToolConfig of tool `name` (as `tool=NAME` would compose it), checked."""
+    for d in reversed(tool_dirs()):  # a user's folder wins over the shipped one
+        path = d / f"{name}.yaml"
+        if path.is_file():
+            try:
+                tool = OmegaConf.merge(OmegaConf.structured(ToolConfig), OmegaConf.load(path))
+            except Exception as err:  # omegaconf's validation errors name the bad key
+                raise ConfigError(f"{path}: {err}") from err
+            validate_tool(tool)
+            return tool
+    raise ConfigError(f"{key} names unknown tool {name!r}; known tools: {', '.join(known_tools())} "
+                      f"(add one as tool/{name}.yaml in a folder on hydra.searchpath)")

@@ -195,12 +195,12 @@ def _read_timing(entry: Path) -> dict:
         return {}
 
 
-def run(cfg, pool=None, quiet: bool = False) -> BabbleResult:
+def run(cfg, pool=None, quiet: bool = False, parent: Optional[str] = None) -> BabbleResult:
     validate(cfg)
     key = cache_key(cfg)
     entry = cache.entry(cfg.paths.cache, STAGE, key)
     path = entry / "dataset.npz"
-    with tracking.stage_run(cfg, STAGE, key, tool=cfg.tool.name) as sr:
+    with tracking.stage_run(cfg, STAGE, key, tool=cfg.tool.name, parent=parent) as sr:
         hit = path.exists()
         if hit:
             arrays, meta = dataset.load(path)

@@ -1,0 +1,116 @@
+"""Deep sand-glass autoencoder (DESIGN.md section 5), as pure functions of a flat parameter vector.
+
+Encoder 768 -> 1000 -> 500 -> 250 -> 25 and its mirror, logistic units everywhere. The
+parameters live in one flat vector so that second-order optimisers (hessian_free.py) can
+treat them as a point in R^n; `layout` says which slice is which layer.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+Layout = list[tuple[int, int]]  # (fan_in, fan_out) per layer
+
+
+def layout(n_in: int, hidden: list[int], n_code: int) -> Layout:
+    sizes = [n_in, *hidden, n_code, *reversed(hidden), n_in]
+    return list(zip(sizes[:-1], sizes[1:]))
+
+
+def n_params(lay: Layout) -> int:
+    return sum(i * o + o for i, o in lay)
+
+
+def unflatten(theta: torch.Tensor, lay: Layout) -> list[tuple[torch.Tensor, torch.Tensor]]:
+    """theta (P,) -> [(W (in, out), b (out,)), ...] as views."""
+    out, k = [], 0
+    for i, o in lay:
+        W = theta[k:k + i * o].view(i, o)
+        k += i * o
+        b = theta[k:k + o]
+        k += o
+        out.append((W, b))
+    return out
+
+
+def init_params(lay: Layout, kind: str, generator: torch.Generator) -> torch.Tensor:
+    """Martens' (2010) sparse init: each unit gets 15 nonzero N(0, 1) incoming weights,
+    zero biases; or Glorot-uniform ("xavier")."""
+    parts = []
+    for i, o in lay:
+        if kind == "sparse":
+            W = torch.zeros(i, o)
+            k = min(15, i)
+            for unit in range(o):
+                rows = torch.randperm(i, generator=generator)[:k]
+                W[rows, unit] = torch.randn(k, generator=generator)
+        elif kind == "xavier":
+            a = math.sqrt(6.0 / (i + o))
+            W = (torch.rand(i, o, generator=generator) * 2 - 1) * a
+        else:
+            raise ValueError(f"features.init must be 'sparse' or 'xavier', got {kind!r}")
+        parts += [W.reshape(-1), torch.zeros(o)]
+    return torch.cat(parts)
+
+
+def encode(theta: torch.Tensor, lay: Layout, x: torch.Tensor) -> torch.Tensor:
+    """x (B, 768) in [0, 1] -> code (B, 25) in (0, 1)."""
+    layers = unflatten(theta, lay)
+    h = x
+    for W, b in layers[: len(layers) // 2]:
+        h = torch.sigmoid(h @ W + b)  # h_l = sigma(h_{l-1} W_l + b_l)
+    return h
+
+
+def logits(theta: torch.Tensor, lay: Layout, x: torch.Tensor) -> torch.Tensor:
+    """x (B, 768) -> reconstruction logits (B, 768); the reconstruction is sigmoid(logits)."""
+    layers = unflatten(theta, lay)
+    h = x
+    for W, b in layers[:-1]:
+        h = torch.sigmoid(h @ W + b)
+    W, b = layers[-1]
+    return h @ W + b  # the output's nonlinearity lives in the matching loss
+
+
+def loss_from_logits(z: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
+    """Cross-entropy of logistic outputs, summed over pixels, averaged over images: the
+    matching loss of the logistic output, so its Gauss-Newton matrix is PSD (Martens 2010)."""
+    return torch.nn.functional.binary_cross_entropy_with_logits(z, x, reduction="sum") / x.shape[0]
+
+
+def loss(theta: torch.Tensor, lay: Layout, x: torch.Tensor) -> torch.Tensor:
+    return loss_from_logits(logits(theta, lay, x), x)
+
+
+def recon_mse(theta: torch.Tensor, lay: Layout, x: torch.Tensor, batch: int = 2048) -> float:
+    """Mean squared pixel error of sigmoid(logits) against x (pixels in [0, 1])."""
+    with torch.no_grad():
+        err = sum(((torch.sigmoid(logits(theta, lay, x[s:s + batch])) - x[s:s + batch]) ** 2).sum().item()
+                  for s in range(0, len(x), batch))
+    return err / x.numel()
+
+
+def mean_squared_gradients(theta: torch.Tensor, lay: Layout, x: torch.Tensor) -> torch.Tensor:
+    """diag(mean_i grad f_i ** 2), f_i the loss of image i, exactly and in one backward pass.
+
+    For a layer z = h W + b, image i's gradient of W is the outer product h_i^T delta_i with
+    delta_i = df_i/dz_i, so sum_i (h_i^T delta_i) ** 2 = (h ** 2)^T (delta ** 2) elementwise;
+    per-image gradients (what hessian_free's generic version computes) are never formed.
+    """
+    t = theta.detach().requires_grad_(True)
+    layers = unflatten(t, lay)
+    hs, zs = [], []
+    h = x
+    for k, (W, b) in enumerate(layers):
+        hs.append(h)
+        z = h @ W + b
+        zs.append(z)
+        h = torch.sigmoid(z) if k < len(layers) - 1 else z
+    total = torch.nn.functional.binary_cross_entropy_with_logits(h, x, reduction="sum")  # sum_i f_i
+    deltas = torch.autograd.grad(total, zs)  # row i of delta_l = d f_i / d z_l(i)
+    parts = []
+    for hl, dl in zip(hs, deltas):
+        parts += [(hl.detach() ** 2).T @ dl**2, (dl**2).sum(0)]  # (in, out), (out,)
+    return torch.cat([p.reshape(-1) for p in parts]) / len(x)

@@ -1,0 +1,106 @@
+"""A trained feature extractor as a file: maps image batches to features in [0.1, 0.9].
+
+`extract(ex, images)` takes uint8 images (..., H, W) and returns float32 features (..., F).
+Each feature is mapped affinely so that its range on the training images becomes
+[0.1, 0.9] (the paper's normalisation), fitted once and stored with the extractor; images
+unlike the training ones may map slightly outside and are clipped to [0, 1], the range of
+the MTRNN's logistic outputs.
+
+File: a tba archive (`tba.artifacts`, a pickle-free `.npz`) with meta
+`{format: "tba.features", version, kind: "dnn"|"som", image_shape, n_features, layout, tau}`
+and arrays `theta` (DNN parameters, flat) or `weights` (SOM reference vectors), `lo`, `hi`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from tba.artifacts import ArtifactError, load_arrays, save_arrays
+from tba.features import autoencoder, som
+
+FORMAT = "tba.features"
+VERSION = 1
+LOW, HIGH = 0.1, 0.9
+
+
+@dataclass
+class Extractor:
+    kind: str  # "dnn" or "som"
+    image_shape: tuple[int, int]  # (H, W)
+    params: torch.Tensor  # DNN: flat theta; SOM: reference vectors (K, H*W)
+    layout: list  # DNN layer sizes, [] for a SOM
+    tau: float  # SOM activation temperature, 0 for a DNN
+    lo: torch.Tensor  # (F,) raw feature value mapped to LOW
+    hi: torch.Tensor  # (F,) raw feature value mapped to HIGH
+
+    @property
+    def n_features(self) -> int:
+        return len(self.lo)
+
+
+def as_pixels(images: np.ndarray | torch.Tensor, image_shape: tuple[int, int]) -> torch.Tensor:
+    """uint8 (..., H, W) -> float32 (N, H*W) in [0, 1], refusing another image size."""
+    shape = tuple(images.shape[-2:])
+    if shape != tuple(image_shape):
+        raise ValueError(f"this feature extractor was trained on {image_shape[0]}x{image_shape[1]} images, "
+                         f"got {shape[0]}x{shape[1]}: train one for this size (tba stage=features with "
+                         f"scene.camera.height={shape[0]} scene.camera.width={shape[1]})")
+    x = torch.as_tensor(np.asarray(images)).reshape(-1, shape[0] * shape[1])
+    return x.to(torch.float32) / 255.0
+
+
+def raw_features(kind: str, params: torch.Tensor, layout: list, tau: float, x: torch.Tensor,
+                 batch: int = 4096) -> torch.Tensor:
+    with torch.no_grad():
+        return torch.cat([autoencoder.encode(params, layout, x[s:s + batch]) if kind == "dnn"
+                          else som.activations(x[s:s + batch], params, tau) for s in range(0, max(len(x), 1), batch)])
+
+
+def fit(kind: str, params: torch.Tensor, layout: list, tau: float, image_shape, train_x: torch.Tensor) -> Extractor:
+    """Fit the [0.1, 0.9] normalisation on the training images."""
+    f = raw_features(kind, params, layout, tau, train_x)
+    lo, hi = f.min(0).values, f.max(0).values
+    hi = torch.where(hi - lo < 1e-6, lo + 1e-6, hi)  # a constant feature maps to LOW, not to inf
+    return Extractor(kind, tuple(image_shape), params, layout, tau, lo, hi)
+
+
+def extract(ex: Extractor, images) -> np.ndarray:
+    """uint8 images (..., H, W) -> float32 features (..., F) in [0, 1] (training range [0.1, 0.9])."""
+    lead = tuple(images.shape[:-2])
+    x = as_pixels(images, ex.image_shape)
+    f = raw_features(ex.kind, ex.params, ex.layout, ex.tau, x)
+    f = LOW + (HIGH - LOW) * (f - ex.lo) / (ex.hi - ex.lo)
+    return f.clamp(0.0, 1.0).numpy().reshape(*lead, ex.n_features)
+
+
+def reconstruct(ex: Extractor, images) -> np.ndarray:
+    """uint8 images (..., H, W) -> reconstructions in [0, 1] of the same shape."""
+    shape = np.asarray(images).shape
+    x = as_pixels(images, ex.image_shape)
+    with torch.no_grad():
+        if ex.kind == "dnn":
+            r = torch.sigmoid(autoencoder.logits(ex.params, ex.layout, x))
+        else:
+            r = som.reconstruct(x, ex.params, ex.tau)
+    return r.numpy().reshape(shape)
+
+
+def save(path: str | Path, ex: Extractor) -> Path:
+    arrays = {"params": ex.params.numpy(), "lo": ex.lo.numpy(), "hi": ex.hi.numpy()}
+    meta = {"format": FORMAT, "version": VERSION, "kind": ex.kind, "image_shape": list(ex.image_shape),
+            "layout": [list(l) for l in ex.layout], "tau": ex.tau, "n_features": ex.n_features}
+    return save_arrays(path, arrays, meta)
+
+
+def load(path: str | Path) -> Extractor:
+    arrays, meta = load_arrays(path, what="feature extractor")
+    if meta.get("format") != FORMAT or meta.get("version") != VERSION:
+        raise ArtifactError(f"{path} is not a tba feature extractor of version {VERSION} "
+                            f"(format {meta.get('format')!r}, version {meta.get('version')!r})")
+    return Extractor(meta["kind"], tuple(meta["image_shape"]), torch.from_numpy(arrays["params"]),
+                     [tuple(l) for l in meta["layout"]], float(meta["tau"]),
+                     torch.from_numpy(arrays["lo"]), torch.from_numpy(arrays["hi"]))

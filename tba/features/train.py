@@ -1,0 +1,105 @@
+"""Training loops for the feature extractors: the autoencoder with HF or Adam, and the SOM.
+
+Each returns the trained parameters and a learning curve, a list of rows
+{step, epochs, seconds, train_loss, heldout_mse}. `epochs` counts training images that went
+through the network (gradient and curvature mini-batches alike) divided by the training set
+size, so HF and Adam are compared on the same footing as well as on wall-clock time.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable, Optional
+
+import torch
+
+from tba.features import autoencoder, hessian_free, som
+
+Report = Callable[[dict], None]
+
+
+def _eval_rows(x: torch.Tensor, limit: int, generator: torch.Generator) -> torch.Tensor:
+    return x if len(x) <= limit else x[torch.randperm(len(x), generator=generator)[:limit]]
+
+
+def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Optional[Report] = None):
+    """fc: the `features` config. Returns (theta, layout, curve)."""
+    gen = torch.Generator().manual_seed(fc.seed)
+    lay = autoencoder.layout(train_x.shape[1], list(fc.hidden), fc.n_features)
+    theta = autoencoder.init_params(lay, fc.init, gen)
+    probe_x = _eval_rows(heldout_x, 2000, gen)
+    n = len(train_x)
+    output = lambda t, xb: autoencoder.logits(t, lay, xb)  # noqa: E731
+    loss = autoencoder.loss_from_logits
+    curve: list[dict] = []
+    start = time.perf_counter()
+    epochs = 0.0
+
+    def record(step: int, train_loss: float, **extra) -> None:
+        row = {"step": step, "epochs": epochs, "seconds": time.perf_counter() - start,
+               "train_loss": train_loss, "heldout_mse": autoencoder.recon_mse(theta, lay, probe_x), **extra}
+        curve.append(row)
+        if report:
+            report(row)
+
+    def out_of_time() -> bool:
+        return fc.time_budget_s > 0 and time.perf_counter() - start > fc.time_budget_s
+
+    if fc.optimizer == "hf":
+        h = fc.hf
+        settings = hessian_free.HFSettings(damping=h.damping, max_cg=h.max_cg, cg_eps=h.cg_eps,
+                                           warm_decay=h.warm_decay, precond_exponent=h.precond_exponent,
+                                           backtrack=h.backtrack, weight_decay=h.weight_decay)
+        state = hessian_free.HFState(damping=h.damping)
+        for it in range(1, fc.iterations + 1):
+            g_idx = torch.randperm(n, generator=gen)[: h.grad_batch] if 0 < h.grad_batch < n else torch.arange(n)
+            c_idx = torch.randperm(n, generator=gen)[: min(h.curv_batch, n)]
+            curv = train_x[c_idx]
+            precond = curv[: h.precond_cases] if h.precond_cases > 0 else None
+            theta, info = hessian_free.step(theta, state, settings, output, loss, train_x[g_idx], curv, precond,
+                                            lambda t, c: autoencoder.mean_squared_gradients(t, lay, c))
+            epochs += (len(g_idx) + info.cg_iterations * len(c_idx)) / n
+            if it % fc.eval_every == 0 or it == fc.iterations or out_of_time():
+                record(it, info.loss_after, damping=info.damping, rho=info.rho, cg_iterations=info.cg_iterations)
+            if out_of_time():
+                break
+    elif fc.optimizer == "adam":
+        a = fc.adam
+        theta = theta.clone().requires_grad_(True)
+        opt = torch.optim.Adam([theta], lr=a.lr, weight_decay=a.weight_decay)
+        for ep in range(1, fc.iterations + 1):
+            total = 0.0
+            for b in torch.randperm(n, generator=gen).split(a.batch):
+                xb = train_x[b]
+                opt.zero_grad(set_to_none=True)
+                value = autoencoder.loss(theta, lay, xb)
+                value.backward()
+                opt.step()
+                total += value.item() * len(b)
+                epochs += len(b) / n
+                if out_of_time():
+                    break
+            if ep % fc.eval_every == 0 or ep == fc.iterations or out_of_time():
+                record(ep, total / n)
+            if out_of_time():
+                break
+        theta = theta.detach()
+    else:
+        raise ValueError(f"features.optimizer must be 'hf' or 'adam', got {fc.optimizer!r}")
+    return theta, lay, curve
+
+
+def train_som(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Optional[Report] = None):
+    """Returns (weights (K, D), tau, curve)."""
+    gen = torch.Generator().manual_seed(fc.seed)
+    start = time.perf_counter()
+    s = fc.som
+    w, tau = som.train(train_x, s.rows, s.cols, fc.iterations, s.sigma_start, s.sigma_end, gen)
+    probe_x = _eval_rows(heldout_x, 2000, gen)
+    mse = float(((som.reconstruct(probe_x, w, tau) - probe_x) ** 2).mean())
+    row = {"step": fc.iterations, "epochs": float(fc.iterations), "seconds": time.perf_counter() - start,
+           "train_loss": float(((som.reconstruct(train_x[:2000], w, tau) - train_x[:2000]) ** 2).mean()),
+           "heldout_mse": mse}
+    if report:
+        report(row)
+    return w, tau, [row]
