@@ -7,6 +7,7 @@ defaults:
   - tool: T
   - babble: default
   - features: dnn
+  - mtrnn: default
   - scale: quick
   - _self_
 

@@ -16,9 +16,9 @@ from tba.config import CONF_DIR, ConfigError, register_configs
 
 
 def stages() -> dict:
-    from tba.stages import babble, features
+    from tba.stages import babble, body, features, tools
 
-    return {"babble": babble.run, "features": features.run}
+    return {"babble": babble.run, "features": features.run, "body": body.run, "tools": tools.run}
 
 
 def run_stage(cfg: DictConfig):

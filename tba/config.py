@@ -130,6 +130,7 @@ class BabbleConfig:
     control_period_s: float = 0.01  # servo set-point update rate
     workers: int = 0  # processes; 0 = one per core
     chunk: int = 5  # sequences per work item
+    select: str = "all"  # all | contact: which sequences later stages learn from (Fig 13 vs 14)
 
 
 # --------------------------------------------------------------------------- features
@@ -182,6 +183,28 @@ class FeaturesConfig:
     record_sequences: int = 2  # per tool, in the .rrd
 
 
+# --------------------------------------------------------------------------- MTRNN
+@dataclass
+class MTRNNConfig:
+    # IO is the feature count plus the moving joints (25 + 3 = 28), derived, not set
+    fast: int = 60
+    slow: int = 10
+    pb: int = 5
+    tau_io: float = 2.0
+    tau_fast: float = 5.0
+    tau_slow: float = 70.0
+    feedback: float = 0.5  # training feedback rate a, 0 < a < 1
+    lr: float = 1e-3
+    body_epochs: int = 3000
+    pb_epochs: int = 2000
+    recognition_epochs: int = 1000
+    heldout_fraction: float = 0.1
+    pb_tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])
+    recognize_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])
+    seed: int = 0
+    record_sequences: int = 2
+
+
 # --------------------------------------------------------------------------- tracking
 @dataclass
 class TrackingConfig:
@@ -206,6 +229,7 @@ class Config:
     scene: SceneConfig = field(default_factory=SceneConfig)
     babble: BabbleConfig = field(default_factory=BabbleConfig)
     features: FeaturesConfig = field(default_factory=FeaturesConfig)
+    mtrnn: MTRNNConfig = field(default_factory=MTRNNConfig)
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
     paths: PathsConfig = field(default_factory=PathsConfig)
 

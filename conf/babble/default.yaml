@@ -12,3 +12,4 @@ sample_period_s: 0.2  # 30 samples every 0.2 s: the paper's 6 s
 control_period_s: 0.01
 workers: 0  # processes; 0 = one per core
 chunk: 5
+select: all  # all | contact: the sequences later stages learn from (paper Fig 13 vs 14)

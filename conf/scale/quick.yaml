@@ -4,3 +4,7 @@ babble:
   sequences_per_pose: 10
 features:
   iterations: 20
+mtrnn:
+  body_epochs: 1000
+  pb_epochs: 800
+  recognition_epochs: 400

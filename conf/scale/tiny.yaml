@@ -12,3 +12,7 @@ features:
     precond_cases: 16
   adam:
     batch: 16
+mtrnn:
+  body_epochs: 60
+  pb_epochs: 60
+  recognition_epochs: 30

@@ -89,6 +89,28 @@ def reconstruct(ex: Extractor, images) -> np.ndarray:
     return r.numpy().reshape(shape)
 
 
+def decode(ex: Extractor, features: np.ndarray) -> np.ndarray:
+    """Normalised features (..., F) -> images (..., H, W) in [0, 1]: what the features say.
+
+    Inverts the [0.1, 0.9] map, then runs the DNN's decoder half, or for a SOM averages
+    the reference vectors by the (renormalised) activations."""
+    f = torch.as_tensor(np.asarray(features, np.float32)).reshape(-1, ex.n_features)
+    raw = ex.lo + (f - LOW) / (HIGH - LOW) * (ex.hi - ex.lo)
+    with torch.no_grad():
+        if ex.kind == "dnn":
+            h = raw
+            layers = autoencoder.unflatten(ex.params, ex.layout)
+            decoder = layers[len(layers) // 2:]
+            for W, b in decoder:
+                h = h @ W + b
+                h = torch.sigmoid(h)  # hidden units and the output alike are logistic
+            images = h
+        else:
+            a = raw.clamp_min(0)
+            images = (a / a.sum(1, keepdim=True).clamp_min(1e-12)) @ ex.params
+    return images.numpy().reshape(*np.shape(features)[:-1], *ex.image_shape)
+
+
 def save(path: str | Path, ex: Extractor) -> Path:
     arrays = {"params": ex.params.numpy(), "lo": ex.lo.numpy(), "hi": ex.hi.numpy()}
     meta = {"format": FORMAT, "version": VERSION, "kind": ex.kind, "image_shape": list(ex.image_shape),

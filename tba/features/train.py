@@ -68,7 +68,7 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
         theta = theta.clone().requires_grad_(True)
         opt = torch.optim.Adam([theta], lr=a.lr, weight_decay=a.weight_decay)
         for ep in range(1, fc.iterations + 1):
-            total = 0.0
+            total, seen = 0.0, 0
             for b in torch.randperm(n, generator=gen).split(a.batch):
                 xb = train_x[b]
                 opt.zero_grad(set_to_none=True)
@@ -76,11 +76,12 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
                 value.backward()
                 opt.step()
                 total += value.item() * len(b)
+                seen += len(b)
                 epochs += len(b) / n
                 if out_of_time():
                     break
             if ep % fc.eval_every == 0 or ep == fc.iterations or out_of_time():
-                record(ep, total / n)
+                record(ep, total / seen)
             if out_of_time():
                 break
         theta = theta.detach()

@@ -24,7 +24,7 @@ from tba.sim import dataset, physics
 from tba.sim.scene import compile_scene
 
 STAGE = "babble"
-SPEED_ONLY = ("workers", "chunk")  # babble settings that cannot change the data
+NOT_IN_KEY = ("workers", "chunk", "select")  # babble settings that cannot change the simulated data
 
 
 @dataclass
@@ -38,7 +38,7 @@ class BabbleResult:
 
 
 def cache_payload(cfg) -> dict:
-    babble = {k: v for k, v in to_container(cfg.babble).items() if k not in SPEED_ONLY}
+    babble = {k: v for k, v in to_container(cfg.babble).items() if k not in NOT_IN_KEY}
     return {"seed": cfg.seed, "scene": to_container(cfg.scene), "tool": to_container(cfg.tool), "babble": babble}
 
 

@@ -1,0 +1,56 @@
+"""BPTT for the MTRNN's three phases: one loop, told which tensors it may change.
+
+body:         W, b and each sequence's Cs(0), on bare-hand sequences (PB inert)
+tools:        PB weights V, each sequence's PB and Cs(0); W and b frozen
+recognition:  each sequence's PB and Cs(0); every weight frozen
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Callable, Optional
+
+import torch
+
+from tba.model.mtrnn import MTRNN, prediction_loss
+
+
+def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, train: list[torch.Tensor],
+        feedback: float, epochs: int, lr: float, report: Optional[Callable[[dict], None]] = None,
+        report_every: int = 50) -> list[dict]:
+    """Adam on the tensors in `train` (full batch), minimising the prediction error.
+
+    teacher (B, T, io); cs0 (B, slow) and pb (B, pb) are updated in place when listed.
+    Returns the learning curve [{step, seconds, loss}].
+    """
+    frozen = [p for p in model.parameters() if not any(p is t for t in train)]
+    saved = [p.requires_grad for p in frozen]
+    for p in frozen:
+        p.requires_grad_(False)
+    for t in train:
+        t.requires_grad_(True)
+    opt = torch.optim.Adam(train, lr=lr)
+    curve, start = [], time.perf_counter()
+    try:
+        for epoch in range(1, epochs + 1):
+            opt.zero_grad(set_to_none=True)
+            loss = prediction_loss(model(teacher, cs0, pb, feedback), teacher)
+            loss.backward()
+            opt.step()
+            if epoch % report_every == 0 or epoch == epochs:
+                row = {"step": epoch, "seconds": time.perf_counter() - start, "loss": loss.item()}
+                curve.append(row)
+                if report:
+                    report(row)
+    finally:
+        for p, flag in zip(frozen, saved):
+            p.requires_grad_(flag)
+        for t in train:
+            if not isinstance(t, torch.nn.Parameter):
+                t.requires_grad_(False)
+    return curve
+
+
+def mse(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float) -> float:
+    with torch.no_grad():
+        return prediction_loss(model(teacher, cs0, pb, feedback), teacher).item()

@@ -1,0 +1,121 @@
+"""Multiple-timescale RNN with parametric bias (DESIGN.md section 6), nanoGPT-style.
+
+Neuron groups, in this order along the state vector:
+  IO (image features + joints, tau 2) | fast context Cf (tau 5) | slow context Cs (tau 70)
+and PB nodes: per-sequence constants that feed the network through their own weights.
+
+Forward step for neuron i (leaky integrator, logistic output):
+    u_i(t) = (1 - 1/tau_i) u_i(t-1) + (1/tau_i) (sum_j w_ij x_j(t) + sum_k v_ik pb_k + b_i)
+    y_i(t) = sigmoid(u_i(t))
+The inputs x(t) are the IO input and the context outputs of the previous step:
+    x_io(t) = (1 - a) teacher(t) + a y_io(t-1)      (a: feedback rate; a = 1 is closed loop)
+    x_c(t)  = y_c(t-1)
+and y_io(t) predicts teacher(t+1). Connectivity follows Yamashita & Tani (2008): IO <-> Cf,
+Cf <-> Cs, each group to itself; IO and Cs are not connected directly. Every sequence has
+its own initial slow-context potential Cs(0) (learned) and its own PB vector.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+import torch.nn as nn
+
+
+@dataclass(frozen=True)
+class Sizes:
+    io: int = 28
+    fast: int = 60
+    slow: int = 10
+    pb: int = 5
+    tau_io: float = 2.0
+    tau_fast: float = 5.0
+    tau_slow: float = 70.0
+
+    @property
+    def n(self) -> int:  # neurons with state (IO + Cf + Cs)
+        return self.io + self.fast + self.slow
+
+
+def connectivity(s: Sizes) -> torch.Tensor:
+    """(n, n) 0/1 mask, rows = receiving neuron, columns = sending neuron."""
+    g = torch.tensor([0] * s.io + [1] * s.fast + [2] * s.slow)  # group of each neuron
+    return ((g[:, None] - g[None, :]).abs() <= 1).float()  # no IO <-> Cs
+
+
+class MTRNN(nn.Module):
+    """Weights of the body model (W, b) and of the PB nodes (V); per-sequence Cs(0) and PB
+    values live outside it, as tensors the training phases own."""
+
+    def __init__(self, sizes: Sizes, generator: torch.Generator | None = None):
+        super().__init__()
+        self.sizes = s = sizes
+        n = s.n
+        bound = 1.0 / n**0.5
+        rand = lambda *shape: (torch.rand(*shape, generator=generator) * 2 - 1) * bound  # noqa: E731
+        self.W = nn.Parameter(rand(n, n))  # (n, n) recurrent weights, masked
+        self.b = nn.Parameter(torch.zeros(n))
+        self.V = nn.Parameter(torch.zeros(n, s.pb))  # (n, pb) PB weights; zero: PB starts inert
+        self.register_buffer("mask", connectivity(s))
+        tau = torch.tensor([s.tau_io] * s.io + [s.tau_fast] * s.fast + [s.tau_slow] * s.slow)
+        self.register_buffer("inv_tau", 1.0 / tau)
+
+    def body_parameters(self) -> list[nn.Parameter]:
+        return [self.W, self.b]
+
+    def forward(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float,
+                steps: int | None = None) -> torch.Tensor:
+        """teacher (B, T, io), cs0 (B, slow), pb (B, pb) -> predictions y_io (B, steps, io).
+
+        Prediction t is of teacher[:, t + 1]; steps defaults to T - 1. With feedback = 1 only
+        teacher[:, 0] is read (closed loop).
+        """
+        s = self.sizes
+        B, T, _ = teacher.shape
+        steps = T - 1 if steps is None else steps
+        W = self.W * self.mask  # (n, n)
+        drive = pb @ self.V.T + self.b  # (B, n) constant within a sequence: V pb + b
+        u = torch.cat([torch.zeros(B, s.io + s.fast, dtype=teacher.dtype), cs0], dim=1)  # (B, n) u(0)
+        y = torch.sigmoid(u)
+        y_io = teacher[:, 0]  # y_io(-1): the first input is the first teacher frame
+        keep, inv_tau = 1.0 - self.inv_tau, self.inv_tau
+        outputs = []
+        for t in range(steps):
+            # x_io(t) = (1 - a) teacher(t) + a y_io(t-1); closed loop (a = 1) needs no teacher
+            x_io = y_io if feedback == 1.0 else (1.0 - feedback) * teacher[:, t] + feedback * y_io
+            x = torch.cat([x_io, y[:, s.io:]], dim=1)  # (B, n): IO input, context outputs
+            u = keep * u + inv_tau * (x @ W.T + drive)  # u(t) = (1 - 1/tau) u(t-1) + (1/tau)(W x + V pb + b)
+            y = torch.sigmoid(u)  # y(t) = sigma(u(t))
+            y_io = y[:, : s.io]
+            outputs.append(y_io)
+        return torch.stack(outputs, dim=1)  # (B, steps, io)
+
+
+def prediction_loss(pred: torch.Tensor, teacher: torch.Tensor) -> torch.Tensor:
+    """Mean squared error of predictions (B, T-1, io) against teacher[:, 1:]."""
+    return ((pred - teacher[:, 1: pred.shape[1] + 1]) ** 2).mean()
+
+
+# ------------------------------------------------------------------------ checkpoints
+def state_arrays(model: MTRNN) -> dict:
+    return {"W": model.W.detach().numpy(), "b": model.b.detach().numpy(), "V": model.V.detach().numpy()}
+
+
+def sizes_dict(s: Sizes) -> dict:
+    return {k: getattr(s, k) for k in ("io", "fast", "slow", "pb", "tau_io", "tau_fast", "tau_slow")}
+
+
+def load_state(model: MTRNN, arrays: dict, stored_sizes: dict, path) -> None:
+    """Copy stored weights into `model`, refusing a checkpoint built for other sizes."""
+    want = sizes_dict(model.sizes)
+    diff = {k: (stored_sizes.get(k), v) for k, v in want.items() if stored_sizes.get(k) != v}
+    if diff:
+        text = ", ".join(f"{k}: checkpoint {a}, config {b}" for k, (a, b) in diff.items())
+        from tba.artifacts import ArtifactError
+
+        raise ArtifactError(f"MTRNN checkpoint {path} was built for other sizes ({text}): retrain it "
+                            f"(tba stage=body) or set mtrnn.* to the checkpoint's sizes")
+    with torch.no_grad():
+        for k in ("W", "b", "V"):
+            getattr(model, k).copy_(torch.from_numpy(arrays[k]))

@@ -1,0 +1,120 @@
+"""The MTRNN with PB: its equation, PB wiring, phases, checkpoints, and PB self-organisation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from tba.artifacts import ArtifactError
+from tba.model import fit, pb as pb_analysis
+from tba.model.mtrnn import MTRNN, Sizes, connectivity, prediction_loss
+from tba.stages import body as body_stage
+
+TINY = Sizes(io=2, fast=1, slow=1, pb=1, tau_io=2.0, tau_fast=5.0, tau_slow=70.0)
+
+
+def sig(x):
+    return 1.0 / (1.0 + np.exp(-x))
+
+
+def test_forward_follows_the_leaky_integrator_equation_by_hand():
+    model = MTRNN(TINY)
+    n = TINY.n
+    with torch.no_grad():
+        model.W.copy_(torch.arange(1, n * n + 1, dtype=torch.float32).reshape(n, n) / 10 - 0.8)
+        model.b.copy_(torch.tensor([0.1, -0.2, 0.3, 0.05]))
+        model.V.copy_(torch.tensor([[0.5], [-0.5], [1.0], [2.0]]))
+    teacher = torch.tensor([[[0.2, 0.7], [0.4, 0.1], [0.9, 0.3]]])  # (B=1, T=3, io=2)
+    cs0, pbv, a = torch.tensor([[0.6]]), torch.tensor([[0.3]]), 0.25
+    out = model(teacher, cs0, pbv, a).detach().numpy()[0]
+
+    W = (model.W * model.mask).detach().numpy()
+    mask = connectivity(TINY).numpy()
+    assert mask[0, 3] == 0 and mask[3, 0] == 0 and mask[2, 3] == 1  # IO and Cs not connected
+    b, V = model.b.detach().numpy(), model.V.detach().numpy()
+    tau = np.array([2.0, 2.0, 5.0, 70.0])
+    u = np.array([0.0, 0.0, 0.0, 0.6])  # u(0): Cs(0) learnt, the rest at rest
+    y = sig(u)
+    y_io = teacher[0, 0].numpy()
+    expected = []
+    for t in range(2):  # two steps by hand
+        x_io = (1 - a) * teacher[0, t].numpy() + a * y_io
+        x = np.concatenate([x_io, y[2:]])
+        u = (1 - 1 / tau) * u + (1 / tau) * (W @ x + V @ [0.3] + b)
+        y = sig(u)
+        y_io = y[:2]
+        expected.append(y_io)
+    assert np.allclose(out, np.array(expected), atol=1e-6)
+
+
+def test_with_zero_pb_weights_pb_has_no_effect_and_gradients_reach_cs0_and_pb():
+    gen = torch.Generator().manual_seed(0)
+    model = MTRNN(Sizes(io=4, fast=6, slow=3, pb=2), gen)
+    teacher = torch.rand(3, 8, 4, generator=gen)
+    cs0 = torch.zeros(3, 3, requires_grad=True)
+    with torch.no_grad():
+        a = model(teacher, cs0, torch.zeros(3, 2), 0.5)
+        b = model(teacher, cs0, torch.randn(3, 2, generator=gen) * 5, 0.5)
+    assert torch.equal(a, b)
+    with torch.no_grad():
+        model.V.normal_(generator=gen)
+    pbv = torch.zeros(3, 2, requires_grad=True)
+    prediction_loss(model(teacher, cs0, pbv, 0.5), teacher).backward()
+    assert cs0.grad.abs().sum() > 0 and pbv.grad.abs().sum() > 0
+    assert torch.all(cs0.grad.abs().sum(1) > 0)  # every sequence's own Cs(0) gets a gradient
+
+
+def _two_tool_sequences(n_per: int = 12, T: int = 20):
+    """Sequences of two 'tools': the same motions, the second tool shifting the 'image' part."""
+    gen = torch.Generator().manual_seed(1)
+    t = torch.linspace(0, 1, T)
+    phase = torch.rand(n_per, 1, generator=gen) * 6
+    base = 0.5 + 0.3 * torch.sin(phase + 4 * t)  # (n, T)
+    joints = torch.stack([base, 0.5 + 0.3 * torch.cos(phase + 4 * t)], -1)  # (n, T, 2)
+    image_a = torch.stack([0.3 + 0.2 * base, 0.7 - 0.2 * base], -1)
+    image_b = image_a + 0.25  # the other tool: the same motion seen differently
+    seqs = torch.cat([torch.cat([image_a, joints], -1), torch.cat([image_b, joints], -1)])
+    return seqs, np.array(["a"] * n_per + ["b"] * n_per)
+
+
+def test_pb_training_separates_two_synthetic_tools_and_leaves_the_body_bit_identical():
+    seqs, labels = _two_tool_sequences()
+    model = MTRNN(Sizes(io=4, fast=12, slow=3, pb=2), torch.Generator().manual_seed(0))
+    n = len(seqs)
+    # body phase on tool a only
+    cs0 = torch.zeros(n // 2, 3)
+    fit.fit(model, seqs[: n // 2], cs0, torch.zeros(n // 2, 2), [*model.body_parameters(), cs0], 0.3, 300, 0.01)
+    W, b = model.W.detach().clone(), model.b.detach().clone()
+    # tools phase on both
+    with torch.no_grad():
+        model.V.normal_(0.0, 0.1, generator=torch.Generator().manual_seed(0))
+    cs0 = torch.zeros(n, 3)
+    pbv = torch.zeros(n, 2)
+    fit.fit(model, seqs, cs0, pbv, [model.V, cs0, pbv], 0.3, 400, 0.03)
+    assert torch.equal(model.W, W) and torch.equal(model.b, b)
+    score = pb_analysis.silhouette(pbv.detach().numpy(), labels)
+    random = pb_analysis.silhouette(np.random.default_rng(0).normal(size=(n, 2)), labels)
+    assert score > 0.4, score
+    assert random < 0.2
+
+
+def test_checkpoints_round_trip_without_pickle_and_refuse_other_sizes(tmp_path):
+    model = MTRNN(Sizes(io=4, fast=6, slow=3, pb=2), torch.Generator().manual_seed(0))
+    path = body_stage.save_checkpoint(tmp_path / "m.npz", model, {"cs0": np.zeros((2, 3), np.float32)}, {})
+    with np.load(path, allow_pickle=False) as npz:
+        assert {"W", "b", "V", "cs0"} <= set(npz.files)
+    other = MTRNN(Sizes(io=4, fast=6, slow=3, pb=2))
+    body_stage.load_checkpoint(path, other)
+    assert torch.equal(other.W, model.W)
+    with pytest.raises(ArtifactError, match="fast: checkpoint 6, config 7"):
+        body_stage.load_checkpoint(path, MTRNN(Sizes(io=4, fast=7, slow=3, pb=2)))
+
+
+def test_silhouette_matches_a_hand_computed_case():
+    x = np.array([[0.0], [1.0], [10.0], [12.0]])
+    labels = np.array(["a", "a", "b", "b"])
+    # point 0: a = 1, b = mean(10, 12) = 11 -> 10/11; point 1: a=1, b=10 -> 9/10;
+    # point 2: a = 2, b = mean(10, 9) = 9.5 -> 7.5/9.5; point 3: a = 2, b = 11.5 -> 9.5/11.5
+    expected = np.mean([10 / 11, 9 / 10, 7.5 / 9.5, 9.5 / 11.5])
+    assert pb_analysis.silhouette(x, labels) == pytest.approx(expected)
