@@ -194,11 +194,13 @@ class MTRNNConfig:
     tau_fast: float = 5.0
     tau_slow: float = 70.0
     feedback: float = 0.5  # training feedback rate a, 0 < a < 1
-    lr: float = 1e-3
+    lr: float = 1e-3  # body weights and Cs(0)
+    pb_lr: float = 1e-2  # PB values and weights, and recognition
     body_epochs: int = 3000
     pb_epochs: int = 2000
     recognition_epochs: int = 1000
     heldout_fraction: float = 0.1
+    tools_cs0: str = "body"  # body: a tool sequence keeps the Cs(0) of the same motion's bare-hand sequence; learn
     pb_tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])
     recognize_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])
     seed: int = 0

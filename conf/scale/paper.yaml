@@ -7,6 +7,6 @@ features:
   iterations: 1000
   time_budget_s: 570
 mtrnn:
-  body_epochs: 3000
+  body_epochs: 20000
   pb_epochs: 2000
   recognition_epochs: 1000

@@ -34,6 +34,7 @@ FORMAT = "tba.mtrnn"
 class BodyResult:
     model: MTRNN
     cs0: torch.Tensor  # (N_train, slow) learnt initial states of the training sequences
+    cs0_by_sequence: np.ndarray  # (N_babbled, slow) Cs(0) of every bare-hand sequence: learnt or recognised
     path: Path
     cache_key: str
     cache_hit: bool
@@ -83,13 +84,15 @@ def split(n: int, fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return features_stage.split(n, fraction, seed)
 
 
-def recognise(model: MTRNN, data: torch.Tensor, cfg, with_pb: bool) -> tuple[torch.Tensor, torch.Tensor, list]:
-    """Fit Cs(0) (and PB) of each sequence with every weight fixed."""
+def recognise(model: MTRNN, data: torch.Tensor, cfg, with_pb: bool,
+              cs0: Optional[torch.Tensor] = None) -> tuple[torch.Tensor, torch.Tensor, list]:
+    """Fit each sequence's PB and Cs(0) with every weight fixed; a given `cs0` stays fixed."""
     s, m = model.sizes, cfg.mtrnn
-    cs0 = torch.zeros(len(data), s.slow)
+    fixed_cs0 = cs0 is not None
+    cs0 = cs0.clone() if fixed_cs0 else torch.zeros(len(data), s.slow)
     pb = torch.zeros(len(data), s.pb)
-    curve = fit.fit(model, data, cs0, pb, [cs0, pb] if with_pb else [cs0], m.feedback, m.recognition_epochs,
-                    m.lr * 10)
+    train = ([] if fixed_cs0 else [cs0]) + ([pb] if with_pb else [])
+    curve = fit.fit(model, data, cs0, pb, train, m.feedback, m.recognition_epochs, m.pb_lr) if train else []
     return cs0.detach(), pb.detach(), curve
 
 
@@ -108,7 +111,7 @@ def load_checkpoint(path: Path, model: MTRNN) -> tuple[dict, dict]:
 
 def cache_key(cfg, feat_key: str, babble_key: str) -> str:
     m = to_container(cfg.mtrnn)
-    for k in ("pb_epochs", "pb_tools", "recognize_tools", "record_sequences"):  # the tools stage's
+    for k in ("pb_epochs", "pb_lr", "pb_tools", "recognize_tools", "record_sequences", "tools_cs0"):  # the tools stage's
         m.pop(k)
     return cache.key(STAGE, VERSION, {"mtrnn": m, "select": cfg.babble.select, "features": feat_key,
                                       "bare": babble_key})
@@ -155,6 +158,13 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
         cs0 = cs0.detach()
         zero = lambda n: torch.zeros(n, model.sizes.pb)  # noqa: E731
         held_cs0, _, _ = recognise(model, held_x, cfg, with_pb=False)
+        # Cs(0) of every babbled bare-hand sequence, for the tools phase to reuse
+        by_seq = np.zeros((bare.arrays["joints"].shape[0], model.sizes.slow), np.float32)
+        by_seq[seqs[tr]] = cs0.numpy()
+        by_seq[seqs[he]] = held_cs0.numpy()
+        rest = np.setdiff1d(np.arange(len(by_seq)), seqs)
+        if len(rest):
+            by_seq[rest] = recognise(model, teacher(feat.extractor, bare.arrays, rest), cfg, with_pb=False)[0].numpy()
         metrics = {
             "body.train_mse": fit.mse(model, train_x, cs0, zero(len(train_x)), m.feedback),
             "body.train_mse.open_loop": fit.mse(model, train_x, cs0, zero(len(train_x)), 0.0),
@@ -177,7 +187,7 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
         print(f"  checkpoint {path}")
         print(f"  MLflow     {tracking.describe(sr)}")
         print(f"  recording  {rrd}  (view: rerun {rrd})")
-    return BodyResult(model, cs0, path, key, hit, sr.run_id, metrics, feat)
+    return BodyResult(model, cs0, by_seq, path, key, hit, sr.run_id, metrics, feat)
 
 
 def curve_figure(path: Path, curve: list[dict]) -> Path:

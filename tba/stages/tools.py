@@ -44,6 +44,8 @@ class ToolsResult:
 def validate(cfg) -> None:
     body_stage.validate(cfg)
     m = cfg.mtrnn
+    if m.tools_cs0 not in ("body", "learn"):
+        raise ConfigError(f"mtrnn.tools_cs0 must be 'body' or 'learn', got {m.tools_cs0!r}")
     if len(m.pb_tools) < 1:
         raise ConfigError("mtrnn.pb_tools is empty: name the tools whose sequences train the PB weights")
     for key, names in (("mtrnn.pb_tools", m.pb_tools), ("mtrnn.recognize_tools", m.recognize_tools)):
@@ -59,7 +61,7 @@ def _data(cfg, names: list[str], ex, parent: str) -> dict:
 
         r = babble_stage.run(c, quiet=True, parent=parent)
         seqs = body_stage.selected(r.arrays, cfg.babble.select)
-        out[name] = (body_stage.teacher(ex, r.arrays, seqs), r.cache_key)
+        out[name] = (body_stage.teacher(ex, r.arrays, seqs), r.cache_key, seqs)
     return out
 
 
@@ -98,7 +100,8 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
         trained = list(m.pb_tools)
         unseen = [t for t in m.recognize_tools if t not in trained]
         data = _data(cfg, trained + unseen, ex, sr.run_id)
-        key = cache.key(STAGE, VERSION, {"body": body.cache_key, "pb_epochs": m.pb_epochs, "lr": m.lr,
+        key = cache.key(STAGE, VERSION, {"body": body.cache_key, "pb_epochs": m.pb_epochs, "pb_lr": m.pb_lr,
+                                         "tools_cs0": m.tools_cs0,
                                          "recognition_epochs": m.recognition_epochs, "feedback": m.feedback,
                                          "data": {t: data[t][1] for t in trained + unseen}, "trained": trained})
         sr.client.set_tag(sr.run_id, "tba.cache_key", key)
@@ -115,7 +118,9 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
             pb_all, cs0_all = arrays["pb"], arrays["cs0"]
         else:
             artifacts.remove_stale_temporaries(entry)
-            cs0 = torch.zeros(len(train_x), model.sizes.slow)
+            reuse = m.tools_cs0 == "body"
+            body_cs0 = lambda t: torch.from_numpy(body.cs0_by_sequence[data[t][2]])  # noqa: E731
+            cs0 = torch.cat([body_cs0(t) for t in trained]) if reuse else torch.zeros(len(train_x), model.sizes.slow)
             pbv = torch.zeros(len(train_x), model.sizes.pb)
             torch.manual_seed(m.seed)
             with torch.no_grad():  # small random PB weights: zero V would give PB no gradient
@@ -124,10 +129,11 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
             def report(row):
                 tracking.log_metrics(sr, {"pb.curve.loss": row["loss"]}, step=row["step"])
 
-            fit.fit(model, train_x, cs0, pbv, [model.V, cs0, pbv], m.feedback, m.pb_epochs, m.lr * 10, report)
+            fit.fit(model, train_x, cs0, pbv, [model.V, pbv] + ([] if reuse else [cs0]), m.feedback, m.pb_epochs,
+                    m.pb_lr, report)
             parts_pb, parts_cs0 = [pbv.detach().numpy()], [cs0.detach().numpy()]
             for t in unseen:
-                c, p, _ = body_stage.recognise(model, data[t][0], cfg, with_pb=True)
+                c, p, _ = body_stage.recognise(model, data[t][0], cfg, with_pb=True, cs0=body_cs0(t) if reuse else None)
                 parts_pb.append(p.numpy())
                 parts_cs0.append(c.numpy())
             pb_all, cs0_all = np.concatenate(parts_pb), np.concatenate(parts_cs0)
