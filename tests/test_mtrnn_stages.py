@@ -5,7 +5,6 @@ from __future__ import annotations
 import mlflow
 import numpy as np
 import pytest
-import torch
 
 from tba.config import ConfigError
 from tba.recording import entity_rows

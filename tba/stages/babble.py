@@ -17,7 +17,7 @@ from typing import Optional
 import numpy as np
 from omegaconf import OmegaConf
 
-from tba import artifacts, cache, tracking
+from tba import artifacts, cache, figures, tracking
 from tba.config import to_container
 from tba.sim import babble as sim_babble
 from tba.sim import dataset, physics
@@ -96,23 +96,10 @@ def progress_printer(label: str, stream=sys.stderr):
 def contact_sheet(arrays: dict[str, np.ndarray], rows: int, cols: int = 6, zoom: int = 4) -> np.ndarray:
     """A grid of frames (uint8): evenly spaced sequences down, evenly spaced samples across."""
     images = arrays["images"]
-    n, t, h, w = images.shape
+    n, t = images.shape[:2]
     seqs = np.unique(np.linspace(0, n - 1, min(rows, n)).round().astype(int))
     steps = np.unique(np.linspace(0, t - 1, min(cols, t)).round().astype(int))
-    gap = 2
-    sheet = np.full((len(seqs) * (h * zoom + gap) - gap, len(steps) * (w * zoom + gap) - gap), 128, np.uint8)
-    for r, i in enumerate(seqs):
-        for c, k in enumerate(steps):
-            tile = np.kron(images[i, k], np.ones((zoom, zoom), np.uint8))
-            y, x = r * (h * zoom + gap), c * (w * zoom + gap)
-            sheet[y:y + h * zoom, x:x + w * zoom] = tile
-    return sheet
-
-
-def save_png(path: Path, image: np.ndarray) -> Path:
-    from PIL import Image
-
-    return artifacts.atomic_write(path, lambda f: Image.fromarray(image).save(f, format="PNG"))
+    return figures.grid(images[seqs][:, steps], zoom)
 
 
 def record(path: Path, cfg, arrays: dict[str, np.ndarray], meta: dict, run_id: str) -> Path:
@@ -212,7 +199,7 @@ def run(cfg, pool=None, quiet: bool = False, parent: Optional[str] = None) -> Ba
         sr.client.set_tag(sr.run_id, "tba.dataset", str(path))
         tracking.log_metrics(sr, summary)
         tool = cfg.tool.name
-        sheet = save_png(sr.files / f"contact_sheet_{tool}.png",
+        sheet = figures.save_png(sr.files / f"contact_sheet_{tool}.png",
                          contact_sheet(arrays, cfg.tracking.contact_sheet_sequences))
         tracking.log_artifact(sr, sheet, "figures")
         rrd = record(sr.files / f"babble_{tool}.rrd", cfg, arrays, meta, sr.run_id)

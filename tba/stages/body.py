@@ -17,7 +17,7 @@ from typing import Optional
 import numpy as np
 import torch
 
-from tba import artifacts, cache, tracking
+from tba import artifacts, cache, figures, tracking
 from tba.artifacts import ArtifactError, load_arrays, save_arrays
 from tba.config import ConfigError, to_container
 from tba.features import extractor as fx
@@ -191,11 +191,7 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
 
 
 def curve_figure(path: Path, curve: list[dict]) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = figures.pyplot()
     fig, ax = plt.subplots(figsize=(5, 3.2))
     ax.plot([r["step"] for r in curve], [r["loss"] for r in curve])
     ax.set_xlabel("epoch")
@@ -203,9 +199,7 @@ def curve_figure(path: Path, curve: list[dict]) -> Path:
     ax.set_yscale("log")
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    artifacts.atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=100))
-    plt.close(fig)
-    return path
+    return figures.save_figure(path, fig)
 
 
 def record(path: Path, model: MTRNN, ex: fx.Extractor, data: torch.Tensor, cs0: torch.Tensor, n: int,
@@ -226,9 +220,9 @@ def record(path: Path, model: MTRNN, ex: fx.Extractor, data: torch.Tensor, cs0: 
             decoded = {k: fx.decode(ex, v[i, :, :F].numpy()) for k, v in preds.items()}
             for t in range(data.shape[1] - 1):
                 rec.set_time("frame", sequence=i * data.shape[1] + t + 1)
-                rec.log("actual/image", rr.Image((actual[t + 1] * 255).astype(np.uint8)))
+                rec.log("actual/image", rr.Image(figures.to_uint8(actual[t + 1])))
                 for k in preds:
-                    rec.log(f"{k}/image", rr.Image((decoded[k][t] * 255).astype(np.uint8)))
+                    rec.log(f"{k}/image", rr.Image(figures.to_uint8(decoded[k][t])))
                 for j in range(data.shape[2] - F):
                     rec.log(f"joints/{j}/actual", rr.Scalars(float(data[i, t + 1, F + j])))
                     for k, v in preds.items():

@@ -18,7 +18,7 @@ from typing import Optional
 import numpy as np
 import torch
 
-from tba import artifacts, cache, tracking
+from tba import artifacts, cache, figures, tracking
 from tba.config import ConfigError, to_container
 from tba.features import extractor as fx
 from tba.features import probe, train
@@ -167,37 +167,18 @@ def evaluate(ex: fx.Extractor, data: dict, trained: list[str], heldout: dict[str
     return m
 
 
-def recon_grid(ex: fx.Extractor, images: np.ndarray, zoom: int = 4) -> np.ndarray:
+def recon_grid(ex: fx.Extractor, images: np.ndarray) -> np.ndarray:
     """Originals (top row) over reconstructions (bottom row), uint8."""
-    recon = (fx.reconstruct(ex, images) * 255).round().astype(np.uint8)
-    h, w = images.shape[-2:]
-    gap = 2
-    sheet = np.full((2 * h * zoom + gap, len(images) * (w * zoom + gap) - gap), 128, np.uint8)
-    for c, (a, b) in enumerate(zip(images, recon)):
-        x = c * (w * zoom + gap)
-        sheet[:h * zoom, x:x + w * zoom] = np.kron(a, np.ones((zoom, zoom), np.uint8))
-        sheet[h * zoom + gap:, x:x + w * zoom] = np.kron(b, np.ones((zoom, zoom), np.uint8))
-    return sheet
+    return figures.grid(np.stack([images, figures.to_uint8(fx.reconstruct(ex, images))]))
 
 
-def som_sheet(ex: fx.Extractor, rows: int, cols: int, zoom: int = 3) -> np.ndarray:
-    h, w = ex.image_shape
-    vecs = (ex.params.numpy().reshape(rows, cols, h, w).clip(0, 1) * 255).round().astype(np.uint8)
-    gap = 2
-    sheet = np.full((rows * (h * zoom + gap) - gap, cols * (w * zoom + gap) - gap), 128, np.uint8)
-    for r in range(rows):
-        for c in range(cols):
-            y, x = r * (h * zoom + gap), c * (w * zoom + gap)
-            sheet[y:y + h * zoom, x:x + w * zoom] = np.kron(vecs[r, c], np.ones((zoom, zoom), np.uint8))
-    return sheet
+def som_sheet(ex: fx.Extractor, rows: int, cols: int) -> np.ndarray:
+    """The SOM's reference vectors as images, laid out as the map (the paper's Figs 10-11)."""
+    return figures.grid(figures.to_uint8(ex.params.numpy().reshape(rows, cols, *ex.image_shape)), zoom=3)
 
 
 def curve_figure(path: Path, curve: list[dict], label: str) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = figures.pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.2))
     for ax, x in zip(axes, ("seconds", "epochs")):
         ax.plot([r[x] for r in curve], [r["heldout_mse"] for r in curve], marker=".")
@@ -207,9 +188,7 @@ def curve_figure(path: Path, curve: list[dict], label: str) -> Path:
         ax.grid(alpha=0.3)
     fig.suptitle(label)
     fig.tight_layout()
-    artifacts.atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=100))
-    plt.close(fig)
-    return path
+    return figures.save_figure(path, fig)
 
 
 def record(path: Path, ex: fx.Extractor, data: dict, heldout: dict, sequences: int, run_id: str) -> Path:
@@ -224,7 +203,7 @@ def record(path: Path, ex: fx.Extractor, data: dict, heldout: dict, sequences: i
             images = data[t].arrays["images"]
             for i in seq[:sequences]:
                 feats = fx.extract(ex, images[i])
-                recon = (fx.reconstruct(ex, images[i]) * 255).round().astype(np.uint8)
+                recon = figures.to_uint8(fx.reconstruct(ex, images[i]))
                 for k in range(len(images[i])):
                     rec.set_time("frame", sequence=frame)
                     rec.log(f"{t}/image", rr.Image(images[i, k]))
@@ -279,10 +258,10 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> FeaturesResul
         for t, seq in heldout.items():
             imgs = data[t].arrays["images"][seq]
             pick = imgs.reshape(-1, *ex.image_shape)[np.linspace(0, imgs.shape[0] * imgs.shape[1] - 1, 8).astype(int)]
-            png = babble_stage.save_png(sr.files / f"recon_{t}.png", recon_grid(ex, pick))
+            png = figures.save_png(sr.files / f"recon_{t}.png", recon_grid(ex, pick))
             tracking.log_artifact(sr, png, "figures")
         if f.kind == "som":
-            png = babble_stage.save_png(sr.files / "som_reference_vectors.png", som_sheet(ex, f.som.rows, f.som.cols))
+            png = figures.save_png(sr.files / "som_reference_vectors.png", som_sheet(ex, f.som.rows, f.som.cols))
             tracking.log_artifact(sr, png, "figures")
         label = f"{f.kind}" + (f" / {f.optimizer}" if f.kind == "dnn" else "")
         tracking.log_artifact(sr, curve_figure(sr.files / "learning_curve.png", curve, label), "figures")

@@ -9,7 +9,6 @@ table, the silhouette score of PB by tool, and a Rerun recording of predictions.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
@@ -17,7 +16,7 @@ from typing import Optional
 import numpy as np
 import torch
 
-from tba import artifacts, cache, tracking
+from tba import artifacts, cache, figures, tracking
 from tba.artifacts import load_arrays
 from tba.config import ConfigError
 from tba.model import fit, pb as pb_analysis
@@ -67,11 +66,7 @@ def _data(cfg, names: list[str], ex, parent: str) -> dict:
 
 def scatter_figure(path: Path, coords: np.ndarray, tools: np.ndarray, recognised: np.ndarray,
                    centroids: dict, title: str) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = figures.pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 4.5))
     for t in dict.fromkeys(tools):
         sel = tools == t
@@ -86,9 +81,7 @@ def scatter_figure(path: Path, coords: np.ndarray, tools: np.ndarray, recognised
     ax.set_title(title)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    artifacts.atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=100))
-    plt.close(fig)
-    return path
+    return figures.save_figure(path, fig)
 
 
 def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:

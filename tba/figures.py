@@ -1,0 +1,51 @@
+"""Figure helpers shared by the stages: image grids and atomically saved PNGs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from tba import artifacts
+
+
+def grid(tiles: np.ndarray, zoom: int = 4, gap: int = 2, background: int = 128) -> np.ndarray:
+    """uint8 tiles (rows, cols, H, W) -> one (rows*(H*zoom+gap)-gap, cols*(W*zoom+gap)-gap) image,
+    each tile enlarged `zoom` times by pixel repetition (the images are only 32x24)."""
+    rows, cols, h, w = tiles.shape
+    sheet = np.full((rows * (h * zoom + gap) - gap, cols * (w * zoom + gap) - gap), background, np.uint8)
+    for r in range(rows):
+        for c in range(cols):
+            y, x = r * (h * zoom + gap), c * (w * zoom + gap)
+            sheet[y:y + h * zoom, x:x + w * zoom] = np.kron(tiles[r, c], np.ones((zoom, zoom), np.uint8))
+    return sheet
+
+
+def to_uint8(images: np.ndarray) -> np.ndarray:
+    """Images in [0, 1] -> uint8."""
+    return (np.clip(images, 0.0, 1.0) * 255).round().astype(np.uint8)
+
+
+def save_png(path: Path, image: np.ndarray) -> Path:
+    from PIL import Image
+
+    return artifacts.atomic_write(path, lambda f: Image.fromarray(image).save(f, format="PNG"))
+
+
+def save_figure(path: Path, fig) -> Path:
+    """Save a matplotlib figure atomically and close it."""
+    import matplotlib.pyplot as plt
+
+    artifacts.atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=100))
+    plt.close(fig)
+    return path
+
+
+def pyplot():
+    """matplotlib.pyplot on the file-only Agg backend (no display here or in CI)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
