@@ -71,3 +71,15 @@ def test_the_all_tools_sweep_definition_babbles_every_shipped_tool(tmp_path):
     assert tools == sorted(["bare", "I", "T", "L", "J", "Y", "C"])
     # the command line's scale=tiny wins over the sweep's scale=paper
     assert all(r.data.params.get("babble.sequences_per_pose") == "2" for r in runs if "tba.tool" in r.data.tags)
+
+
+def test_the_pb_selection_sweep_runs_the_tools_stage_once_per_condition(tmp_path):
+    sweeps = Path(__file__).resolve().parent.parent / "sweeps"
+    out = run_tba(tmp_path, "-m", "--config-dir", str(sweeps), "--config-name", "pb_all_vs_contact",
+                  "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]")
+    assert out.returncode == 0, out.stderr
+    client = mlflow.MlflowClient(tracking_uri=f"sqlite:///{tmp_path / 'mlflow.db'}")
+    runs = client.search_runs([client.get_experiment_by_name("tba").experiment_id])
+    tools_runs = [r for r in runs if r.data.tags.get("tba.stage") == "tools" and "tba.multirun" not in r.data.tags]
+    assert sorted(r.data.params["babble.select"] for r in tools_runs) == ["all", "contact"]
+    assert all(r.info.status == "FINISHED" and "pb.silhouette" in r.data.metrics for r in tools_runs)

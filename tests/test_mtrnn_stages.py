@@ -5,6 +5,7 @@ from __future__ import annotations
 import mlflow
 import numpy as np
 import pytest
+import torch
 
 from tba.config import ConfigError
 from tba.recording import entity_rows
@@ -49,13 +50,26 @@ def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tools_run):
     assert bm["body.heldout_mse.open_loop"] < 0.25 and "body.heldout_mse.closed_loop" in bm
 
 
-def test_the_tools_phase_leaves_every_body_weight_bit_identical(tools_run):
+def test_the_tools_phase_leaves_every_body_weight_bit_identical(tools_run, monkeypatch):
     cfg, _ = tools_run
     body = body_stage.run(cfg, quiet=True)
-    stored = np.load(body.path)
-    tools_stage.run(cfg, quiet=True)  # a cache hit, but the frozen-body check runs again
-    assert np.array_equal(stored["W"], body.model.W.detach().numpy())
-    assert np.array_equal(stored["b"], body.model.b.detach().numpy())
+    stored = body.path.read_bytes()
+    calls = []
+    real_fit = tools_stage.fit.fit
+
+    def spy(model, teacher, cs0, pb, train, *args, **kwargs):  # the real training, with weight snapshots
+        before = {k: getattr(model, k).detach().clone() for k in ("W", "b", "V")}
+        out = real_fit(model, teacher, cs0, pb, train, *args, **kwargs)
+        calls.append({k: torch.equal(v, getattr(model, k)) for k, v in before.items()})
+        return out
+
+    monkeypatch.setattr(tools_stage.fit, "fit", spy)
+    c = cfg.copy()
+    c.mtrnn.pb_epochs = 61  # a new tools entry: PB training runs again (body is a cache hit)
+    tools_stage.run(c, quiet=True)
+    assert calls and all(call["W"] and call["b"] for call in calls)  # PB training and recognition alike
+    assert any(not call["V"] for call in calls)  # ... while the PB weights did learn
+    assert body.path.read_bytes() == stored
 
 
 def test_rerunning_body_and_tools_is_a_cache_hit(tools_run):

@@ -236,8 +236,8 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> FeaturesResul
             curve = json.loads((entry / "curve.json").read_text())
         else:
             artifacts.remove_stale_temporaries(entry)
-            to_x = lambda t, s: fx.as_pixels(data[t].arrays["images"][s], ex_shape)  # noqa: E731
             ex_shape = (cfg.scene.camera.height, cfg.scene.camera.width)
+            to_x = lambda t, s: fx.as_pixels(data[t].arrays["images"][s], ex_shape)  # noqa: E731
             train_x = torch.cat([to_x(t, train_seqs[t]) for t in trained])
             held_x = torch.cat([to_x(t, heldout[t]) for t in trained])
             ex, curve = _train(cfg, train_x, held_x, sr)

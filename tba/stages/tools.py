@@ -20,6 +20,7 @@ from tba import artifacts, cache, figures, tracking
 from tba.artifacts import load_arrays
 from tba.config import ConfigError
 from tba.model import fit, pb as pb_analysis
+from tba.stages import babble as babble_stage
 from tba.stages import body as body_stage
 from tba.stages import features as features_stage
 
@@ -56,8 +57,6 @@ def _data(cfg, names: list[str], ex, parent: str) -> dict:
     out = {}
     for name in names:
         c = features_stage.tool_cfg(cfg, name, "mtrnn.pb_tools")
-        from tba.stages import babble as babble_stage
-
         r = babble_stage.run(c, quiet=True, parent=parent)
         seqs = body_stage.selected(r.arrays, cfg.babble.select)
         out[name] = (body_stage.teacher(ex, r.arrays, seqs), r.cache_key, seqs)
