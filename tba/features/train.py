@@ -53,7 +53,8 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
         state = hessian_free.HFState(damping=h.damping)
         for it in range(1, fc.iterations + 1):
             g_idx = torch.randperm(n, generator=gen)[: h.grad_batch] if 0 < h.grad_batch < n else torch.arange(n)
-            c_idx = torch.randperm(n, generator=gen)[: min(h.curv_batch, n)]
+            # the curvature batch is a subset of the gradient batch (Martens & Sutskever 2012)
+            c_idx = g_idx[torch.randperm(len(g_idx), generator=gen)[: min(h.curv_batch, len(g_idx))]]
             curv = train_x[c_idx]
             precond = curv[: h.precond_cases] if h.precond_cases > 0 else None
             theta, info = hessian_free.step(theta, state, settings, output, loss, train_x[g_idx], curv, precond,
