@@ -120,6 +120,8 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
 
             def report(row):
                 tracking.log_metrics(sr, {"pb.curve.loss": row["loss"]}, step=row["step"])
+                if row["step"] % 500 == 0:
+                    print(f"  tools: PB epoch {row['step']}, {row['seconds']:.1f} s, loss {row['loss']:.5f}", flush=True)
 
             fit.fit(model, train_x, cs0, pbv, [model.V, pbv] + ([] if reuse else [cs0]), m.feedback, m.pb_epochs,
                     m.pb_lr, report)
