@@ -12,6 +12,7 @@ from tba.config import ConfigError
 from tba.features import extractor as fx
 from tba.features import probe, som
 from tba.recording import entity_rows
+from tba.sim.dataset import split_sequences
 from tba.stages import features as stage
 
 
@@ -69,7 +70,7 @@ def test_extract_save_load_extract_gives_identical_features(trained, tmp_path):
     train_images = []
     for t in ("bare", "I", "T"):
         imgs = result.data[t].arrays["images"]
-        seqs, _ = stage.split(len(imgs), cfg.features.heldout_fraction, cfg.features.seed)
+        seqs, _ = split_sequences(len(imgs), cfg.features.heldout_fraction, cfg.features.seed)
         train_images.append(imgs[seqs])
     f = fx.extract(result.extractor, np.concatenate(train_images)).reshape(-1, 25)
     assert np.allclose(f.min(0), 0.1, atol=1e-5) and np.allclose(f.max(0), 0.9, atol=1e-5)

@@ -17,6 +17,7 @@ its own initial slow-context potential Cs(0) (learned) and its own PB vector.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import torch
@@ -103,7 +104,7 @@ def state_arrays(model: MTRNN) -> dict:
 
 
 def sizes_dict(s: Sizes) -> dict:
-    return {k: getattr(s, k) for k in ("io", "fast", "slow", "pb", "tau_io", "tau_fast", "tau_slow")}
+    return dataclasses.asdict(s)
 
 
 def load_state(model: MTRNN, arrays: dict, stored_sizes: dict, path) -> None:

@@ -78,3 +78,10 @@ def _check(path: Path, arrays: dict[str, np.ndarray]) -> None:
         if arrays[name].shape[:2] != (n, t):
             raise ArtifactError(f"babbling data set {path}: {name} has shape {list(arrays[name].shape)}, "
                                 f"not {n} sequences x {t} samples like joints")
+
+
+def split_sequences(n: int, fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Sequence indices (train, held-out) of n sequences, a seeded shuffle: at least one held out."""
+    order = np.random.default_rng([seed, n]).permutation(n)
+    k = max(1, int(round(fraction * n)))
+    return np.sort(order[k:]), np.sort(order[:k])

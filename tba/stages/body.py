@@ -9,6 +9,7 @@ fixed), then are scored open loop (feedback 0) and closed loop (feedback 1).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,6 +24,7 @@ from tba.config import ConfigError, to_container
 from tba.features import extractor as fx
 from tba.model import fit
 from tba.model.mtrnn import MTRNN, Sizes, load_state, sizes_dict, state_arrays
+from tba.sim.dataset import split_sequences
 from tba.stages import features as features_stage
 
 STAGE = "body"
@@ -44,10 +46,9 @@ class BodyResult:
 
 
 def sizes(cfg) -> Sizes:
-    m = cfg.mtrnn
     joints = sum(1 for j in cfg.scene.arm.joints if j.moving)
-    return Sizes(io=cfg.features.n_features + joints, fast=m.fast, slow=m.slow, pb=m.pb,
-                 tau_io=m.tau_io, tau_fast=m.tau_fast, tau_slow=m.tau_slow)
+    rest = {f.name: cfg.mtrnn[f.name] for f in dataclasses.fields(Sizes) if f.name != "io"}
+    return Sizes(io=cfg.features.n_features + joints, **rest)
 
 
 def validate(cfg) -> None:
@@ -78,10 +79,6 @@ def teacher(ex: fx.Extractor, arrays: dict, seqs: np.ndarray) -> torch.Tensor:
     lo, hi = arrays["joint_range"][:, 0], arrays["joint_range"][:, 1]
     joints = (arrays["joints"][seqs] - lo) / (hi - lo)  # (S, T, J)
     return torch.from_numpy(np.concatenate([feats, joints.astype(np.float32)], axis=-1))
-
-
-def split(n: int, fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    return features_stage.split(n, fraction, seed)
 
 
 def recognise(model: MTRNN, data: torch.Tensor, cfg, with_pb: bool,
@@ -130,7 +127,7 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
     seqs = selected(bare.arrays, cfg.babble.select)
     if len(seqs) < 2:
         raise ConfigError(f"babble.select={cfg.babble.select} leaves {len(seqs)} bare-hand sequences: babble more")
-    tr, he = split(len(seqs), m.heldout_fraction, m.seed)
+    tr, he = split_sequences(len(seqs), m.heldout_fraction, m.seed)
     data = teacher(feat.extractor, bare.arrays, seqs)
     train_x, held_x = data[tr], data[he]
     torch.manual_seed(m.seed)
@@ -168,12 +165,12 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
         metrics = {
             "body.train_mse": fit.mse(model, train_x, cs0, zero(len(train_x)), m.feedback),
             "body.train_mse.open_loop": fit.mse(model, train_x, cs0, zero(len(train_x)), 0.0),
-            "body.heldout_mse": fit.mse(model, held_x, held_cs0, zero(len(held_x)), 0.0),
             "body.heldout_mse.open_loop": fit.mse(model, held_x, held_cs0, zero(len(held_x)), 0.0),
             "body.heldout_mse.closed_loop": fit.mse(model, held_x, held_cs0, zero(len(held_x)), 1.0),
             "body.train_seconds": curve[-1]["seconds"],
             "body.sequences": float(len(seqs)),
         }
+        metrics["body.heldout_mse"] = metrics["body.heldout_mse.open_loop"]  # the headline number
         sr.client.set_tag(sr.run_id, "tba.cache_hit", str(hit).lower())
         tracking.log_metrics(sr, metrics)
         fig = curve_figure(sr.files / "body_learning_curve.png", curve)

@@ -23,6 +23,7 @@ from tba.config import ConfigError, to_container
 from tba.features import extractor as fx
 from tba.features import probe, train
 from tba.sim import babble as sim_babble
+from tba.sim.dataset import split_sequences
 from tba.sim.tools import load_tool
 from tba.stages import babble as babble_stage
 
@@ -67,13 +68,6 @@ def validate(cfg) -> None:
             babble_stage.validate(tool_cfg(cfg, name, key))
     if f.iterations < 1:
         raise ConfigError("features.iterations must be >= 1")
-
-
-def split(n: int, fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """Sequence indices (train, held-out), a seeded shuffle: at least one held out."""
-    order = np.random.default_rng([seed, n]).permutation(n)
-    k = max(1, int(round(fraction * n)))
-    return np.sort(order[k:]), np.sort(order[:k])
 
 
 def cache_payload(cfg, babble_keys: dict[str, str]) -> dict:
@@ -227,7 +221,7 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> FeaturesResul
         data = _babble(cfg, trained + unseen, sr.run_id)
         train_seqs, heldout = {}, {}
         for t in trained:
-            train_seqs[t], heldout[t] = split(data[t].arrays["images"].shape[0], f.heldout_fraction, f.seed)
+            train_seqs[t], heldout[t] = split_sequences(data[t].arrays["images"].shape[0], f.heldout_fraction, f.seed)
         for t in unseen:
             heldout[t] = np.arange(data[t].arrays["images"].shape[0])
         hit = path.exists()
