@@ -1,8 +1,9 @@
-# tba's primary config. Groups: scene (the simulated desk and humanoid), tool (what the
-# hand holds), babble (the babbling protocol) and scale (quick | paper sizes). Any value
-# can be overridden on the command line: `tba stage=babble tool=T seed=3`.
+# tba's primary config. Every setting's default and meaning is in the schema (tba/config.py);
+# the groups below pick one option each: the scene, the tool in the hand, the feature
+# extractor (dnn | som) and the scale (tiny | quick | paper). Override anything on the
+# command line: `tba stage=babble tool=T seed=3`, `tba stage=tools features=som`.
 defaults:
-  - tba_schema  # the structured schema (tba/config.py): unknown keys are errors
+  - tba_schema  # the structured schema: unknown keys and ill-typed values are errors
   - scene: humanoid_desk
   - tool: T
   - babble: default
@@ -11,20 +12,12 @@ defaults:
   - scale: quick
   - _self_
 
-stage: babble
-seed: 0
-
 tracking:
-  # MLflow store: $MLFLOW_TRACKING_URI when set, else a SQLite file here
+  # $MLFLOW_TRACKING_URI wins over the schema's SQLite file in the working directory
   uri: ${oc.env:MLFLOW_TRACKING_URI,"sqlite:///mlflow.db"}
-  experiment: tba
-  artifact_location: null  # null: beside the SQLite file (mlartifacts/)
-  contact_sheet_sequences: 8
-  record_sequences: 4
 
 paths:
   cache: ${oc.env:TBA_CACHE_DIR,cache}
-  runs: runs
 
 hydra:
   job:

@@ -37,6 +37,7 @@ def atomic_write(path: str | os.PathLike, write: Callable[[io.BufferedWriter], N
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp's 0600 would hide a shared cache from its other users
         with os.fdopen(fd, "wb") as f:
             write(f)
             f.flush()
@@ -48,13 +49,19 @@ def atomic_write(path: str | os.PathLike, write: Callable[[io.BufferedWriter], N
     return path
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def write_text(path: str | os.PathLike, text: str) -> Path:
     return atomic_write(path, lambda f: f.write(text.encode()))
 
 
-def remove_stale_temporaries(directory: str | os.PathLike) -> None:
+def remove_stale_temporaries(directory: str | os.PathLike, recursive: bool = False) -> None:
     """Delete `.tmp` files that a killed writer left behind."""
-    for p in Path(directory).glob(".*.tmp"):
+    for p in Path(directory).glob("**/.*.tmp" if recursive else ".*.tmp"):
         p.unlink(missing_ok=True)
 
 

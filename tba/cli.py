@@ -2,11 +2,15 @@
 
     tba stage=babble tool=T seed=3 babble.sequences_per_pose=10
     tba -m stage=babble tool=bare,I,T
+
+The whole config is checked before any work (tba/validate.py); a bad value exits with
+status 2 and a message naming its key.
 """
 
 from __future__ import annotations
 
 import sys
+
 import hydra
 from omegaconf import DictConfig
 
@@ -15,17 +19,13 @@ from tba.artifacts import ArtifactError
 from tba.config import CONF_DIR, ConfigError, register_configs
 
 
-def stages() -> dict:
-    from tba.stages import babble, body, features, tools
-
-    return {"babble": babble.run, "features": features.run, "body": body.run, "tools": tools.run}
-
-
 def run_stage(cfg: DictConfig):
-    known = stages()
-    if cfg.stage not in known:
-        raise ConfigError(f"stage={cfg.stage!r} is not a stage; choose one of {sorted(known)}")
-    return known[cfg.stage](cfg)
+    import importlib
+
+    from tba.validate import validate
+
+    validate(cfg)
+    return importlib.import_module(f"tba.stages.{cfg.stage}").run(cfg)
 
 
 @hydra.main(config_path=CONF_DIR, config_name="config", version_base="1.3")

@@ -1,19 +1,24 @@
-"""Structured configs: the schema every YAML file in conf/ is merged into.
+"""The config schema: every setting's type, default and meaning, in one place.
 
-Hydra validates each composed config against these dataclasses, so a misspelt key in a
-YAML file or on the command line is an error naming that key, not a silently ignored
-value. Defaults here are only the schema's; the numbers a user sees live in conf/*.yaml.
+Hydra merges the YAML files of conf/ into these dataclasses, so a misspelt key or a value
+of the wrong type is an error naming the key. Each default is declared once: here, or (for
+fields left MISSING here) in the group option file that describes one choice, such as the
+scene (conf/scene/) or a tool (conf/tool/). Scale and experiment files only override.
+Allowed ranges live in tba/validate.py, which checks the whole config before any work.
+
+Seeds: the top-level `seed` drives every stage; `split.seed`, `features.seed` and
+`mtrnn.seed` follow it unless set, so `seed=1,2,3` gives three independent replicates.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import Enum
 from pathlib import Path
 from typing import Optional
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING, DictConfig, OmegaConf
-
+from omegaconf import II, MISSING, DictConfig, OmegaConf
 
 CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
 
@@ -22,22 +27,49 @@ class ConfigError(ValueError):
     """A config value that composes but makes no sense (e.g. a negative length)."""
 
 
+class Select(str, Enum):
+    """Which babbling sequences the MTRNN learns from (the paper's Fig. 13 vs Fig. 14)."""
+
+    all = "all"
+    contact = "contact"
+
+
+class Kind(str, Enum):
+    dnn = "dnn"  # the sand-glass autoencoder
+    som = "som"  # the self-organising map baseline
+
+
+class Optimizer(str, Enum):
+    hf = "hf"  # Hessian-free (Martens 2010), the paper's method
+    adam = "adam"  # the comparison optimiser
+
+
+class Init(str, Enum):
+    sparse = "sparse"  # Martens (2010): 15 nonzero incoming weights per unit
+    xavier = "xavier"  # Glorot-uniform
+
+
+class ToolsCs0(str, Enum):
+    body = "body"  # a tool sequence keeps the Cs(0) of the bare-hand sequence with the same motion
+    learn = "learn"  # Cs(0) is fitted next to PB
+
+
 # --------------------------------------------------------------------------- tools
 @dataclass
 class Segment:
     """One box of a tool, in the hand frame (metres; x out of the hand, y to its left)."""
 
     length: float = MISSING  # runs this far from (x, y) in direction `angle`
-    width: float = MISSING
-    x: float = 0.0
-    y: float = 0.0
+    width: float = MISSING  # across the direction of travel
+    x: float = 0.0  # start point, out of the hand
+    y: float = 0.0  # start point, to the hand's left
     angle: float = 0.0  # degrees, counter-clockwise from the hand's x axis
 
 
 @dataclass
 class ToolConfig:
-    name: str = MISSING
-    segments: list[Segment] = field(default_factory=list)
+    name: str = MISSING  # what runs, tags and figures call it
+    segments: list[Segment] = MISSING  # boxes; the bare hand has none
     thickness: float = 0.03  # vertical extent of every segment (m)
     height: float = 0.04  # segment centre above the desk (m): below the object's top
     mass: float = 0.1  # whole tool (kg), spread over segments by volume
@@ -47,69 +79,71 @@ class ToolConfig:
 # --------------------------------------------------------------------------- scene
 @dataclass
 class JointConfig:
-    name: str = MISSING
-    body: str = MISSING  # which arm link the joint moves: upper_arm, forearm or hand
+    name: str = MISSING  # the MuJoCo joint's name
+    body: str = MISSING  # the arm link the joint moves: upper_arm, forearm or hand
     axis: list[float] = MISSING  # in that link's frame
-    range: list[float] = MISSING  # radians, human range of motion
-    moving: bool = False  # moving joints are driven by babbling; the rest held at `fixed`
-    fixed: float = 0.0
-    kp: float = 400.0  # position servo gain (moving joints only)
-    kv: float = 20.0
+    range: list[float] = MISSING  # [low, high] radians: a human range of motion (assumed)
+    moving: bool = False  # moving joints are driven by babbling; the rest are held at `fixed`
+    fixed: float = 0.0  # the angle a held joint keeps (rad)
+    kp: float = 400.0  # position-servo stiffness (moving joints only)
+    kv: float = 20.0  # position-servo damping
 
 
 @dataclass
 class ArmConfig:
     shoulder: list[float] = MISSING  # world position of the shoulder (m)
-    upper_arm_length: float = 0.28
-    forearm_length: float = 0.24
-    hand_length: float = 0.08
-    hand_drop: float = 0.10  # the hand hangs this far below the arm plane to reach the object
-    upper_arm_radius: float = 0.035
-    forearm_radius: float = 0.03
-    link_mass: list[float] = field(default_factory=lambda: [2.0, 1.2, 0.4])
-    damping: float = 0.5
-    armature: float = 0.02
-    joints: list[JointConfig] = field(default_factory=list)
+    upper_arm_length: float = MISSING  # (m); the scene file gives adult-human sizes
+    forearm_length: float = MISSING  # (m)
+    hand_length: float = MISSING  # (m)
+    hand_drop: float = MISSING  # the hand hangs this far below the arm plane to reach the object (m)
+    upper_arm_radius: float = MISSING  # capsule radii (m), seen by the camera only
+    forearm_radius: float = MISSING  # (m)
+    link_mass: list[float] = MISSING  # upper arm, forearm, hand (kg)
+    damping: float = MISSING  # joint damping (N m s / rad)
+    armature: float = MISSING  # joint armature (kg m^2)
+    joints: list[JointConfig] = MISSING  # all seven, from the shoulder out
 
 
 @dataclass
 class CameraConfig:
-    pos: list[float] = MISSING
+    pos: list[float] = MISSING  # world position (m)
     target: list[float] = MISSING  # the point the optical axis passes through
-    fovy: float = 75.0
-    width: int = 32
-    height: int = 24
-    supersample: int = 4  # render this many times larger, then area-average down
+    fovy: float = MISSING  # vertical field of view (degrees)
+    width: int = MISSING  # pixels of the image the models see
+    height: int = MISSING  # (paper: 32 x 24)
+    supersample: int = MISSING  # render this many times larger, then area-average down
 
 
 @dataclass
 class ObjectConfig:
-    pos: list[float] = MISSING  # (x, y) on the desk
-    radius: float = 0.04
-    height: float = 0.08
-    mass: float = 0.15
-    friction: float = 0.5
-    gray: float = 0.55
+    pos: list[float] = MISSING  # (x, y) on the desk (m)
+    radius: float = MISSING  # the cylinder's (m)
+    height: float = MISSING  # (m)
+    mass: float = MISSING  # (kg)
+    friction: float = MISSING  # sliding friction with desk, hand and tool
+    gray: float = MISSING  # rendered brightness, 0..1
 
 
 @dataclass
 class DeskConfig:
     center: list[float] = MISSING  # (x, y); the desk's top is at z = 0
-    half_size: list[float] = MISSING  # (x, y)
-    thickness: float = 0.04
-    floor_z: float = -0.75
-    gray: float = 0.25
+    half_size: list[float] = MISSING  # (x, y) (m)
+    thickness: float = MISSING  # (m)
+    floor_z: float = MISSING  # a floor under the desk catches pushed-off objects
+    gray: float = MISSING  # rendered brightness, 0..1
 
 
 @dataclass
 class PhysicsConfig:
-    timestep: float = 0.002
-    integrator: str = "implicitfast"
-    cone: str = "elliptic"
+    timestep: float = MISSING  # (s)
+    integrator: str = MISSING  # a MuJoCo integrator name
+    cone: str = MISSING  # MuJoCo friction cone: pyramidal or elliptic
 
 
 @dataclass
 class SceneConfig:
+    """The humanoid at its desk; values in conf/scene/NAME.yaml."""
+
     arm: ArmConfig = field(default_factory=ArmConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
     object: ObjectConfig = field(default_factory=ObjectConfig)
@@ -120,116 +154,132 @@ class SceneConfig:
 # --------------------------------------------------------------------------- babbling
 @dataclass
 class BabbleConfig:
-    sequences_per_pose: int = 75
-    initial_poses: list[list[float]] = MISSING  # one row of moving-joint angles per pose
-    pose_low: list[float] = MISSING  # random poses 2, 3, ... drawn uniformly in [low, high]
-    pose_high: list[float] = MISSING
-    random_poses: int = 2  # initial -> pose 2 -> pose 3: two quintic legs
-    samples: int = 30
-    sample_period_s: float = 0.2
-    control_period_s: float = 0.01  # servo set-point update rate
-    workers: int = 0  # processes; 0 = one per core
-    chunk: int = 5  # sequences per work item
-    select: str = "all"  # all | contact: which sequences later stages learn from (Fig 13 vs 14)
+    sequences_per_pose: int = 75  # paper: 75 per initial pose, per tool
+    # one row of moving-joint angles (shoulder_yaw, elbow, wrist_yaw; rad) per initial pose:
+    # the paper starts left and right of the object
+    initial_poses: list[list[float]] = field(default_factory=lambda: [[0.0, 1.35, 0.0], [-1.0, 0.9, 0.0]])
+    pose_low: list[float] = field(default_factory=lambda: [-1.2, 0.4, -1.0])  # random poses drawn in [low, high]
+    pose_high: list[float] = field(default_factory=lambda: [0.2, 1.9, 1.0])  # (rad, assumed)
+    random_poses: int = 2  # paper: initial -> pose 2 -> pose 3, two quintic legs
+    samples: int = 30  # paper: 30 samples ...
+    sample_period_s: float = 0.2  # ... every 0.2 s (6 s)
+    control_period_s: float = 0.01  # servo set-point update period (assumed)
+    workers: int = 0  # processes; 0 = one per core (speed only: not in the cache key)
+    chunk: int = 5  # sequences per work item (speed only)
+    select: Select = Select.all  # the sequences the MTRNN learns from: all | contact (Fig. 13 vs 14)
+
+
+@dataclass
+class SplitConfig:
+    """The one train / held-out split of every babbling data set, shared by all stages."""
+
+    heldout_fraction: float = 0.1  # of each data set's sequences, never trained on by any stage
+    seed: int = II("seed")  # which sequences; follows the top-level seed unless set
 
 
 # --------------------------------------------------------------------------- features
 @dataclass
 class HFConfig:
-    damping: float = 1.0  # initial Levenberg-Marquardt lambda
-    max_cg: int = 250
+    damping: float = 1.0  # initial Levenberg-Marquardt lambda (assumed; Martens 2010 used 45)
+    max_cg: int = 250  # CG iterations per HF step at most (Martens 2010)
     cg_eps: float = 5e-4  # Martens' relative-progress tolerance
-    warm_decay: float = 0.95
-    precond_exponent: float = 0.75
-    backtrack: float = 1.3
-    weight_decay: float = 2e-5
+    warm_decay: float = 0.95  # CG starts at this times the previous solution
+    precond_exponent: float = 0.75  # M = (diag + lambda) ** exponent
+    backtrack: float = 1.3  # CG iterates saved at ceil(backtrack ** j) for backtracking
+    weight_decay: float = 2e-5  # L2 cost on all parameters (Martens 2010)
+    boost: float = 1.5  # lambda *= boost when rho < 1/4
+    drop: float = 0.6666666666666666  # lambda *= drop when rho > 3/4
+    armijo: float = 1e-2  # sufficient-decrease constant of the line search (Martens & Sutskever 2012)
+    line_search_steps: int = 20  # shrinks tried before a step is rejected
+    line_search_shrink: float = 0.8  # step scale per shrink
     grad_batch: int = 0  # images for the gradient; 0 = the whole training set
     curv_batch: int = 1000  # images for the Gauss-Newton products
-    precond_cases: int = 256  # images for the preconditioner's squared gradients; 0 = none
+    precond_cases: int = 256  # images for the preconditioner's squared gradients; 0 = no preconditioner
 
 
 @dataclass
 class AdamConfig:
-    lr: float = 1e-3
-    batch: int = 128
-    weight_decay: float = 0.0
+    lr: float = 1e-3  # learning rate
+    batch: int = 128  # images per mini-batch
+    weight_decay: float = 0.0  # L2 penalty (torch.optim.Adam's)
 
 
 @dataclass
 class SOMConfig:
-    rows: int = 5
-    cols: int = 5
-    sigma_start: float = 0.0  # 0: half the map's larger side
-    sigma_end: float = 0.5
+    rows: int = 5  # a 5x5 map gives 25 features, the DNN's width
+    cols: int = 5  # features.n_features must be rows * cols
+    iterations: int = 30  # batch-SOM iterations
+    sigma_start: float = 0.0  # neighbourhood width at the start (map units); 0 = half the larger side
+    sigma_end: float = 0.5  # ... and at the end: the width shrinks geometrically
 
 
 @dataclass
 class FeaturesConfig:
-    kind: str = "dnn"  # dnn | som
-    tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])  # trained on
-    eval_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # evaluated only
-    hidden: list[int] = field(default_factory=lambda: [1000, 500, 250])
-    n_features: int = 25
-    optimizer: str = "hf"  # hf | adam (DNN only)
-    init: str = "sparse"  # sparse (Martens 2010) | xavier
-    iterations: int = 50  # HF iterations, Adam epochs or SOM batch iterations
-    time_budget_s: float = 0.0  # stop training after this many seconds; 0 = no limit
-    eval_every: int = 1
-    heldout_fraction: float = 0.1  # of each trained tool's sequences, never trained on
-    seed: int = 0
+    kind: Kind = MISSING  # set by the group option: features=dnn | features=som
+    tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])  # images the extractor trains on
+    eval_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # evaluated only (unseen)
+    n_features: int = 25  # paper: 25 image features
+    hidden: list[int] = field(default_factory=lambda: [1000, 500, 250])  # DNN encoder widths (assumed)
+    optimizer: Optimizer = Optimizer.hf  # DNN only
+    init: Init = Init.sparse  # DNN only
+    iterations: int = 50  # HF iterations or Adam epochs at most
+    time_budget_s: float = 0.0  # also stop after this many seconds of training; 0 = no limit
+    eval_every: int = 1  # held-out error every this many iterations (learning curve)
+    seed: int = II("seed")  # initial weights and mini-batches; follows the top-level seed unless set
     hf: HFConfig = field(default_factory=HFConfig)
     adam: AdamConfig = field(default_factory=AdamConfig)
     som: SOMConfig = field(default_factory=SOMConfig)
-    record_sequences: int = 2  # per tool, in the .rrd
+    record_sequences: int = 2  # held-out sequences per tool shown in the .rrd
 
 
 # --------------------------------------------------------------------------- MTRNN
 @dataclass
 class MTRNNConfig:
-    # IO is the feature count plus the moving joints (25 + 3 = 28), derived, not set
-    fast: int = 60
-    slow: int = 10
-    pb: int = 5
-    tau_io: float = 2.0
-    tau_fast: float = 5.0
-    tau_slow: float = 70.0
-    feedback: float = 0.5  # training feedback rate a, 0 < a < 1
-    lr: float = 1e-3  # body weights and Cs(0)
-    pb_lr: float = 1e-2  # PB values and weights, and recognition
-    body_epochs: int = 3000
-    pb_epochs: int = 2000
-    recognition_epochs: int = 1000
-    heldout_fraction: float = 0.1
-    tools_cs0: str = "body"  # body: a tool sequence keeps the Cs(0) of the same motion's bare-hand sequence; learn
-    pb_tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])
-    recognize_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])
-    seed: int = 0
-    record_sequences: int = 2
+    # IO size is derived: the feature count plus the moving joints (25 + 3 = 28, paper)
+    fast: int = 60  # fast-context neurons Cf (assumed: 28 + 60 + 10 = the paper's 98)
+    slow: int = 10  # slow-context neurons Cs (assumed)
+    pb: int = 5  # parametric-bias nodes (paper)
+    tau_io: float = 2.0  # time constants in steps (assumed)
+    tau_fast: float = 5.0  # (assumed)
+    tau_slow: float = 70.0  # (assumed)
+    feedback: float = 0.5  # training feedback rate a, 0 <= a < 1 (assumed); generation is closed loop, a = 1
+    lr: float = 1e-3  # Adam, body weights and Cs(0)
+    pb_lr: float = 1e-2  # Adam, PB values and weights, and recognition
+    body_epochs: int = 3000  # full-batch BPTT epochs, body phase
+    pb_epochs: int = 2000  # tools phase
+    recognition_epochs: int = 1000  # recognition of Cs(0) / PB with every weight fixed
+    prefix_steps: int = 5  # held-out scores: recognise from this many steps, predict the rest closed loop
+    tools_cs0: ToolsCs0 = ToolsCs0.body  # where a tool sequence's Cs(0) comes from
+    pb_tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])  # trained PB (paper)
+    recognize_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # PB by recognition
+    seed: int = II("seed")  # initial weights; follows the top-level seed unless set
+    record_sequences: int = 2  # sequences shown in the .rrd
 
 
 # --------------------------------------------------------------------------- tracking
 @dataclass
 class TrackingConfig:
+    # MLflow store; conf/config.yaml makes $MLFLOW_TRACKING_URI win over this default
     uri: str = "sqlite:///mlflow.db"
-    experiment: str = "tba"
-    artifact_location: Optional[str] = None  # None: MLflow's default for a new experiment
-    contact_sheet_sequences: int = 8  # rows of the PNG contact sheet
-    record_sequences: int = 4  # sequences shown in full (images, joints, 3-D) in the .rrd
+    experiment: str = "tba"  # the MLflow experiment every run goes to
+    artifact_location: Optional[str] = None  # None: beside the SQLite file (mlartifacts/)
+    contact_sheet_sequences: int = 8  # rows of the babbling PNG contact sheet
+    record_sequences: int = 4  # babbling sequences shown in full (images, joints, 3-D) in the .rrd
 
 
 @dataclass
 class PathsConfig:
-    cache: str = "cache"
-    runs: str = "runs"  # per-run files (recordings, figures) before they go to MLflow
+    cache: str = "cache"  # stage results, one folder per stage and cache key ($TBA_CACHE_DIR wins)
 
 
 @dataclass
 class Config:
-    stage: str = "babble"
-    seed: int = 0
+    stage: str = "babble"  # which stage to run; it runs or reuses what it needs upstream
+    seed: int = 0  # drives babbling, the split, the features and the MTRNN
     tool: ToolConfig = field(default_factory=ToolConfig)
     scene: SceneConfig = field(default_factory=SceneConfig)
     babble: BabbleConfig = field(default_factory=BabbleConfig)
+    split: SplitConfig = field(default_factory=SplitConfig)
     features: FeaturesConfig = field(default_factory=FeaturesConfig)
     mtrnn: MTRNNConfig = field(default_factory=MTRNNConfig)
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
@@ -241,7 +291,26 @@ def register_configs() -> None:
 
 
 def to_container(cfg: DictConfig) -> dict:
-    return OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True)
+    """Plain dict of `cfg`, interpolations resolved and enums as their names."""
+    return OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True, enum_to_str=True)
+
+
+def select(cfg: DictConfig, paths: list[str]) -> dict:
+    """The values at the dotted `paths` of cfg as one nested plain dict (a cache key's payload):
+    select(cfg, ["seed", "babble.samples"]) -> {"seed": 0, "babble": {"samples": 30}}."""
+    full = to_container(cfg)
+    out: dict = {}
+    for p in paths:
+        node, parts = full, p.split(".")
+        for part in parts:
+            if not isinstance(node, dict) or part not in node:
+                raise KeyError(f"config has no key {p!r}")
+            node = node[part]
+        target = out
+        for part in parts[:-1]:
+            target = target.setdefault(part, {})
+        target[parts[-1]] = node
+    return out
 
 
 def flatten(d: dict, prefix: str = "") -> dict[str, str]:

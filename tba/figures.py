@@ -49,3 +49,19 @@ def pyplot():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def learning_curve(path: Path, panels: list[tuple[list, list, str]], ylabel: str, title: str = "") -> Path:
+    """One log-scale panel per (x values, y values, x label), side by side, saved as PNG."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.2), squeeze=False)
+    for ax, (x, y, xlabel) in zip(axes[0], panels):
+        ax.plot(x, y, marker="." if len(x) < 100 else None)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_yscale("log")
+        ax.grid(alpha=0.3)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return save_figure(path, fig)

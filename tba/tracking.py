@@ -1,6 +1,8 @@
-"""MLflow tracking: one run per stage execution (DESIGN.md section 8).
+"""MLflow tracking: one run per stage execution (docs/method.md, "Tracking").
 
-Runs are made with an explicit MlflowClient rather than MLflow's process-global "active
+The store is checked before any work (an unreachable server fails within seconds, naming
+its URI) and a new SQLite store is created under a file lock, so several processes started
+at once on a fresh store all get their runs. Runs are made with an explicit MlflowClient rather than MLflow's process-global "active
 run", so a stage that calls an upstream stage gets two independent runs. A run that
 raises is marked FAILED (KILLED for Ctrl-C) before the error propagates. In a Hydra
 multirun the `MultirunParent` callback opens a parent run and every stage run of the
@@ -10,6 +12,7 @@ sweep becomes its nested child.
 from __future__ import annotations
 
 import atexit
+import functools
 import logging
 import os
 import subprocess
@@ -25,6 +28,10 @@ from omegaconf import DictConfig
 from tba.config import flatten, to_container
 
 PARENT_ENV = "TBA_PARENT_RUN_ID"  # how a multirun's parent run reaches its jobs
+# MLflow's HTTP client otherwise retries a lost server for minutes before it says anything
+os.environ.setdefault("MLFLOW_HTTP_REQUEST_MAX_RETRIES", "2")
+os.environ.setdefault("MLFLOW_HTTP_REQUEST_TIMEOUT", "20")
+SQL_SCHEMES = ("sqlite", "postgresql", "mysql", "mssql")
 # MLflow's schema migrations on a new SQLite store are noise to a user
 for _name in ("alembic", "mlflow.store.db.utils"):
     logging.getLogger(_name).setLevel(logging.WARNING)
@@ -37,7 +44,6 @@ class StageRun:
     experiment_id: str
     experiment: str
     uri: str
-    files: Path  # where the stage writes files before logging them as artifacts
 
 
 def _retry(fn, *args, attempts: int = 8, **kwargs):
@@ -53,33 +59,91 @@ def _retry(fn, *args, attempts: int = 8, **kwargs):
             time.sleep(0.1 * 2**i)
 
 
-def client_for(tracking) -> "mlflow.MlflowClient":  # noqa: F821
-    import mlflow
+def _scheme(uri: str) -> str:
+    return uri.split(":", 1)[0].split("+", 1)[0].lower() if "://" in uri else ""
 
-    return mlflow.MlflowClient(tracking_uri=tracking.uri)
+
+def sqlite_path(uri: str) -> Optional[Path]:
+    return Path(uri[len("sqlite:///"):]).expanduser().resolve() if uri.startswith("sqlite:///") else None
+
+
+def check_store(tracking) -> None:
+    """Fail fast, naming the URI, on a tracking store this run could not use."""
+    from tba.config import ConfigError
+
+    uri, scheme = tracking.uri, _scheme(tracking.uri)
+    fix = "set tracking.uri=sqlite:///mlflow.db (or unset MLFLOW_TRACKING_URI)"
+    if scheme in ("http", "https"):
+        import requests
+
+        try:
+            requests.get(uri.rstrip("/") + "/health", timeout=5).raise_for_status()
+        except requests.RequestException as err:
+            raise ConfigError(f"the MLflow tracking server {uri} does not answer ({type(err).__name__}): start it "
+                              f"(README, 'Tracking server') or {fix}") from None
+    elif scheme == "sqlite":
+        db = sqlite_path(uri)
+        if db is None:
+            raise ConfigError(f"tracking.uri={uri!r}: a SQLite store is written sqlite:///PATH")
+        try:
+            db.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise ConfigError(f"tracking.uri={uri!r}: cannot create {db.parent} ({err.strerror})") from None
+    elif scheme not in SQL_SCHEMES:
+        raise ConfigError(f"tracking.uri={uri!r} is not a store tba can use: MLflow 3 refuses file stores; "
+                          f"use sqlite:///PATH.db or http://HOST:PORT, or {fix}")
+
+
+@functools.lru_cache(maxsize=None)
+def _client(uri: str) -> "mlflow.MlflowClient":  # noqa: F821
+    """A client whose store exists. A new SQLite store is created (MLflow's schema migration)
+    under a file lock: migrations racing in several processes corrupt each other."""
+    import mlflow
+    from filelock import FileLock
+
+    db = sqlite_path(uri)
+    if db is None:
+        return mlflow.MlflowClient(tracking_uri=uri)
+    with FileLock(str(db) + ".lock"):
+        client = mlflow.MlflowClient(tracking_uri=uri)
+        client.search_experiments(max_results=1)  # creates and migrates the schema
+    return client
+
+
+def client_for(tracking) -> "mlflow.MlflowClient":  # noqa: F821
+    return _client(tracking.uri)
 
 
 def artifact_location(tracking) -> Optional[str]:
     """Artifacts of a new experiment go beside the SQLite file unless configured."""
     if tracking.artifact_location:
         return Path(tracking.artifact_location).expanduser().resolve().as_uri()
-    if tracking.uri.startswith("sqlite:///"):
-        db = Path(tracking.uri[len("sqlite:///"):]).expanduser().resolve()
-        return (db.parent / "mlartifacts").as_uri()
-    return None
+    db = sqlite_path(tracking.uri)
+    return (db.parent / "mlartifacts").as_uri() if db is not None else None
 
 
 def experiment_id(client, tracking) -> str:
+    """The experiment's id, created if new (under the store's lock for SQLite)."""
+    from contextlib import nullcontext
+
+    from filelock import FileLock
+
     exp = _retry(client.get_experiment_by_name, tracking.experiment)
     if exp is not None:
         return exp.experiment_id
-    try:
-        return _retry(client.create_experiment, tracking.experiment, artifact_location=artifact_location(tracking))
-    except Exception:  # another process created it first
+    db = sqlite_path(tracking.uri)
+    with FileLock(str(db) + ".lock") if db is not None else nullcontext():
         exp = _retry(client.get_experiment_by_name, tracking.experiment)
-        if exp is None:
-            raise
-        return exp.experiment_id
+        if exp is not None:
+            return exp.experiment_id
+        try:
+            return _retry(client.create_experiment, tracking.experiment,
+                          artifact_location=artifact_location(tracking))
+        except Exception:  # another process (a server's other client) created it first
+            exp = _retry(client.get_experiment_by_name, tracking.experiment)
+            if exp is None:
+                raise
+            return exp.experiment_id
 
 
 def git_commit() -> str:
@@ -115,13 +179,11 @@ def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] =
     name = run_name or (f"{stage}-{tool}" if tool else stage)
     run = _retry(client.create_run, exp_id, tags=tags, run_name=name)
     run_id = run.info.run_id
-    params = [Param(k, v[:6000]) for k, v in sorted(flatten(to_container(cfg)).items())]
-    for i in range(0, len(params), 100):  # MLflow takes at most 100 params per batch
-        _retry(client.log_batch, run_id, params=params[i:i + 100])
-    files = Path(cfg.paths.runs).expanduser().resolve() / run_id
-    files.mkdir(parents=True, exist_ok=True)
-    sr = StageRun(client, run_id, exp_id, cfg.tracking.experiment, cfg.tracking.uri, files)
+    sr = StageRun(client, run_id, exp_id, cfg.tracking.experiment, cfg.tracking.uri)
     try:
+        params = [Param(k, v[:6000]) for k, v in sorted(flatten(to_container(cfg)).items())]
+        for i in range(0, len(params), 100):  # MLflow takes at most 100 params per batch
+            _retry(client.log_batch, run_id, params=params[i:i + 100])
         yield sr
     except KeyboardInterrupt:
         _retry(client.set_terminated, run_id, "KILLED")
@@ -140,6 +202,20 @@ def log_metrics(sr: StageRun, metrics: dict[str, float], step: int = 0) -> None:
     batch = [Metric(k, float(v), now, step) for k, v in metrics.items()]
     for i in range(0, len(batch), 1000):
         _retry(sr.client.log_batch, sr.run_id, metrics=batch[i:i + 1000])
+
+
+def log_curve(sr: StageRun, curve: list[dict], prefix: str, fields: tuple[str, ...]) -> None:
+    """A learning curve [{step, field: value, ...}] as step metrics PREFIX.FIELD."""
+    from mlflow.entities import Metric
+
+    now = int(time.time() * 1000)
+    batch = [Metric(f"{prefix}.{k}", float(row[k]), now, int(row["step"])) for row in curve for k in fields if k in row]
+    for i in range(0, len(batch), 1000):
+        _retry(sr.client.log_batch, sr.run_id, metrics=batch[i:i + 1000])
+
+
+def set_tag(sr: StageRun, key: str, value: str) -> None:
+    _retry(sr.client.set_tag, sr.run_id, key, value)
 
 
 def log_artifact(sr: StageRun, path: str | Path, artifact_path: Optional[str] = None) -> None:

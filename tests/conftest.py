@@ -34,7 +34,6 @@ def make_cfg(tmp_path: Path, tracking_uri: str):
             "scale=tiny",
             "babble.workers=1",
             f"paths.cache={tmp_path / 'cache'}",
-            f"paths.runs={tmp_path / 'runs'}",
             f"tracking.uri={tracking_uri}",
             f"tracking.artifact_location={tmp_path.parent / 'artifacts'}",
             "tracking.record_sequences=2",
@@ -42,3 +41,15 @@ def make_cfg(tmp_path: Path, tracking_uri: str):
         )
 
     return make
+
+
+@pytest.fixture(scope="session")
+def tiny_pipeline(tmp_path_factory, tracking_uri):
+    """One tiny run of the tools stage (and so of babble, features and body) shared by the
+    stage tests: unseen tools L and C only, to keep it short."""
+    from tba.stages import tools
+
+    tmp = tmp_path_factory.mktemp("pipeline")
+    cfg = compose_config("stage=tools", "scale=tiny", "babble.workers=1", f"paths.cache={tmp / 'cache'}",
+                         f"tracking.uri={tracking_uri}", "mtrnn.recognize_tools=[L,C]", "features.eval_tools=[L,C]")
+    return cfg, tools.run(cfg, quiet=True)

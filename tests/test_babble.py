@@ -100,7 +100,7 @@ def test_data_set_file_loads_without_pickle_and_keeps_its_config(make_cfg):
     assert meta["format"] == "tba.babble" and meta["tool"] == "I"
     assert meta["config"]["tool"]["name"] == "I" and meta["config"]["babble"]["samples"] == 10
     assert meta["joint_names"] == ["shoulder_yaw", "elbow", "wrist_yaw"]
-    assert (result.path.parent / "config.yaml").read_text().count("sequences_per_pose: 2") == 1
+    assert (result.path.parent / "outputs" / "dataset" / "config.yaml").read_text().count("sequences_per_pose: 2") == 1
 
 
 def test_rerunning_a_finished_stage_is_a_cache_hit(make_cfg):
@@ -113,3 +113,17 @@ def test_rerunning_a_finished_stage_is_a_cache_hit(make_cfg):
     assert np.array_equal(again.arrays["images"], first.arrays["images"])
     changed = stage.run(make_cfg("tool=bare", "babble.samples=11"), quiet=True)
     assert not changed.cache_hit and changed.cache_key != first.cache_key
+
+
+def test_the_data_set_summary_counts_touches_and_moves_per_sequence():
+    n, t = 4, 5
+    arrays = {"joints": np.zeros((n, t, 3)), "targets": np.zeros((n, t, 3)), "contact": np.zeros((n, t), bool),
+              "object_px": np.zeros((n, t, 2)), "object_pos": np.ones((n, t, 3)), "pose_index": np.array([0, 0, 1, 1])}
+    arrays["contact"][1, 2] = True  # one of four sequences touched the object ...
+    arrays["object_px"][1, -1] = [3.0, 4.0]  # ... and pushed it 5 px
+    arrays["object_px"][2, -1] = [0.5, 0.0]  # another drifted 0.5 px: not "moved"
+    arrays["object_pos"][3, -1, 2] = -0.5  # and one fell off the desk
+    m = stage.summarize(arrays)
+    assert m["babble.contact_fraction"] == 0.25 and m["babble.moved_fraction"] == 0.25
+    assert m["babble.contact_fraction.pose0"] == 0.5 and m["babble.contact_fraction.pose1"] == 0.0
+    assert m["babble.median_displacement_px"] == 0.25 and m["babble.off_desk_fraction"] == 0.25

@@ -15,7 +15,7 @@ TBA = str(Path(sys.executable).parent / "tba")
 def run_tba(tmp_path: Path, *args: str) -> subprocess.CompletedProcess:
     env = {**os.environ, "MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'mlflow.db'}"}
     return subprocess.run([TBA, *args, "scale=tiny", "babble.workers=1", f"paths.cache={tmp_path / 'cache'}",
-                           f"paths.runs={tmp_path / 'runs'}", f"hydra.run.dir={tmp_path / 'outputs'}",
+                           f"hydra.run.dir={tmp_path / 'outputs'}",
                            f"hydra.sweep.dir={tmp_path / 'multirun'}"],
                           cwd=tmp_path, env=env, capture_output=True, text=True, stdin=subprocess.DEVNULL,
                           timeout=300)
@@ -48,7 +48,7 @@ def test_unknown_tool_on_the_command_line_lists_the_known_ones(tmp_path):
 def test_a_bad_tool_value_exits_with_a_message_not_a_traceback(tmp_path):
     out = run_tba(tmp_path, "tool=T", "tool.segments.0.width=0")
     assert out.returncode == 2
-    assert "tool.segments[0].width must be a positive number" in out.stderr
+    assert "tool.segments[0].width must be > 0, got 0" in out.stderr
     assert "Traceback" not in out.stderr
 
 

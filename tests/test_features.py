@@ -6,14 +6,15 @@ import mlflow
 import numpy as np
 import pytest
 import torch
+from hydra.errors import ConfigCompositionException
 
 from tba.artifacts import ArtifactError
 from tba.config import ConfigError
 from tba.features import extractor as fx
 from tba.features import probe, som
 from tba.recording import entity_rows
-from tba.sim.dataset import split_sequences
 from tba.stages import features as stage
+from tba.validate import validate
 
 
 def test_the_som_orders_a_toy_data_set():
@@ -47,18 +48,14 @@ def test_the_linear_probe_recovers_a_linear_signal():
 
 
 @pytest.fixture(scope="module")
-def trained(tmp_path_factory, tracking_uri):
-    """One tiny DNN-HF features run (babbling bare, I, T and the unseen L, J, Y, C)."""
-    from tests.conftest import compose_config
-
-    tmp = tmp_path_factory.mktemp("features")
-    cfg = compose_config("stage=features", "scale=tiny", "babble.workers=1", f"paths.cache={tmp / 'cache'}",
-                         f"paths.runs={tmp / 'runs'}", f"tracking.uri={tracking_uri}")
-    return cfg, stage.run(cfg, quiet=True)
+def trained(tiny_pipeline):
+    """The tiny pipeline's DNN-HF features run (babbling bare, I, T and the unseen L, C)."""
+    cfg, tools = tiny_pipeline
+    return cfg, tools.body.features
 
 
 def test_extract_save_load_extract_gives_identical_features(trained, tmp_path):
-    _, result = trained
+    cfg, result = trained
     images = result.data["T"].arrays["images"]
     before = fx.extract(result.extractor, images)
     fx.save(tmp_path / "ex.npz", result.extractor)
@@ -66,14 +63,19 @@ def test_extract_save_load_extract_gives_identical_features(trained, tmp_path):
     assert before.shape == (*images.shape[:2], 25) and before.dtype == np.float32
     assert np.array_equal(before, again)
     # every feature spans exactly [0.1, 0.9] on the training images (held-out sequences excluded)
-    cfg, _ = trained
-    train_images = []
-    for t in ("bare", "I", "T"):
-        imgs = result.data[t].arrays["images"]
-        seqs, _ = split_sequences(len(imgs), cfg.features.heldout_fraction, cfg.features.seed)
-        train_images.append(imgs[seqs])
-    f = fx.extract(result.extractor, np.concatenate(train_images)).reshape(-1, 25)
+    train_seqs, _ = stage.splits(cfg, result.data)
+    train_images = np.concatenate([result.data[t].arrays["images"][s] for t, s in train_seqs.items()])
+    f = fx.extract(result.extractor, train_images).reshape(-1, 25)
     assert np.allclose(f.min(0), 0.1, atol=1e-5) and np.allclose(f.max(0), 0.9, atol=1e-5)
+
+
+def test_decoding_extracted_features_gives_the_reconstruction(trained, make_cfg):
+    _, result = trained
+    images = result.data["I"].arrays["images"][0]
+    ex = result.extractor
+    assert np.allclose(fx.decode(ex, fx.extract(ex, images)), fx.reconstruct(ex, images), atol=1e-5)
+    som = stage.run(make_cfg("stage=features", "features=som", "features.eval_tools=[L]"), quiet=True).extractor
+    assert np.allclose(fx.decode(som, fx.extract(som, images)), fx.reconstruct(som, images), atol=1e-4)
 
 
 def test_an_extractor_refuses_images_of_another_size(trained):
@@ -96,11 +98,18 @@ def test_the_features_stage_logs_per_tool_metrics_figures_and_a_recording(traine
     run = client.get_run(result.run_id)
     assert run.info.status == "FINISHED" and run.data.tags["tba.stage"] == "features"
     m = run.data.metrics
-    for t in ("bare", "I", "T", "L", "J", "Y", "C"):
-        assert 0 < m[f"features.recon_mse.{t}"] < 0.25
-        assert m[f"features.object_pos_error_px.{t}"] >= 0
-    assert {"features.recon_mse.train", "features.recon_mse.heldout", "features.object_pos_error_px",
-            "features.images_per_s", "features.seconds_per_iteration"} <= set(m)
+    train_seqs, heldout = stage.splits(cfg, result.data)
+    mean = np.concatenate([result.data[t].arrays["images"][s] for t, s in train_seqs.items()]).mean((0, 1)) / 255
+    for t in ("bare", "I", "T", "L", "C"):
+        images = result.data[t].arrays["images"][heldout[t]] / 255.0
+        assert m[f"features.mean_image_mse.{t}"] == pytest.approx(((images - mean) ** 2).mean(), rel=1e-5)
+        assert m[f"features.recon_mse.{t}"] == pytest.approx(
+            ((fx.reconstruct(result.extractor, images * 255) - images) ** 2).mean(), rel=1e-4)
+    # the probe's baseline: always answering the object's mean training position
+    usual = np.concatenate([result.data[t].arrays["object_px"][s].reshape(-1, 2) for t, s in train_seqs.items()]).mean(0)
+    px = result.data["L"].arrays["object_px"][heldout["L"]].reshape(-1, 2)
+    assert m["features.object_pos_usual_place_px.L"] == pytest.approx(np.linalg.norm(px - usual, axis=1).mean())
+    assert {"features.recon_vs_mean", "features.images_per_s", "features.seconds_per_iteration"} <= set(m)
     curve = client.get_metric_history(result.run_id, "features.curve.heldout_mse")
     assert len(curve) == cfg.features.iterations
     assert curve[-1].value < curve[0].value  # training reduced the held-out error
@@ -110,18 +119,29 @@ def test_the_features_stage_logs_per_tool_metrics_figures_and_a_recording(traine
     rows = entity_rows(rrd)
     assert rows["/L/reconstruction"] == cfg.features.record_sequences * cfg.babble.samples
     assert rows["/T/features"] == rows["/T/image"]
-    # the babbling it needed ran as nested runs of the features run
-    children = client.search_runs([run.info.experiment_id],
-                                  filter_string=f"tags.mlflow.parentRunId = '{result.run_id}'")
-    assert sorted(r.data.tags["tba.tool"] for r in children) == sorted(["bare", "I", "T", "L", "J", "Y", "C"])
+
+
+def test_the_autoencoder_reconstructs_better_than_the_mean_image(make_cfg):
+    cfg = make_cfg("stage=features", "features.optimizer=adam", "features.iterations=100", "features.adam.lr=3e-3",
+                   "features.eval_tools=[L]")
+    m = stage.run(cfg, quiet=True).metrics
+    for t in ("bare", "I", "T", "L"):
+        assert m[f"features.recon_mse.{t}"] < 0.8 * m[f"features.mean_image_mse.{t}"], t
 
 
 def test_rerunning_the_features_stage_is_a_cache_hit(trained):
     cfg, result = trained
-    again = stage.run(cfg, quiet=True)
+    feature_cfg = cfg.copy()
+    feature_cfg.stage = "features"
+    again = stage.run(feature_cfg, quiet=True)
     assert again.cache_hit and again.cache_key == result.cache_key
     assert torch.equal(again.extractor.params, result.extractor.params)
-    assert all(r.cache_hit for r in again.data.values())
+    # evaluating another tool reuses the trained extractor
+    more = feature_cfg.copy()
+    more.features.eval_tools = ["L", "C", "J"]
+    other = stage.run(more, quiet=True)
+    assert not other.cache_hit and other.cache_key == result.cache_key and "features.recon_mse.J" in other.metrics
+    assert torch.equal(other.extractor.params, result.extractor.params)
 
 
 def test_the_som_stage_logs_its_reference_vectors(make_cfg):
@@ -136,9 +156,9 @@ def test_the_som_stage_logs_its_reference_vectors(make_cfg):
 
 
 def test_features_config_mistakes_are_named(make_cfg):
-    with pytest.raises(ConfigError, match="som.rows . som.cols"):
-        stage.validate(make_cfg("features=som", "features.n_features=16"))
+    with pytest.raises(ConfigError, match="som.rows . features.som.cols"):
+        validate(make_cfg("features=som", "features.n_features=16"))
     with pytest.raises(ConfigError, match="unknown tool 'spoon'.*bare"):
-        stage.validate(make_cfg("features.tools=[bare,spoon]"))
-    with pytest.raises(ConfigError, match="features.optimizer"):
-        stage.validate(make_cfg("features.optimizer=sgd"))
+        validate(make_cfg("features.tools=[bare,spoon]"))
+    with pytest.raises(ConfigCompositionException, match="features.optimizer"):
+        make_cfg("features.optimizer=sgd")

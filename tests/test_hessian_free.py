@@ -7,8 +7,16 @@ import pytest
 import torch
 from torch.func import hessian, jacrev
 
+from omegaconf import OmegaConf
+
+from tba.config import HFConfig
 from tba.features import autoencoder as ae
 from tba.features import hessian_free as hf
+
+
+def settings(**overrides) -> hf.HFSettings:
+    """The configured defaults (HFConfig), with overrides."""
+    return hf.HFSettings.from_config(OmegaConf.structured(HFConfig), **overrides)
 
 @pytest.fixture(autouse=True)
 def _float64():
@@ -61,8 +69,8 @@ def _ill_conditioned_least_squares():
 def test_one_hf_step_beats_the_best_gradient_step_on_an_ill_conditioned_problem():
     output, loss, theta, optimum = _ill_conditioned_least_squares()
     f = lambda t: float(loss(output(t, None), None))  # noqa: E731
-    settings = hf.HFSettings(damping=1e-3, max_cg=50)
-    new, info = hf.step(theta, hf.HFState(damping=1e-3), settings, output, loss, None, None)
+    new, info = hf.step(theta, hf.HFState(damping=1e-3), settings(damping=1e-3, max_cg=50, weight_decay=0.0),
+                        output, loss, None, None)
     g = torch.func.grad(lambda t: loss(output(t, None), None))(theta)
     best_gradient_step = min(f(theta - lr * g) for lr in np.logspace(-4, 2, 400))
     assert info.accepted
@@ -74,15 +82,15 @@ def test_one_hf_step_beats_the_best_gradient_step_on_an_ill_conditioned_problem(
 
 def test_damping_rises_after_a_rejected_step_and_falls_after_a_good_one():
     output, loss, theta, _ = _ill_conditioned_least_squares()
-    settings = hf.HFSettings(max_cg=50)
+    s = settings(max_cg=50, weight_decay=0.0)
     # a quadratic objective agrees with its model: rho ~ 1, lambda drops by 2/3
     state = hf.HFState(damping=1.0)
-    _, good = hf.step(theta, state, settings, output, loss, None, None)
+    _, good = hf.step(theta, state, s, output, loss, None, None)
     assert good.accepted and good.rho > 0.75 and state.damping == pytest.approx(1.0 * 2 / 3)
     # a curvature batch that badly underestimates the true curvature: the step overshoots
     fake_output = lambda t, batch: output(t, batch) * (1.0 if batch is None else 0.05)  # noqa: E731
     state = hf.HFState(damping=1e-4)
-    new, bad = hf.step(theta, state, settings, fake_output, loss, None, "curvature")
+    new, bad = hf.step(theta, state, s, fake_output, loss, None, "curvature")
     assert not bad.accepted and torch.equal(new, theta)
     assert bad.rho < 0.25 and state.damping == pytest.approx(1e-4 * 1.5)
 
@@ -92,8 +100,41 @@ def test_cg_stops_on_relative_progress_before_its_iteration_cap():
     Q, _ = torch.linalg.qr(torch.randn(300, 300, generator=gen))
     A_mat = Q @ torch.diag(torch.logspace(0, 3, 300)) @ Q.T
     b = torch.randn(300, generator=gen)
-    saved, iters = hf.conjugate_gradient(lambda v: A_mat @ v, b, torch.zeros(300), torch.ones(300), 1000, 5e-4, 1.3)
-    assert 10 < iters < 300
+    saved, iters, stop = hf.conjugate_gradient(lambda v: A_mat @ v, b, torch.zeros(300), torch.ones(300), 1000, 5e-4,
+                                               1.3)
+    assert 10 < iters < 300 and stop == "progress"
     phis = [phi for _, _, phi in saved]
     assert all(a >= b for a, b in zip(phis, phis[1:]))  # the quadratic falls monotonically
     assert [i for i, _, _ in saved][:4] == [1, 2, 3, 4]  # saved at ceil(1.3 ** j)
+
+
+def test_backtracking_keeps_an_earlier_cg_iterate_when_later_ones_overshoot():
+    # z = sin(X theta): the Gauss-Newton model is linear least squares, whose minimiser lies
+    # where the sine has long turned over, so CG's last iterates are worse than earlier ones
+    _, _, theta, _ = _ill_conditioned_least_squares()
+    gen = torch.Generator().manual_seed(3)
+    X = torch.linalg.qr(torch.randn(40, 40, generator=gen))[0][:, :10] @ torch.diag(torch.logspace(0, 2, 10))
+    y = 3 * torch.randn(40, generator=gen)
+    output = lambda t, batch: torch.sin(X @ t)  # noqa: E731
+    loss = lambda z, batch: 0.5 * ((z - y) ** 2).sum() / len(y)  # noqa: E731
+    s = settings(max_cg=100, weight_decay=0.0)
+    A = hf.gauss_newton_operator(output, loss, theta, None)
+    g = torch.func.grad(lambda t: loss(output(t, None), None))(theta)
+    saved, _, _ = hf.conjugate_gradient(lambda v: A(v) + 1e-6 * v, -g, torch.zeros(10), torch.ones(10), 100,
+                                        s.cg_eps, s.backtrack)
+    f = lambda t: float(loss(output(t, None), None))  # noqa: E731
+    new, info = hf.step(theta, hf.HFState(damping=1e-6), s, output, loss, None, None)
+    assert info.chosen_iteration < info.cg_iterations, "backtracking should have kept an earlier iterate"
+    assert info.accepted and f(new) < f(theta + saved[-1][1]) < f(theta)
+
+
+def test_a_warm_start_that_points_uphill_is_reset_to_zero():
+    output, loss, theta, _ = _ill_conditioned_least_squares()
+    g = torch.func.grad(lambda t: loss(output(t, None), None))(theta)
+    s = settings(max_cg=50, weight_decay=0.0)
+    downhill = hf.HFState(damping=1e-3, direction=-1e-3 * g)  # a short step downhill
+    _, info = hf.step(theta, downhill, s, output, loss, None, None)
+    assert info.warm_started
+    uphill = hf.HFState(damping=1e-3, direction=g)  # along the gradient: uphill on the new model
+    _, info = hf.step(theta, uphill, s, output, loss, None, None)
+    assert not info.warm_started and info.accepted

@@ -7,11 +7,15 @@ import pytest
 import torch
 
 from tba.artifacts import ArtifactError
-from tba.model import fit, pb as pb_analysis
+from tba.model import checkpoint, fit, recognition
+from tba.model import pb as pb_analysis
 from tba.model.mtrnn import MTRNN, Sizes, connectivity, prediction_loss
-from tba.stages import body as body_stage
 
 TINY = Sizes(io=2, fast=1, slow=1, pb=1, tau_io=2.0, tau_fast=5.0, tau_slow=70.0)
+
+
+def sizes(io: int, fast: int, slow: int, pb: int, tau_slow: float = 70.0) -> Sizes:
+    return Sizes(io=io, fast=fast, slow=slow, pb=pb, tau_io=2.0, tau_fast=5.0, tau_slow=tau_slow)
 
 
 def sig(x):
@@ -50,7 +54,7 @@ def test_forward_follows_the_leaky_integrator_equation_by_hand():
 
 def test_with_zero_pb_weights_pb_has_no_effect_and_gradients_reach_cs0_and_pb():
     gen = torch.Generator().manual_seed(0)
-    model = MTRNN(Sizes(io=4, fast=6, slow=3, pb=2), gen)
+    model = MTRNN(sizes(4, 6, 3, 2), gen)
     teacher = torch.rand(3, 8, 4, generator=gen)
     cs0 = torch.zeros(3, 3, requires_grad=True)
     with torch.no_grad():
@@ -80,7 +84,7 @@ def _two_tool_sequences(n_per: int = 12, T: int = 20):
 
 def test_pb_training_separates_two_synthetic_tools_and_leaves_the_body_bit_identical():
     seqs, labels = _two_tool_sequences()
-    model = MTRNN(Sizes(io=4, fast=12, slow=3, pb=2), torch.Generator().manual_seed(0))
+    model = MTRNN(sizes(4, 12, 3, 2), torch.Generator().manual_seed(0))
     n = len(seqs)
     # body phase on tool a only
     cs0 = torch.zeros(n // 2, 3)
@@ -100,15 +104,15 @@ def test_pb_training_separates_two_synthetic_tools_and_leaves_the_body_bit_ident
 
 
 def test_checkpoints_round_trip_without_pickle_and_refuse_other_sizes(tmp_path):
-    model = MTRNN(Sizes(io=4, fast=6, slow=3, pb=2), torch.Generator().manual_seed(0))
-    path = body_stage.save_checkpoint(tmp_path / "m.npz", model, {"cs0": np.zeros((2, 3), np.float32)}, {})
+    model = MTRNN(sizes(4, 6, 3, 2), torch.Generator().manual_seed(0))
+    path = checkpoint.save(tmp_path / "m.npz", model, {"cs0": np.ones((2, 3), np.float32)}, {})
     with np.load(path, allow_pickle=False) as npz:
         assert {"W", "b", "V", "cs0"} <= set(npz.files)
-    other = MTRNN(Sizes(io=4, fast=6, slow=3, pb=2))
-    body_stage.load_checkpoint(path, other)
-    assert torch.equal(other.W, model.W)
+    other = MTRNN(sizes(4, 6, 3, 2))
+    arrays, _ = checkpoint.load(path, other)
+    assert torch.equal(other.W, model.W) and np.array_equal(arrays["cs0"], np.ones((2, 3)))
     with pytest.raises(ArtifactError, match="fast: checkpoint 6, config 7"):
-        body_stage.load_checkpoint(path, MTRNN(Sizes(io=4, fast=7, slow=3, pb=2)))
+        checkpoint.load(path, MTRNN(sizes(4, 7, 3, 2)))
 
 
 def test_silhouette_matches_a_hand_computed_case():
@@ -118,3 +122,96 @@ def test_silhouette_matches_a_hand_computed_case():
     # point 2: a = 2, b = mean(10, 9) = 9.5 -> 7.5/9.5; point 3: a = 2, b = 11.5 -> 9.5/11.5
     expected = np.mean([10 / 11, 9 / 10, 7.5 / 9.5, 9.5 / 11.5])
     assert pb_analysis.silhouette(x, labels) == pytest.approx(expected)
+
+
+def test_sklearn_silhouette_and_pca_agree_with_direct_computations():
+    rng = np.random.default_rng(0)
+    x = np.vstack([rng.normal(0, 1, (20, 3)), rng.normal(4, 1, (15, 3))])
+    labels = np.array(["a"] * 20 + ["b"] * 15)
+    d = np.linalg.norm(x[:, None] - x[None], axis=-1)
+    own = labels[:, None] == labels[None]
+    a = (d * own).sum(1) / (own.sum(1) - 1)
+    b = (d * ~own).sum(1) / (~own).sum(1)
+    assert pb_analysis.silhouette(x, labels) == pytest.approx(np.mean((b - a) / np.maximum(a, b)))
+    coords, comps, ratio = pb_analysis.pca(x)
+    centred = x - x.mean(0)
+    _, sv, vt = np.linalg.svd(centred, full_matrices=False)
+    assert np.allclose(np.abs(comps), np.abs(vt[:2])) and np.allclose(ratio, sv[:2] ** 2 / (sv ** 2).sum())
+    assert np.allclose(np.abs(coords), np.abs(centred @ vt[:2].T))
+
+
+def test_the_closed_loop_reads_only_the_first_teacher_frame():
+    gen = torch.Generator().manual_seed(0)
+    model = MTRNN(sizes(4, 6, 3, 2), gen)
+    teacher = torch.rand(3, 8, 4, generator=gen)
+    other = teacher.clone()
+    other[:, 1:] = torch.rand(3, 7, 4, generator=gen)  # a different future
+    cs0, pbv = torch.randn(3, 3, generator=gen), torch.randn(3, 2, generator=gen)
+    with torch.no_grad():
+        assert torch.equal(model(teacher, cs0, pbv, 1.0), model(other, cs0, pbv, 1.0))
+        assert not torch.equal(model(teacher, cs0, pbv, 0.5), model(other, cs0, pbv, 0.5))
+        # closed loop may run past the teacher; open loop may not
+        assert model(teacher[:, :1], cs0, pbv, 1.0, steps=12).shape == (3, 12, 4)
+    with pytest.raises(ValueError, match="only closed loop"):
+        model(teacher[:, :2], cs0, pbv, 0.5, steps=5)
+
+
+def test_shapes_that_would_broadcast_are_refused():
+    model = MTRNN(sizes(4, 6, 3, 2))
+    teacher = torch.rand(3, 8, 4)
+    pred = model(teacher, torch.zeros(3, 3), torch.zeros(3, 2), 0.5)
+    with pytest.raises(ValueError, match="need a teacher of shape"):
+        prediction_loss(pred, teacher[:, :2])  # a 2-frame teacher against 7 predicted steps
+    with pytest.raises(ValueError, match="need a teacher of shape"):
+        prediction_loss(pred, teacher[:1])  # one sequence would broadcast over three
+    with pytest.raises(ValueError, match="cs0"):
+        model(teacher, torch.zeros(1, 3), torch.zeros(3, 2), 0.5)
+
+
+def _planted(B: int = 16, T: int = 20):
+    """Sequences generated closed loop by a random MTRNN from known PB and Cs(0)."""
+    gen = torch.Generator().manual_seed(0)
+    model = MTRNN(sizes(6, 12, 3, 2, tau_slow=8.0), gen)
+    with torch.no_grad():
+        model.W.mul_(4)
+        model.V.normal_(0, 1.0, generator=gen)
+        pb = torch.rand(B, 2, generator=gen) * 2 - 1
+        cs0 = torch.randn(B, 3, generator=gen) * 2
+        x0 = torch.rand(B, 1, 6, generator=gen)
+        y = model(x0, cs0, pb, 1.0, steps=T - 1)
+    return model, torch.cat([x0, y], 1), pb, cs0
+
+
+def test_recognition_recovers_a_planted_pb_and_cs0_with_the_weights_fixed():
+    model, data, pb, cs0 = _planted()
+    W = model.W.detach().clone()
+    r = recognition.recognise(model, data, 1500, 0.05, 0.5)
+    assert torch.equal(model.W, W)
+    assert (r.pb - pb).abs().mean() < 0.05 * pb.abs().mean()
+    assert np.corrcoef(r.cs0.numpy().ravel(), cs0.numpy().ravel())[0, 1] > 0.95
+    # a given Cs(0) stays as it is
+    fixed = recognition.recognise(model, data, 50, 0.05, 0.5, cs0=cs0)
+    assert torch.equal(fixed.cs0, cs0)
+
+
+def test_prefix_recognition_never_sees_the_steps_it_is_scored_on():
+    model, data, _, _ = _planted(B=6)
+    other = data.clone()
+    other[:, 6:] = torch.rand_like(other[:, 6:])  # change everything after a 5-step prefix
+    score_a, ra = recognition.prefix_scores(model, data, 200, 0.05, 0.5, prefix=5)
+    score_b, rb = recognition.prefix_scores(model, other, 200, 0.05, 0.5, prefix=5)
+    assert torch.equal(ra.pb, rb.pb) and torch.equal(ra.cs0, rb.cs0)  # recognition read the prefix only
+    assert score_b > 10 * score_a  # ... and the score is of the part it did not read
+
+
+def test_training_progress_is_silent_off_a_terminal_and_in_ci(capsys, monkeypatch):
+    from tba import progress
+
+    model, data, _, _ = _planted(B=2)
+    recognition.recognise(model, data, 20, 0.05, 0.5)
+    assert capsys.readouterr().err == ""  # pytest's stderr is no terminal
+    monkeypatch.setenv("CI", "true")
+    monkeypatch.setattr("sys.stderr.isatty", lambda: True, raising=False)
+    assert not progress.enabled()
+    monkeypatch.delenv("CI")
+    assert progress.enabled()

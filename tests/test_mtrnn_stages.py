@@ -1,57 +1,68 @@
-"""The body and tools stages end to end at tiny scale: caching, tracking, frozen body."""
+"""The body and tools stages end to end at tiny scale: one split, caching, tracking, frozen body."""
 
 from __future__ import annotations
+
+import shutil
 
 import mlflow
 import numpy as np
 import pytest
 import torch
 
-from tba.config import ConfigError
+from tba import artifacts, cache
+from tba.artifacts import ArtifactError
+from tba.model import pb as pb_analysis
 from tba.recording import entity_rows
+from tba.sim import dataset
+from tba.stages import babble as babble_stage
 from tba.stages import body as body_stage
+from tba.stages import features as features_stage
 from tba.stages import tools as tools_stage
 
 
-@pytest.fixture(scope="module")
-def tools_run(tmp_path_factory, tracking_uri):
-    from tests.conftest import compose_config
-
-    tmp = tmp_path_factory.mktemp("mtrnn")
-    cfg = compose_config("stage=tools", "scale=tiny", "babble.workers=1", f"paths.cache={tmp / 'cache'}",
-                         f"paths.runs={tmp / 'runs'}", f"tracking.uri={tracking_uri}",
-                         "mtrnn.recognize_tools=[L,C]", "features.eval_tools=[L,C]")
-    return cfg, tools_stage.run(cfg, quiet=True)
+def _children(client, run_id: str) -> list:
+    run = client.get_run(run_id)
+    return client.search_runs([run.info.experiment_id], filter_string=f"tags.mlflow.parentRunId = '{run_id}'")
 
 
-def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tools_run):
-    cfg, result = tools_run
+def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tiny_pipeline):
+    cfg, result = tiny_pipeline
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
     run = client.get_run(result.run_id)
     assert run.info.status == "FINISHED"
     m = run.data.metrics
-    assert -1.0 <= m["pb.silhouette"] <= 1.0
+    # the logged silhouette is the one of the stored PB values (recomputed independently)
+    assert m["pb.silhouette"] == pytest.approx(pb_analysis.silhouette(result.pb, result.tool))
     for t in ("bare", "I", "T", "L", "C"):
-        assert f"pb.variance.{t}" in m
+        assert m[f"pb.variance.{t}"] == pytest.approx(result.pb[result.tool == t].var(0, ddof=1).sum())
     assert result.pb.shape == (4 * 5, cfg.mtrnn.pb)  # 4 sequences per tool, 3 trained + 2 recognised
-    assert list(result.recognised) == [False] * 12 + [True] * 8
+    assert list(result.role[result.tool == "L"]) == ["unseen"] * 4
+    assert sorted(result.role[result.tool == "T"]) == ["heldout"] + ["train"] * 3
+    assert {"pb.train_mse", "pb.heldout_mse", "pb.recognition_mse.unseen"} <= set(m)
     figures = {a.path for a in client.list_artifacts(result.run_id, "figures")}
     assert "figures/pb_pca.png" in figures
-    table = client.download_artifacts(result.run_id, "tables/pb_variance.md")
-    text = open(table).read()
+    text = open(client.download_artifacts(result.run_id, "tables/pb_variance.md")).read()
     assert "| L | recognised | 4 |" in text and "| T | trained | 4 |" in text
     rows = entity_rows(client.download_artifacts(result.run_id, "recordings/tools.rrd"))
     assert rows["/closed_loop/image"] == rows["/actual/image"] > 0
-    # body ran nested in the tools run, with its own metrics
-    body_runs = client.search_runs([run.info.experiment_id],
-                                   filter_string=f"tags.mlflow.parentRunId = '{result.run_id}' and tags.`tba.stage` = 'body'")
+    # body ran nested in the tools run, features in body, babbling once per tool in features
+    body_runs = [r for r in _children(client, result.run_id) if r.data.tags["tba.stage"] == "body"]
     assert len(body_runs) == 1
     bm = body_runs[0].data.metrics
-    assert bm["body.heldout_mse.open_loop"] < 0.25 and "body.heldout_mse.closed_loop" in bm
+    assert {"body.heldout_mse", "body.baseline.hold_prefix_mse", "body.heldout_mse.full_fit_open_loop"} <= set(bm)
+    # training fits the bare-hand sequences better than their mean sequence does
+    assert bm["body.train_mse.open_loop"] < bm["body.baseline.mean_sequence_mse"]
+    features_runs = _children(client, body_runs[0].info.run_id)
+    assert [r.data.tags["tba.stage"] for r in features_runs] == ["features"]
+    babble_runs = _children(client, features_runs[0].info.run_id)
+    assert sorted(r.data.tags["tba.tool"] for r in babble_runs) == sorted(["bare", "I", "T", "L", "C"])
+    every_babble_run = client.search_runs([run.info.experiment_id], filter_string="tags.`tba.stage` = 'babble'")
+    mine = [r for r in every_babble_run if r.data.tags.get("mlflow.parentRunId") == features_runs[0].info.run_id]
+    assert len(mine) == 5  # each tool babbled (or read) once for the whole pipeline
 
 
-def test_the_tools_phase_leaves_every_body_weight_bit_identical(tools_run, monkeypatch):
-    cfg, _ = tools_run
+def test_the_tools_phase_leaves_every_body_weight_bit_identical(tiny_pipeline, monkeypatch):
+    cfg, _ = tiny_pipeline
     body = body_stage.run(cfg, quiet=True)
     stored = body.path.read_bytes()
     calls = []
@@ -67,28 +78,121 @@ def test_the_tools_phase_leaves_every_body_weight_bit_identical(tools_run, monke
     c = cfg.copy()
     c.mtrnn.pb_epochs = 61  # a new tools entry: PB training runs again (body is a cache hit)
     tools_stage.run(c, quiet=True)
-    assert calls and all(call["W"] and call["b"] for call in calls)  # PB training and recognition alike
+    assert len(calls) >= 3  # PB training, recognition, prefix recognition
+    assert all(call["W"] and call["b"] for call in calls)
     assert any(not call["V"] for call in calls)  # ... while the PB weights did learn
     assert body.path.read_bytes() == stored
 
 
-def test_rerunning_body_and_tools_is_a_cache_hit(tools_run):
-    cfg, result = tools_run
+def test_a_cache_hit_redoes_no_work_and_babbles_nothing(tiny_pipeline, monkeypatch):
+    cfg, result = tiny_pipeline
+    from tba.features import extractor as fx
+    from tba.model import fit
+    from tba.sim import babble as sim_babble
+
+    calls = []
+    for module, name in ((fit, "fit"), (fx, "extract"), (sim_babble, "simulate")):
+        real = getattr(module, name)
+        monkeypatch.setattr(module, name, lambda *a, _n=name, _r=real, **k: calls.append(_n) or _r(*a, **k))
     again = tools_stage.run(cfg, quiet=True)
-    assert again.cache_hit and again.cache_key == result.cache_key
-    assert np.array_equal(again.pb, result.pb)
-    assert body_stage.run(cfg, quiet=True).cache_hit
+    assert calls == []
+    assert again.cache_hit and again.cache_key == result.cache_key and np.array_equal(again.pb, result.pb)
+    client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
+    assert _children(client, again.run_id) == []  # no upstream stage ran
+    hit = client.get_run(again.run_id)
+    assert hit.data.tags["tba.cache_hit"] == "true"
+    assert hit.data.metrics == client.get_run(result.run_id).data.metrics
+    assert {a.path for a in client.list_artifacts(again.run_id, "figures")} == {"figures/pb_pca.png"}
+
+
+@pytest.mark.parametrize("select", ["all", "contact"])
+def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, select):
+    cfg = make_cfg("stage=tools", f"babble.select={select}", "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]",
+                   "babble.sequences_per_pose=5", "split.heldout_fraction=0.3", "mtrnn.pb_epochs=5",
+                   "mtrnn.body_epochs=5", "mtrnn.recognition_epochs=5", "features.iterations=1")
+    for t in ("bare", "I", "T"):  # make a contact selection actually select
+        arrays = babble_stage.run(features_stage.tool_cfg(cfg, t), quiet=True).arrays
+        assert 0 < arrays["contact"].any(1).sum() < len(arrays["contact"]) or select == "all"
+    tools = tools_stage.run(cfg, quiet=True)
+    body, feat = tools.body, tools.body.features
+    f_train, f_held = features_stage.splits(cfg, feat.data)
+    used = {  # tool -> stage -> (trained on, held out)
+        t: {"features": (set(f_train[t]), set(f_held[t])),
+            "tools": (set(tools.seq[(tools.tool == t) & (tools.role == "train")]),
+                      set(tools.seq[(tools.tool == t) & (tools.role == "heldout")]))}
+        for t in ("bare", "I", "T")}
+    used["bare"]["body"] = (set(body.train), set(body.heldout))
+    for t, stages in used.items():
+        trained = set().union(*(tr for tr, _ in stages.values()))
+        held = set().union(*(he for _, he in stages.values()))
+        assert trained and held and not trained & held, (t, stages)
+    if select == "contact":
+        touched = set(np.flatnonzero(feat.data["bare"].arrays["contact"].any(1)))
+        assert set(body.train) | set(body.heldout) <= touched
+
+
+def test_cache_keys_keep_the_order_of_tools_and_a_hit_checks_what_it_holds(tiny_pipeline, make_cfg):
+    cfg, result = tiny_pipeline
+    swapped = cfg.copy()
+    swapped.mtrnn.recognize_tools = ["C", "L"]
+    assert tools_stage.cache_key(swapped) != result.cache_key
+    # an entry whose contents disagree with the config is refused, naming what differs
+    arrays, meta = artifacts.load_arrays(result.path)
+    tampered = cfg.copy()
+    tampered.paths.cache = str(result.path.parents[3] / "tampered")
+    target = cache.entry(tampered.paths.cache, "tools", tools_stage.cache_key(tampered)) / "tools.npz"
+    artifacts.save_arrays(target, arrays, {**meta, "unseen": ["C", "L"]})
+    for name in ("features", "body", "babble", "extractor"):  # the upstream entries, shared by copying
+        shutil.copytree(result.path.parents[2] / name, target.parents[2] / name, dirs_exist_ok=True)
+    with pytest.raises(ArtifactError, match=r"holds unseen=\['C', 'L'\] but the config asks for \['L', 'C'\]"):
+        tools_stage.run(tampered, quiet=True)
+
+
+def test_a_change_in_the_code_that_computes_a_stage_changes_its_key(make_cfg, monkeypatch):
+    cfg = make_cfg("stage=tools")
+    before = {s.STAGE: s.cache_key(cfg) for s in (babble_stage, features_stage, body_stage, tools_stage)}
+    real = cache.source_text
+
+    def edited(module: str) -> bytes:
+        return real(module) + (b"\n# edited\n" if module == "tba.model.mtrnn" else b"")
+
+    monkeypatch.setattr(cache, "source_text", edited)
+    cache._hash_of.cache_clear()
+    try:
+        after = {s.STAGE: s.cache_key(cfg) for s in (babble_stage, features_stage, body_stage, tools_stage)}
+    finally:
+        cache._hash_of.cache_clear()
+    assert after["babble"] == before["babble"] and after["features"] == before["features"]
+    assert after["body"] != before["body"] and after["tools"] != before["tools"]
+
+
+def test_the_body_key_is_built_from_what_determines_the_body_only(make_cfg):
+    base = body_stage.cache_key(make_cfg("stage=tools"))
+    for later in ("mtrnn.pb_epochs=7", "mtrnn.recognize_tools=[L]", "mtrnn.tools_cs0=learn", "tracking.record_sequences=1",
+                  "features.eval_tools=[C]", "mtrnn.record_sequences=0", "babble.workers=2"):
+        assert body_stage.cache_key(make_cfg("stage=tools", later)) == base, later
+    for own in ("mtrnn.fast=7", "split.seed=3", "babble.select=contact", "seed=1", "features.iterations=4"):
+        assert body_stage.cache_key(make_cfg("stage=tools", own)) != base, own
+
+
+def test_tools_cs0_learn_fits_cs0_next_to_pb(tiny_pipeline):
+    cfg, result = tiny_pipeline
+    learn = cfg.copy()
+    learn.mtrnn.tools_cs0 = "learn"
+    learnt = tools_stage.run(learn, quiet=True)
+    twins = result.body.cs0_by_sequence[result.seq]
+    assert np.allclose(result.cs0, twins)  # "body": each sequence keeps its bare-hand twin's Cs(0)
+    train = learnt.role == "train"
+    assert not np.allclose(learnt.cs0[train], result.body.cs0_by_sequence[learnt.seq[train]], atol=1e-4)
+    assert learnt.metrics["pb.train_mse"] <= result.metrics["pb.train_mse"] * 1.05
 
 
 def test_contact_selection_learns_from_touching_sequences_only(make_cfg):
-    from tba.stages import babble
-
     cfg = make_cfg("tool=bare")
-    arrays = babble.run(cfg, quiet=True).arrays
-    arrays["contact"][0] = False  # a sequence without any touch
-    assert 0 not in body_stage.selected(arrays, "contact")
-    assert list(body_stage.selected(arrays, "all")) == list(range(len(arrays["contact"])))
-    with pytest.raises(ConfigError, match="babble.select"):
-        body_stage.validate(make_cfg("babble.select=some"))
-    with pytest.raises(ConfigError, match="mtrnn.feedback"):
-        body_stage.validate(make_cfg("mtrnn.feedback=1.0"))
+    arrays = babble_stage.run(cfg, quiet=True).arrays
+    arrays["contact"][:] = False
+    arrays["contact"][0, 3] = True  # one sequence with a touch
+    assert list(dataset.selected(arrays, "contact")) == [0]
+    assert list(dataset.selected(arrays, "all")) == list(range(len(arrays["contact"])))
+    train, held = dataset.partition(arrays, cfg.split, "contact")
+    assert set(train) | set(held) == {0}

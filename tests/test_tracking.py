@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import os
+import socket
 import subprocess
+import sys
+import time
 from pathlib import Path
 
 import mlflow
@@ -36,9 +40,8 @@ def test_babble_run_logs_config_tags_and_metrics(finished):
     for name in ("babble.frames_per_s", "babble.contact_fraction", "babble.moved_fraction"):
         assert name in m
     assert m["babble.frames"] == 40 and m["babble.frames_per_s"] > 0
-    assert 0.0 <= m["babble.contact_fraction"] <= 1.0 and 0.0 <= m["babble.moved_fraction"] <= 1.0
-    touched = result.arrays["contact"].any(axis=1).mean()
-    assert m["babble.contact_fraction"] == pytest.approx(touched)
+    assert m == pytest.approx({**stage.summarize(result.arrays), **{k: m[k] for k in m if k.startswith(
+        ("babble.seconds", "babble.frames_per_s", "babble.workers"))}})
 
 
 def test_babble_run_logs_contact_sheet_and_recording(finished):
@@ -66,3 +69,40 @@ def test_a_cache_hit_is_still_one_run_tagged_as_such(finished, make_cfg):
     assert run.data.tags["tba.cache_hit"] == "true" and run.info.status == "FINISHED"
     assert run.data.metrics["babble.contact_fraction"] == pytest.approx(
         client.get_run(result.run_id).data.metrics["babble.contact_fraction"])
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _tba(tmp_path: Path, uri: str, *args: str, **kw) -> subprocess.Popen:
+    env = {**os.environ, "MLFLOW_TRACKING_URI": uri}
+    return subprocess.Popen([str(Path(sys.executable).parent / "tba"), *args, "scale=tiny", "babble.workers=1",
+                             f"paths.cache={tmp_path / 'cache'}", f"hydra.run.dir={tmp_path / 'outputs'}"],
+                            cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            stdin=subprocess.DEVNULL, **kw)
+
+
+def test_an_unreachable_tracking_server_fails_within_seconds_naming_it(tmp_path):
+    uri = f"http://127.0.0.1:{_free_port()}"
+    start = time.perf_counter()
+    proc = _tba(tmp_path, uri, "stage=babble")
+    _, err = proc.communicate(timeout=120)
+    seconds = time.perf_counter() - start
+    assert proc.returncode == 2 and uri in err and "does not answer" in err and "Traceback" not in err
+    assert seconds < 30, f"took {seconds:.0f} s"
+    assert not (tmp_path / "cache").exists()
+
+
+def test_several_processes_on_one_fresh_sqlite_store_all_keep_their_runs(tmp_path):
+    uri = f"sqlite:///{tmp_path / 'fresh.db'}"
+    procs = [_tba(tmp_path, uri, "stage=babble", f"tool={t}") for t in ("bare", "I", "T")]
+    outs = [p.communicate(timeout=600) for p in procs]
+    for p, (_, err) in zip(procs, outs):
+        assert p.returncode == 0, err
+    client = mlflow.MlflowClient(tracking_uri=uri)
+    runs = client.search_runs([client.get_experiment_by_name("tba").experiment_id])
+    assert sorted(r.data.tags["tba.tool"] for r in runs) == ["I", "T", "bare"]
+    assert all(r.info.status == "FINISHED" and "babble.contact_fraction" in r.data.metrics for r in runs)

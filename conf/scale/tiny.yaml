@@ -1,5 +1,6 @@
 # @package _global_
-# Smoke-test size (the test suite uses it): the full protocol with few, short sequences.
+# Smoke-test size (the test suite uses it): the full protocol with few, short sequences
+# and a small autoencoder, through the same code as the paper scale.
 babble:
   sequences_per_pose: 2
   samples: 10
@@ -16,3 +17,4 @@ mtrnn:
   body_epochs: 60
   pb_epochs: 60
   recognition_epochs: 30
+  prefix_steps: 3

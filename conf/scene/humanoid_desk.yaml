@@ -1,4 +1,4 @@
-# Humanoid upper body at a desk (DESIGN.md section 3). Link sizes follow an adult human
+# Humanoid upper body at a desk (docs/method.md, "Babbling"). Link sizes follow an adult human
 # (ACTROID-like; assumed). The arm plane is 0.13 m above the desk so the links pass over
 # the 0.08 m object; the hand hangs down to 3 cm above the desk.
 arm:

@@ -1,4 +1,4 @@
-"""Deep sand-glass autoencoder (DESIGN.md section 5), as pure functions of a flat parameter vector.
+"""Deep sand-glass autoencoder (docs/method.md, "Features"), as pure functions of a flat parameter vector.
 
 Encoder 768 -> 1000 -> 500 -> 250 -> 25 and its mirror, logistic units everywhere. The
 parameters live in one flat vector so that second-order optimisers (hessian_free.py) can

@@ -28,7 +28,7 @@ so that G is positive semi-definite.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any, Callable, Optional
 
 import torch
@@ -40,18 +40,25 @@ Loss = Callable[[torch.Tensor, Any], torch.Tensor]  # (z, batch) -> scalar
 
 @dataclass
 class HFSettings:
-    damping: float = 45.0  # initial lambda
-    max_cg: int = 250
-    cg_eps: float = 5e-4
-    warm_decay: float = 0.95
-    precond_exponent: float = 0.75
-    backtrack: float = 1.3  # save CG iterates at ceil(backtrack ** j)
-    weight_decay: float = 0.0  # adds weight_decay / 2 * |theta|^2 to the objective
-    boost: float = 1.5
-    drop: float = 2.0 / 3.0
-    armijo: float = 1e-2
-    line_search_steps: int = 20
-    line_search_shrink: float = 0.8
+    """The optimiser's constants; their defaults and meaning: HFConfig in tba/config.py."""
+
+    damping: float  # initial lambda
+    max_cg: int
+    cg_eps: float
+    warm_decay: float
+    precond_exponent: float
+    backtrack: float  # save CG iterates at ceil(backtrack ** j)
+    weight_decay: float  # adds weight_decay / 2 * |theta|^2 to the objective
+    boost: float
+    drop: float
+    armijo: float
+    line_search_steps: int
+    line_search_shrink: float
+
+    @classmethod
+    def from_config(cls, hf, **overrides) -> "HFSettings":
+        """From an HFConfig (the fields of the same names), with keyword overrides."""
+        return cls(**{f.name: overrides.get(f.name, hf[f.name]) for f in fields(cls)})
 
 
 @dataclass
@@ -69,7 +76,9 @@ class StepInfo:
     cg_iterations: int
     chosen_iteration: int
     accepted: bool
-    step_size: float = 1.0  # what the line search kept of the CG step
+    step_size: float  # what the line search kept of the CG step
+    cg_stop: str  # why CG stopped: "progress" (Martens' rule), "max_cg" or "curvature" (indefinite)
+    warm_started: bool  # CG began from the decayed previous direction (else from zero)
 
 
 def objective(output: Output, loss: Loss, theta: torch.Tensor, batch, weight_decay: float) -> torch.Tensor:
@@ -110,8 +119,8 @@ def conjugate_gradient(A: Callable, b: torch.Tensor, x0: torch.Tensor, precond: 
                        max_iters: int, eps: float, save_factor: float):
     """Minimise phi(x) = 1/2 x^T A x - b^T x by preconditioned CG from x0.
 
-    Returns (saved, iterations): saved is [(i, x_i, phi(x_i))] at i = ceil(save_factor ** j)
-    and at the last iteration.
+    Returns (saved, iterations, stop): saved is [(i, x_i, phi(x_i))] at i = ceil(save_factor ** j)
+    and at the last iteration; stop says why CG ended ("progress", "max_cg", "curvature").
     """
     x = x0.clone()
     r = b - A(x)
@@ -121,12 +130,13 @@ def conjugate_gradient(A: Callable, b: torch.Tensor, x0: torch.Tensor, precond: 
     phis: list[float] = []
     saved = []
     next_save, j = 1, 0
-    i = 0
+    i, stop = 0, "max_cg"
     for i in range(1, max_iters + 1):
         Ap = A(p)
         curvature = p.dot(Ap)
         if curvature <= 0:  # only for an indefinite A; G + lambda I never is
             i -= 1
+            stop = "curvature"
             break
         alpha = ry / curvature
         x += alpha * p
@@ -144,10 +154,11 @@ def conjugate_gradient(A: Callable, b: torch.Tensor, x0: torch.Tensor, precond: 
                 next_save = math.ceil(save_factor ** j)
         k = max(10, math.ceil(0.1 * i))
         if i > k and phi < 0 and (phi - phis[i - k - 1]) / phi < k * eps:
+            stop = "progress"
             break
     if not saved or saved[-1][0] != i:
         saved.append((i, x.clone(), phis[-1] if phis else 0.0))
-    return saved, i
+    return saved, i, stop
 
 
 def step(theta: torch.Tensor, state: HFState, settings: HFSettings, output: Output, loss: Loss,
@@ -170,10 +181,12 @@ def step(theta: torch.Tensor, state: HFState, settings: HFSettings, output: Outp
         precond = (diag + lam) ** settings.precond_exponent
     else:
         precond = torch.ones_like(theta)
-    x0 = settings.warm_decay * state.direction if state.direction is not None else torch.zeros_like(theta)
-    if state.direction is not None and float(0.5 * x0.dot(A(x0)) + g.dot(x0)) >= 0:
-        x0 = torch.zeros_like(theta)  # the old direction is uphill on the new model: start afresh
-    saved, iters = conjugate_gradient(A, -g, x0, precond, settings.max_cg, settings.cg_eps, settings.backtrack)
+    warm = state.direction is not None
+    x0 = settings.warm_decay * state.direction if warm else torch.zeros_like(theta)
+    if warm and float(0.5 * x0.dot(A(x0)) + g.dot(x0)) >= 0:
+        x0, warm = torch.zeros_like(theta), False  # the old direction is uphill on the new model: start afresh
+    saved, iters, stop = conjugate_gradient(A, -g, x0, precond, settings.max_cg, settings.cg_eps,
+                                            settings.backtrack)
 
     # backtrack over the saved iterates: walk back from the last while the objective falls
     with torch.no_grad():
@@ -203,4 +216,4 @@ def step(theta: torch.Tensor, state: HFState, settings: HFSettings, output: Outp
     state.damping = lam
     state.direction = saved[-1][1] if accepted else None  # a rejected direction is no warm start
     new_theta = theta + alpha * best_p if accepted else theta
-    return new_theta, StepInfo(f0, f_new if accepted else f0, rho, lam, iters, best_i, accepted, alpha)
+    return new_theta, StepInfo(f0, f_new if accepted else f0, rho, lam, iters, best_i, accepted, alpha, stop, warm)

@@ -8,17 +8,14 @@ scored on held-out ones, makes that a number: the mean pixel distance of its pre
 from __future__ import annotations
 
 import numpy as np
+from sklearn.linear_model import Ridge
 
 
-def fit(features: np.ndarray, targets: np.ndarray, ridge: float = 1e-3) -> np.ndarray:
-    """features (N, F), targets (N, 2) -> weights (F + 1, 2), the last row the bias."""
-    X = np.hstack([features, np.ones((len(features), 1))]).astype(np.float64)
-    reg = ridge * len(X) * np.eye(X.shape[1])
-    reg[-1, -1] = 0.0  # the bias is not shrunk
-    return np.linalg.solve(X.T @ X + reg, X.T @ targets.astype(np.float64))  # (X^T X + r I)^-1 X^T y
+def fit(features: np.ndarray, targets: np.ndarray, ridge: float = 1e-3) -> Ridge:
+    """Ridge regression features (N, F) -> targets (N, 2), penalty ridge * N (the bias unpenalised)."""
+    return Ridge(alpha=ridge * len(features)).fit(features.astype(np.float64), targets.astype(np.float64))
 
 
-def error_px(weights: np.ndarray, features: np.ndarray, targets: np.ndarray) -> float:
+def error_px(model: Ridge, features: np.ndarray, targets: np.ndarray) -> float:
     """Mean Euclidean distance (pixels) between predicted and true positions."""
-    X = np.hstack([features, np.ones((len(features), 1))])
-    return float(np.linalg.norm(X @ weights - targets, axis=1).mean())
+    return float(np.linalg.norm(model.predict(features.astype(np.float64)) - targets, axis=1).mean())

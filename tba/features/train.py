@@ -13,6 +13,7 @@ from typing import Callable, Optional
 
 import torch
 
+from tba import progress
 from tba.features import autoencoder, hessian_free, som
 
 Report = Callable[[dict], None]
@@ -35,10 +36,15 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
     start = time.perf_counter()
     epochs = 0.0
 
+    bar = progress.bar(fc.iterations, f"features dnn/{fc.optimizer.value}",
+                       unit="iteration" if fc.optimizer == "hf" else "epoch")
+
     def record(step: int, train_loss: float, **extra) -> None:
         row = {"step": step, "epochs": epochs, "seconds": time.perf_counter() - start,
                "train_loss": train_loss, "heldout_mse": autoencoder.recon_mse(theta, lay, probe_x), **extra}
         curve.append(row)
+        bar.update(step - bar.n)
+        bar.set_postfix(heldout_mse=f"{row['heldout_mse']:.5f}")
         if report:
             report(row)
 
@@ -47,9 +53,7 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
 
     if fc.optimizer == "hf":
         h = fc.hf
-        settings = hessian_free.HFSettings(damping=h.damping, max_cg=h.max_cg, cg_eps=h.cg_eps,
-                                           warm_decay=h.warm_decay, precond_exponent=h.precond_exponent,
-                                           backtrack=h.backtrack, weight_decay=h.weight_decay)
+        settings = hessian_free.HFSettings.from_config(h)
         state = hessian_free.HFState(damping=h.damping)
         for it in range(1, fc.iterations + 1):
             g_idx = torch.randperm(n, generator=gen)[: h.grad_batch] if 0 < h.grad_batch < n else torch.arange(n)
@@ -88,6 +92,7 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
         theta = theta.detach()
     else:
         raise ValueError(f"features.optimizer must be 'hf' or 'adam', got {fc.optimizer!r}")
+    bar.close()
     return theta, lay, curve
 
 
@@ -96,10 +101,10 @@ def train_som(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
     gen = torch.Generator().manual_seed(fc.seed)
     start = time.perf_counter()
     s = fc.som
-    w, tau = som.train(train_x, s.rows, s.cols, fc.iterations, s.sigma_start, s.sigma_end, gen)
+    w, tau = som.train(train_x, s.rows, s.cols, s.iterations, s.sigma_start, s.sigma_end, gen)
     probe_x = _eval_rows(heldout_x, 2000, gen)
     mse = float(((som.reconstruct(probe_x, w, tau) - probe_x) ** 2).mean())
-    row = {"step": fc.iterations, "epochs": float(fc.iterations), "seconds": time.perf_counter() - start,
+    row = {"step": s.iterations, "epochs": float(s.iterations), "seconds": time.perf_counter() - start,
            "train_loss": float(((som.reconstruct(train_x[:2000], w, tau) - train_x[:2000]) ** 2).mean()),
            "heldout_mse": mse}
     if report:

@@ -1,8 +1,8 @@
-"""BPTT for the MTRNN's three phases: one loop, told which tensors it may change.
+"""BPTT for the MTRNN's phases: one loop, told which tensors it may change.
 
 body:         W, b and each sequence's Cs(0), on bare-hand sequences (PB inert)
-tools:        PB weights V, each sequence's PB and Cs(0); W and b frozen
-recognition:  each sequence's PB and Cs(0); every weight frozen
+tools:        PB weights V, each sequence's PB (and Cs(0) with mtrnn.tools_cs0=learn); W, b frozen
+recognition:  each sequence's PB and/or Cs(0); every weight frozen (tba.model.recognition)
 """
 
 from __future__ import annotations
@@ -12,13 +12,15 @@ from typing import Callable, Optional
 
 import torch
 
+from tba import progress
 from tba.model.mtrnn import MTRNN, prediction_loss
 
 
 def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, train: list[torch.Tensor],
         feedback: float, epochs: int, lr: float, report: Optional[Callable[[dict], None]] = None,
-        report_every: int = 50) -> list[dict]:
-    """Adam on the tensors in `train` (full batch), minimising the prediction error.
+        report_every: int = 50, steps: Optional[int] = None, label: str = "BPTT") -> list[dict]:
+    """Adam on the tensors in `train` (full batch), minimising the prediction error of the
+    first `steps` predictions (default: all T - 1).
 
     teacher (B, T, io); cs0 (B, slow) and pb (B, pb) are updated in place when listed.
     Returns the learning curve [{step, seconds, loss}].
@@ -31,18 +33,22 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
         t.requires_grad_(True)
     opt = torch.optim.Adam(train, lr=lr)
     curve, start = [], time.perf_counter()
+    bar = progress.bar(epochs, label, unit="epoch")
     try:
         for epoch in range(1, epochs + 1):
             opt.zero_grad(set_to_none=True)
-            loss = prediction_loss(model(teacher, cs0, pb, feedback), teacher)
+            loss = prediction_loss(model(teacher, cs0, pb, feedback, steps), teacher)
             loss.backward()
             opt.step()
+            bar.update()
             if epoch % report_every == 0 or epoch == epochs:
                 row = {"step": epoch, "seconds": time.perf_counter() - start, "loss": loss.item()}
                 curve.append(row)
+                bar.set_postfix(loss=f"{row['loss']:.5f}")
                 if report:
                     report(row)
     finally:
+        bar.close()
         for p, flag in zip(frozen, saved):
             p.requires_grad_(flag)
         for t in train:
@@ -51,6 +57,8 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
     return curve
 
 
-def mse(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float) -> float:
+def mse(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float,
+        start: int = 0) -> float:
+    """Prediction MSE of the whole sequence, counting predictions from step `start` on."""
     with torch.no_grad():
-        return prediction_loss(model(teacher, cs0, pb, feedback), teacher).item()
+        return prediction_loss(model(teacher, cs0, pb, feedback), teacher, start).item()

@@ -1,4 +1,4 @@
-"""Multiple-timescale RNN with parametric bias (DESIGN.md section 6), nanoGPT-style.
+"""Multiple-timescale RNN with parametric bias (docs/method.md, "Body model"), nanoGPT-style.
 
 Neuron groups, in this order along the state vector:
   IO (image features + joints, tau 2) | fast context Cf (tau 5) | slow context Cs (tau 70)
@@ -26,13 +26,22 @@ import torch.nn as nn
 
 @dataclass(frozen=True)
 class Sizes:
-    io: int = 28
-    fast: int = 60
-    slow: int = 10
-    pb: int = 5
-    tau_io: float = 2.0
-    tau_fast: float = 5.0
-    tau_slow: float = 70.0
+    """Group sizes and time constants (their defaults: MTRNNConfig in tba/config.py)."""
+
+    io: int  # image features + moving joints
+    fast: int
+    slow: int
+    pb: int
+    tau_io: float
+    tau_fast: float
+    tau_slow: float
+
+    @classmethod
+    def from_config(cls, cfg) -> "Sizes":
+        """IO from the feature count and the moving joints; the rest from mtrnn.* by name."""
+        joints = sum(1 for j in cfg.scene.arm.joints if j.moving)
+        rest = {f.name: cfg.mtrnn[f.name] for f in dataclasses.fields(cls) if f.name != "io"}
+        return cls(io=cfg.features.n_features + joints, **rest)
 
     @property
     def n(self) -> int:  # neurons with state (IO + Cf + Cs)
@@ -73,11 +82,17 @@ class MTRNN(nn.Module):
         teacher[:, 0] is read (closed loop).
         """
         s = self.sizes
-        B, T, _ = teacher.shape
+        B, T, io = teacher.shape
         steps = T - 1 if steps is None else steps
+        if io != s.io or cs0.shape != (B, s.slow) or pb.shape != (B, s.pb):
+            raise ValueError(f"MTRNN with io {s.io}, slow {s.slow}, pb {s.pb} got teacher {list(teacher.shape)}, "
+                             f"cs0 {list(cs0.shape)}, pb {list(pb.shape)}")
+        if feedback != 1.0 and steps > T - 1:
+            raise ValueError(f"{steps} steps with feedback {feedback} read teacher frames up to {steps - 1}; "
+                             f"the teacher has {T}: only closed loop (feedback 1) runs past the teacher")
         W = self.W * self.mask  # (n, n)
         drive = pb @ self.V.T + self.b  # (B, n) constant within a sequence: V pb + b
-        u = torch.cat([torch.zeros(B, s.io + s.fast, dtype=teacher.dtype), cs0], dim=1)  # (B, n) u(0)
+        u = torch.cat([teacher.new_zeros(B, s.io + s.fast), cs0], dim=1)  # (B, n) u(0)
         y = torch.sigmoid(u)
         y_io = teacher[:, 0]  # y_io(-1): the first input is the first teacher frame
         keep, inv_tau = 1.0 - self.inv_tau, self.inv_tau
@@ -93,30 +108,13 @@ class MTRNN(nn.Module):
         return torch.stack(outputs, dim=1)  # (B, steps, io)
 
 
-def prediction_loss(pred: torch.Tensor, teacher: torch.Tensor) -> torch.Tensor:
-    """Mean squared error of predictions (B, T-1, io) against teacher[:, 1:]."""
-    return ((pred - teacher[:, 1: pred.shape[1] + 1]) ** 2).mean()
+def prediction_loss(pred: torch.Tensor, teacher: torch.Tensor, start: int = 0) -> torch.Tensor:
+    """Mean squared error of predictions (B, S, io) against teacher[:, 1:S+1], from step `start`.
 
-
-# ------------------------------------------------------------------------ checkpoints
-def state_arrays(model: MTRNN) -> dict:
-    return {"W": model.W.detach().numpy(), "b": model.b.detach().numpy(), "V": model.V.detach().numpy()}
-
-
-def sizes_dict(s: Sizes) -> dict:
-    return dataclasses.asdict(s)
-
-
-def load_state(model: MTRNN, arrays: dict, stored_sizes: dict, path) -> None:
-    """Copy stored weights into `model`, refusing a checkpoint built for other sizes."""
-    want = sizes_dict(model.sizes)
-    diff = {k: (stored_sizes.get(k), v) for k, v in want.items() if stored_sizes.get(k) != v}
-    if diff:
-        text = ", ".join(f"{k}: checkpoint {a}, config {b}" for k, (a, b) in diff.items())
-        from tba.artifacts import ArtifactError
-
-        raise ArtifactError(f"MTRNN checkpoint {path} was built for other sizes ({text}): retrain it "
-                            f"(tba stage=body) or set mtrnn.* to the checkpoint's sizes")
-    with torch.no_grad():
-        for k in ("W", "b", "V"):
-            getattr(model, k).copy_(torch.from_numpy(arrays[k]))
+    The shapes must match exactly: a teacher too short for the predictions would otherwise
+    broadcast or silently compare fewer steps."""
+    B, S, io = pred.shape
+    if teacher.shape[0] != B or teacher.shape[2] != io or teacher.shape[1] < S + 1:
+        raise ValueError(f"predictions {list(pred.shape)} need a teacher of shape [{B}, >= {S + 1}, {io}], "
+                         f"got {list(teacher.shape)}")
+    return ((pred[:, start:] - teacher[:, 1 + start: S + 1]) ** 2).mean()

@@ -3,33 +3,23 @@
 from __future__ import annotations
 
 import numpy as np
+from sklearn.decomposition import PCA
+from sklearn.metrics import silhouette_score
 
 
 def pca(values: np.ndarray, k: int = 2) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """values (N, D) -> (coordinates (N, k), components (k, D), explained variance ratio (k,))."""
-    centred = values - values.mean(0)
-    _, s, vt = np.linalg.svd(centred, full_matrices=False)
-    var = s**2
-    return centred @ vt[:k].T, vt[:k], var[:k] / max(var.sum(), 1e-30)
+    p = PCA(n_components=min(k, *values.shape)).fit(values)
+    return p.transform(values), p.components_, p.explained_variance_ratio_
 
 
 def silhouette(values: np.ndarray, labels: np.ndarray) -> float:
-    """Mean silhouette s_i = (b_i - a_i) / max(a_i, b_i) over points (Rousseeuw 1987):
-    a_i mean distance to its own cluster, b_i to the nearest other cluster. 1 = separated."""
+    """Mean silhouette (Rousseeuw 1987) of `values` grouped by `labels`: 1 = separated
+    clusters, 0 = overlapping, < 0 = mixed. NaN with fewer than two groups."""
     labels = np.asarray(labels)
-    d = np.linalg.norm(values[:, None] - values[None], axis=-1)  # (N, N)
-    groups = np.unique(labels)
-    if len(groups) < 2:
+    if len(np.unique(labels)) < 2 or len(np.unique(labels)) >= len(labels):
         return float("nan")
-    s = np.zeros(len(values))
-    for i in range(len(values)):
-        own = labels == labels[i]
-        if own.sum() < 2:
-            continue  # a singleton's silhouette is 0
-        a = d[i, own].sum() / (own.sum() - 1)
-        b = min(d[i, labels == g].mean() for g in groups if g != labels[i])
-        s[i] = (b - a) / max(a, b, 1e-30)
-    return float(s.mean())
+    return float(silhouette_score(values, labels))
 
 
 def per_tool(values: np.ndarray, labels: np.ndarray) -> dict[str, dict]:
@@ -37,5 +27,6 @@ def per_tool(values: np.ndarray, labels: np.ndarray) -> dict[str, dict]:
     out = {}
     for t in dict.fromkeys(labels):
         v = values[np.asarray(labels) == t]
-        out[str(t)] = {"n": len(v), "centroid": v.mean(0), "variance": float(v.var(0, ddof=1).sum()) if len(v) > 1 else 0.0}
+        out[str(t)] = {"n": len(v), "centroid": v.mean(0),
+                       "variance": float(v.var(0, ddof=1).sum()) if len(v) > 1 else 0.0}
     return out

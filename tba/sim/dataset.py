@@ -85,3 +85,21 @@ def split_sequences(n: int, fraction: float, seed: int) -> tuple[np.ndarray, np.
     order = np.random.default_rng([seed, n]).permutation(n)
     k = max(1, int(round(fraction * n)))
     return np.sort(order[k:]), np.sort(order[:k])
+
+
+def selected(arrays: dict, select: str) -> np.ndarray:
+    """Indices of the sequences the MTRNN learns from: all, or those with a touch (Fig. 14)."""
+    if select == "contact":
+        return np.flatnonzero(arrays["contact"].any(axis=1))
+    return np.arange(arrays["joints"].shape[0])
+
+
+def partition(arrays: dict, split, select: str = "all") -> tuple[np.ndarray, np.ndarray]:
+    """(train, held-out) babbling indices of one data set: the config's one split (`split`:
+    heldout_fraction and seed, over raw babbling indices), intersected with the selection.
+
+    Every stage calls this, so a sequence held out anywhere is held out everywhere."""
+    n = arrays["joints"].shape[0]
+    train, held = split_sequences(n, split.heldout_fraction, split.seed)
+    keep = selected(arrays, select)
+    return np.intersect1d(train, keep), np.intersect1d(held, keep)

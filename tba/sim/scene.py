@@ -12,9 +12,14 @@ World frame: x forward from the robot, y to its left, z up; the desk's top is z 
 
 from __future__ import annotations
 
+import functools
+import math
+
 import numpy as np
 from dm_control import mjcf
+from omegaconf import OmegaConf
 
+from tba.config import ConfigError
 from tba.sim.tools import segment_boxes, validate_tool
 
 # Collision bits: static scenery (desk, floor) collides with the object, the object with
@@ -41,9 +46,8 @@ def camera_axes(pos, target) -> np.ndarray:
     return np.concatenate([right, up])
 
 
-def _check_scene(scene) -> None:
-    from tba.config import ConfigError
-
+def check_scene(scene) -> None:
+    """Raise ConfigError naming the first scene value that cannot describe the scene."""
     names = [j.name for j in scene.arm.joints]
     if len(set(names)) != len(names):
         raise ConfigError(f"scene.arm.joints has repeated names: {names}")
@@ -55,18 +59,108 @@ def _check_scene(scene) -> None:
             raise ConfigError(f"scene.arm.joints[{i}].range must be [low, high] with low < high")
         if not j.moving and not lo <= j.fixed <= hi:
             raise ConfigError(f"scene.arm.joints[{i}].fixed={j.fixed} lies outside its range {list(j.range)}")
-    for key in ("upper_arm_length", "forearm_length", "hand_length", "hand_drop"):
-        if not scene.arm[key] > 0:
-            raise ConfigError(f"scene.arm.{key} must be positive, got {scene.arm[key]}")
-    for key in ("radius", "height", "mass"):
-        if not scene.object[key] > 0:
-            raise ConfigError(f"scene.object.{key} must be positive, got {scene.object[key]}")
+    if len(scene.arm.link_mass) != len(LINKS):
+        raise ConfigError(f"scene.arm.link_mass needs one mass per link {list(LINKS)}, got {list(scene.arm.link_mass)}")
+    for key, n in (("arm.shoulder", 3), ("camera.pos", 3), ("camera.target", 3), ("object.pos", 2),
+                   ("desk.center", 2), ("desk.half_size", 2)):
+        if len(OmegaConf.select(scene, key)) != n:
+            raise ConfigError(f"scene.{key} needs {n} numbers, got {list(OmegaConf.select(scene, key))}")
+    if scene.arm.shoulder[2] - scene.arm.hand_drop <= 0:
+        raise ConfigError(f"scene.arm.hand_drop={scene.arm.hand_drop} puts the hand through the desk: it must be "
+                          f"below the shoulder's height {scene.arm.shoulder[2]}")
+    if not _on_desk(scene, np.array(scene.object.pos)[None]).all():
+        raise ConfigError(f"scene.object.pos={list(scene.object.pos)} is off the desk {_desk_bounds(scene)}")
+
+
+def _desk_bounds(scene) -> str:
+    (x0, x1), (y0, y1) = [(c - h, c + h) for c, h in zip(scene.desk.center, scene.desk.half_size)]
+    return f"(x in [{x0:.2f}, {x1:.2f}], y in [{y0:.2f}, {y1:.2f}])"
+
+
+def _on_desk(scene, xy: np.ndarray) -> np.ndarray:
+    c, h = np.array(scene.desk.center), np.array(scene.desk.half_size)
+    return np.all(np.abs(xy - c) <= h, axis=-1)
+
+
+def _poses(babble) -> np.ndarray:
+    """The poses a tool is checked at: the initial poses and a 3x3x3 grid over the random poses' box."""
+    low, high = np.array(babble.pose_low, float), np.array(babble.pose_high, float)
+    grid = np.stack(np.meshgrid(*[np.linspace(a, b, 3) for a, b in zip(low, high)], indexing="ij"), -1)
+    return np.vstack([np.array(babble.initial_poses, float), grid.reshape(-1, len(low))])
+
+
+def check_tool_fits(scene, tool, babble, key: str = "tool") -> None:
+    """A tool must lie above the desk, below the object's top, over the desk and clear of
+    the torso at every pose babbling can reach (checked on a grid of poses)."""
+    as_text = lambda c: OmegaConf.to_yaml(OmegaConf.to_container(c, resolve=True))  # noqa: E731
+    _check_tool_fits(as_text(scene), as_text(tool), as_text(babble), key)
+
+
+@functools.lru_cache(maxsize=256)
+def _check_tool_fits(scene_text: str, tool_text: str, babble_text: str, key: str) -> None:
+    scene, tool, babble = (OmegaConf.create(t) for t in (scene_text, tool_text, babble_text))
+    name = f"tool '{tool.name}'" + (f" (named in {key})" if key != "tool" else "")
+    bottom, top = tool.height - tool.thickness / 2, tool.height + tool.thickness / 2
+    if bottom <= 0:
+        raise ConfigError(f"{name} reaches {-bottom:.3f} m into the desk: tool.height must exceed "
+                          f"tool.thickness / 2 = {tool.thickness / 2:.3f}")
+    if bottom >= scene.object.height:
+        raise ConfigError(f"{name} passes over the object (its bottom at {bottom:.3f} m, the object's top at "
+                          f"{scene.object.height:.3f} m): lower tool.height")
+    if top >= scene.arm.shoulder[2]:
+        raise ConfigError(f"{name} rises to the arm's plane ({top:.3f} m >= {scene.arm.shoulder[2]:.3f} m): "
+                          f"lower tool.height or tool.thickness")
+    if not len(tool.segments):
+        return
+    corners = _tool_corners(scene, tool, _poses(babble))  # (P, S, 4, 2)
+    off = ~_on_desk(scene, corners)
+    if off.any():
+        p, s, c = np.argwhere(off)[0]
+        raise ConfigError(f"{name} is too long for the desk: at pose {_poses(babble)[p].round(2).tolist()} "
+                          f"segment {s} reaches {corners[p, s, c].round(2).tolist()}, off the desk "
+                          f"{_desk_bounds(scene)}; shorten tool.segments or enlarge scene.desk.half_size")
+    boxes = segment_boxes(tool)
+    for s, b in enumerate(boxes):
+        back = b.center[0] - abs(b.half_length * math.cos(b.yaw)) - abs(b.half_width * math.sin(b.yaw))
+        if back < -scene.arm.hand_length / 2:
+            raise ConfigError(f"{name} passes through the arm: segment {s} reaches {-back:.3f} m behind the grip, "
+                              f"past the wrist; tools point away from the hand")
+    sx, sy, _ = scene.arm.shoulder
+    rest = corners[: len(babble.initial_poses)]  # the initial poses, where the robot holds the tool at rest
+    in_torso = (rest[..., 0] < sx - 0.02) & (np.abs(rest[..., 1]) < abs(sy) - 0.03)
+    if in_torso.any():
+        p, s, _ = np.argwhere(in_torso)[0]
+        raise ConfigError(f"{name} passes through the body at initial pose {list(babble.initial_poses[p])}: "
+                          f"segment {s} enters the torso; shorten or turn that segment")
+
+
+def _tool_corners(scene, tool, poses: np.ndarray) -> np.ndarray:
+    """World (x, y) of the four corners of every tool segment at each pose: (P, S, 4, 2)."""
+    import mujoco
+
+    model = mujoco.MjModel.from_xml_string(compile_scene(scene, tool))
+    data = mujoco.MjData(model)
+    moving = [int(model.joint(j.name).qposadr[0]) for j in scene.arm.joints if j.moving]
+    held = [(int(model.joint(j.name).qposadr[0]), j.fixed) for j in scene.arm.joints if not j.moving]
+    geoms = [model.geom(f"tool_{i}").id for i in range(len(tool.segments))]
+    signs = np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]], float)
+    out = np.empty((len(poses), len(geoms), 4, 2))
+    for p, pose in enumerate(poses):
+        data.qpos[moving] = pose
+        for adr, value in held:
+            data.qpos[adr] = value
+        mujoco.mj_kinematics(model, data)
+        for s, g in enumerate(geoms):
+            R = data.geom_xmat[g].reshape(3, 3)
+            local = signs * model.geom_size[g, :2]  # (4, 2) corners in the box frame
+            out[p, s] = data.geom_xpos[g, :2] + local @ R[:2, :2].T
+    return out
 
 
 def build_scene(scene, tool) -> mjcf.RootElement:
     """The MJCF model of `scene` (SceneConfig) with `tool` (ToolConfig) in the hand."""
     validate_tool(tool)
-    _check_scene(scene)
+    check_scene(scene)
     arm, cam, obj, desk = scene.arm, scene.camera, scene.object, scene.desk
     root = mjcf.RootElement(model=f"tba_{tool.name}")
     root.compiler.angle = "radian"

@@ -1,8 +1,8 @@
 """Tools as data: a list of boxes in the hand frame (conf/tool/NAME.yaml).
 
 A segment starts at (x, y) and runs `length` metres in direction `angle` (degrees,
-counter-clockwise from the hand's x axis), `width` metres wide. This module checks a
-tool's numbers and turns its segments into box centres, half-sizes and yaws.
+counter-clockwise from the hand's x axis), `width` metres wide. This module finds and
+loads tool files and turns a tool's segments into box centres, half-sizes and yaws.
 """
 
 from __future__ import annotations
@@ -25,25 +25,9 @@ class Box:
 
 
 def validate_tool(tool) -> None:
-    """Raise ConfigError naming the first key whose value cannot describe a tool."""
+    """Raise ConfigError if the tool has no name (its numbers: tba.validate.check_tools)."""
     if not str(tool.name).strip():
         raise ConfigError("tool.name is empty: give the tool a name")
-    for key in ("thickness", "mass"):
-        if not tool[key] > 0:
-            raise ConfigError(f"tool.{key} must be positive, got {tool[key]}")
-    if not 0.0 <= tool.gray <= 1.0:
-        raise ConfigError(f"tool.gray must lie in [0, 1], got {tool.gray}")
-    for i, seg in enumerate(tool.segments):
-        for key in ("length", "width"):
-            value = seg[key]
-            if not (isinstance(value, (int, float)) and value > 0 and math.isfinite(value)):
-                raise ConfigError(
-                    f"tool.segments[{i}].{key} must be a positive number of metres, got {value!r}"
-                    f" (tool '{tool.name}')"
-                )
-        for key in ("x", "y", "angle"):
-            if not math.isfinite(seg[key]):
-                raise ConfigError(f"tool.segments[{i}].{key} must be finite, got {seg[key]!r}")
 
 
 def segment_boxes(tool) -> list[Box]:

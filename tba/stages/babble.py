@@ -1,4 +1,4 @@
-"""Stage `babble`: body babbling with one tool -> a cached data set (DESIGN.md section 4).
+"""Stage `babble`: body babbling with one tool -> a cached data set (docs/method.md, "Babbling").
 
 `run(cfg)` simulates, or finds in the cache, the data set of cfg.tool and logs one MLflow
 run: the flattened config, the metrics of the data set, a PNG contact sheet and a Rerun
@@ -7,9 +7,6 @@ recording. Later stages call it for each tool they need.
 
 from __future__ import annotations
 
-import json
-import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
@@ -17,14 +14,22 @@ from typing import Optional
 import numpy as np
 from omegaconf import OmegaConf
 
-from tba import artifacts, cache, figures, tracking
-from tba.config import to_container
+from tba import artifacts, cache, figures, progress, tracking
+from tba.config import select
 from tba.sim import babble as sim_babble
-from tba.sim import dataset, physics
+from tba.sim import dataset
 from tba.sim.scene import compile_scene
+from tba.stages import runner
+from tba.validate import validate
 
 STAGE = "babble"
-NOT_IN_KEY = ("workers", "chunk", "select")  # babble settings that cannot change the simulated data
+# what determines the data: the seed, the scene, the tool and the protocol; never worker
+# counts, chunk sizes or the selection later stages apply
+KEY = ["seed", "scene", "tool", "babble.sequences_per_pose", "babble.initial_poses", "babble.pose_low",
+       "babble.pose_high", "babble.random_poses", "babble.samples", "babble.sample_period_s",
+       "babble.control_period_s"]
+CODE = ["tba.sim.babble", "tba.sim.physics", "tba.sim.scene", "tba.sim.tools", "tba.sim.trajectory",
+        "tba.sim.dataset"]
 
 
 @dataclass
@@ -34,24 +39,15 @@ class BabbleResult:
     meta: dict
     cache_key: str
     cache_hit: bool
-    run_id: str
+    run_id: Optional[str]  # None when loaded from the cache without a run
 
 
 def cache_payload(cfg) -> dict:
-    babble = {k: v for k, v in to_container(cfg.babble).items() if k not in NOT_IN_KEY}
-    return {"seed": cfg.seed, "scene": to_container(cfg.scene), "tool": to_container(cfg.tool), "babble": babble}
+    return select(cfg, KEY)
 
 
 def cache_key(cfg) -> str:
-    return cache.key(STAGE, dataset.VERSION, cache_payload(cfg))
-
-
-def validate(cfg) -> None:
-    """Every check that can fail on the config alone, before any simulation."""
-    sim_babble.plan(cfg)
-    compile_scene(cfg.scene, cfg.tool)
-    physics.timing(cfg.babble, cfg.scene)
-    sim_babble.worker_count(cfg.babble)
+    return cache.key(STAGE, dataset.VERSION, cache_payload(cfg), code=CODE)
 
 
 def summarize(arrays: dict[str, np.ndarray]) -> dict[str, float]:
@@ -77,18 +73,16 @@ def summarize(arrays: dict[str, np.ndarray]) -> dict[str, float]:
     return {k: float(v) for k, v in m.items()}
 
 
-def progress_printer(label: str, stream=sys.stderr):
-    start = time.perf_counter()
-    last = [-1.0]
+def progress_bar(label: str):
+    """A babble.simulate progress callback drawing a tqdm bar (silent off a terminal)."""
+    state = {}
 
     def report(done: int, total: int) -> None:
-        now = time.perf_counter() - start
-        if done < total and now - last[0] < 2.0:  # a line every 2 s at most
-            return
-        last[0] = now
-        eta = now / done * (total - done) if done else float("nan")
-        print(f"  {label}: {done}/{total} sequences ({100 * done // total}%), {now:.1f} s, eta {eta:.0f} s",
-              file=stream, flush=True)
+        if "bar" not in state:
+            state["bar"] = progress.bar(total, label, unit="sequence")
+        state["bar"].update(done - state["bar"].n)
+        if done >= total:
+            state["bar"].close()
 
     return report
 
@@ -148,71 +142,61 @@ def record(path: Path, cfg, arrays: dict[str, np.ndarray], meta: dict, run_id: s
     return path
 
 
-def _simulate_into_cache(cfg, entry: Path, key: str, pool) -> tuple[dict, dict, dict]:
-    artifacts.remove_stale_temporaries(entry)
-    data = sim_babble.simulate(cfg, pool=pool, progress=progress_printer(f"babble {cfg.tool.name}"))
+def _simulate(cfg, st: runner.Stage, pool) -> tuple[dict, dict]:
+    data = sim_babble.simulate(cfg, pool=pool, progress=progress_bar(f"babble {cfg.tool.name}"))
     seconds = float(data.pop("seconds"))
     n, t = data["joints"].shape[:2]
-    timing = {"babble.seconds": seconds, "babble.frames_per_s": n * t / seconds,
-              "babble.workers": float(sim_babble.worker_count(cfg.babble))}
     moving = [j for j in cfg.scene.arm.joints if j.moving]
     data["joint_range"] = np.array([list(j.range) for j in moving], np.float32)
     meta = {
         "tool": cfg.tool.name,
         "joint_names": [j.name for j in moving],
         "sample_period_s": cfg.babble.sample_period_s,
-        "cache_key": key,
+        "cache_key": st.key,
         # what determines the data, not where it was written or how fast: the same
         # config and seed give the same bytes
         "config": cache_payload(cfg),
-        "summary": summarize(data),
     }
-    # the side files first, the data set last: the entry is complete once dataset.npz exists
-    artifacts.write_text(entry / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
-    artifacts.write_text(entry / "timing.json", json.dumps(timing, indent=1))
-    dataset.save(entry / "dataset.npz", data, meta)
-    return data, meta, timing
+    tool = cfg.tool.name
+    figures.save_png(st.output("figures", f"contact_sheet_{tool}.png"),
+                     contact_sheet(data, cfg.tracking.contact_sheet_sequences))
+    record(st.output("recordings", f"babble_{tool}.rrd"), cfg, data, meta, st.run.run_id)
+    artifacts.write_text(st.output("dataset", "config.yaml"), OmegaConf.to_yaml(cfg, resolve=True))
+    # how fast it was made stays out of the data set, so the same config gives the same bytes
+    st.save_metrics({**summarize(data), "babble.seconds": seconds, "babble.frames_per_s": n * t / seconds,
+                     "babble.workers": float(sim_babble.worker_count(cfg.babble))})
+    dataset.save(st.main, data, meta)  # last: the entry is complete once dataset.npz exists
+    return data, meta
 
 
-def _read_timing(entry: Path) -> dict:
-    """How fast the cached data set was made (absent if its timing file was removed)."""
-    try:
-        return json.loads((entry / "timing.json").read_text())
-    except (OSError, ValueError):
-        return {}
+def load(cfg) -> Optional[BabbleResult]:
+    """The cached data set of cfg.tool, without a run; None if it was never made."""
+    key = cache_key(cfg)
+    path = cache.entry(cfg.paths.cache, STAGE, key) / "dataset.npz"
+    if not path.exists():
+        return None
+    arrays, meta = dataset.load(path)
+    return BabbleResult(path, arrays, meta, key, True, None)
 
 
 def run(cfg, pool=None, quiet: bool = False, parent: Optional[str] = None) -> BabbleResult:
     validate(cfg)
     key = cache_key(cfg)
-    entry = cache.entry(cfg.paths.cache, STAGE, key)
-    path = entry / "dataset.npz"
-    with tracking.stage_run(cfg, STAGE, key, tool=cfg.tool.name, parent=parent) as sr:
-        hit = path.exists()
-        if hit:
-            arrays, meta = dataset.load(path)
-            timing = _read_timing(entry)
+    tool = cfg.tool.name
+    with runner.begin(cfg, STAGE, key, "dataset.npz", tool=tool, run_name=f"babble-{tool}", parent=parent) as st:
+        if st.hit:
+            arrays, meta = dataset.load(st.main)
         else:
-            arrays, meta, timing = _simulate_into_cache(cfg, entry, key, pool)
-        summary = {**meta["summary"], **timing}
-        sr.client.set_tag(sr.run_id, "tba.cache_hit", str(hit).lower())
-        sr.client.set_tag(sr.run_id, "tba.dataset", str(path))
-        tracking.log_metrics(sr, summary)
-        tool = cfg.tool.name
-        sheet = figures.save_png(sr.files / f"contact_sheet_{tool}.png",
-                         contact_sheet(arrays, cfg.tracking.contact_sheet_sequences))
-        tracking.log_artifact(sr, sheet, "figures")
-        rrd = record(sr.files / f"babble_{tool}.rrd", cfg, arrays, meta, sr.run_id)
-        tracking.log_artifact(sr, rrd, "recordings")
-        tracking.log_artifact(sr, entry / "config.yaml", "dataset")
+            arrays, meta = _simulate(cfg, st, pool)
+        tracking.set_tag(st.run, "tba.dataset", str(st.main))
+        st.publish()
     if not quiet:
-        s = summary
-        print(f"babble {tool}: {int(s['babble.sequences'])} sequences, {int(s['babble.frames'])} frames"
-              f"{' (cache hit)' if hit else ''}; made at {s.get('babble.frames_per_s', float('nan')):.0f} frames/s; "
-              f"contact {100 * s['babble.contact_fraction']:.0f} %, moved >= 1 px "
-              f"{100 * s['babble.moved_fraction']:.0f} %")
-        print(f"  data set   {path}")
-        print(f"  MLflow     {tracking.describe(sr)}")
-        print(f"  recording  {rrd}  (view: rerun {rrd}; also an MLflow artifact)")
-        print(f"  figure     {sheet}")
-    return BabbleResult(path, arrays, meta, key, hit, sr.run_id)
+        m = st.metrics
+        rrd = st.outputs / "recordings" / f"babble_{tool}.rrd"
+        print(runner.summary(st, f"babble {tool}: {int(m['babble.sequences'])} sequences, {int(m['babble.frames'])} "
+                                 f"frames made at {m['babble.frames_per_s']:.0f} frames/s; contact "
+                                 f"{100 * m['babble.contact_fraction']:.0f} %, moved >= 1 px "
+                                 f"{100 * m['babble.moved_fraction']:.0f} %",
+                             {"data set": st.main, "recording": f"{rrd}  (view: rerun {rrd})",
+                              "figure": st.outputs / "figures" / f"contact_sheet_{tool}.png"}))
+    return BabbleResult(st.main, arrays, meta, key, st.hit, st.run.run_id)

@@ -1,10 +1,11 @@
-"""Stage `tools`: PB values bend the frozen body model to each tool (DESIGN.md section 6).
+"""Stage `tools`: PB values bend the frozen body model to each tool (docs/method.md, "PB").
 
-Phase 2: with W and b frozen (bit-identical afterwards), learn the PB weights V and, per
-sequence of mtrnn.pb_tools, its PB vector and Cs(0). Phase 3, recognition: with every
-weight fixed, fit PB and Cs(0) to the sequences of mtrnn.recognize_tools (unseen tools).
-Logs the PB space: PCA scatter coloured by tool, per-tool centroids, the per-tool variance
-table, the silhouette score of PB by tool, and a Rerun recording of predictions.
+Phase 2: with W and b frozen (bit-identical afterwards, checked), learn the PB weights V
+and each training sequence's PB vector (and Cs(0) with mtrnn.tools_cs0=learn) on the
+training sequences of mtrnn.pb_tools. Phase 3, recognition, with every weight fixed: the
+PB of the trained tools' held-out sequences and of every sequence of mtrnn.recognize_tools.
+Logs the PB space (PCA scatter by tool, centroids, per-tool variance table, silhouette of
+PB by tool on training, held-out and all sequences) and a Rerun recording of predictions.
 """
 
 from __future__ import annotations
@@ -16,65 +17,214 @@ from typing import Optional
 import numpy as np
 import torch
 
-from tba import artifacts, cache, figures, tracking
-from tba.artifacts import load_arrays
-from tba.config import ConfigError
-from tba.model import fit, pb as pb_analysis
+from tba import artifacts, cache, figures, recording, tracking
+from tba.artifacts import ArtifactError, load_arrays
+from tba.config import ConfigError, ToolsCs0, select
+from tba.model import fit, recognition, teacher
+from tba.model import pb as pb_analysis
+from tba.model.mtrnn import MTRNN
+from tba.sim.dataset import partition
 from tba.stages import babble as babble_stage
 from tba.stages import body as body_stage
 from tba.stages import features as features_stage
+from tba.stages import runner
+from tba.validate import validate
 
 STAGE = "tools"
-VERSION = 1
+VERSION = 2
+FORMAT = "tba.tools"
+KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.recognition_epochs", "mtrnn.feedback",
+       "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools", "mtrnn.recognize_tools", "babble.select", "split"]
+CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.pb",
+        "tba.sim.dataset"]
+ROLES = ("train", "heldout", "unseen")  # PB trained; recognised on a trained tool's held-out sequence; unseen tool
 
 
 @dataclass
 class ToolsResult:
     pb: np.ndarray  # (N, pb) one PB vector per sequence
+    cs0: np.ndarray  # (N, slow) its Cs(0)
     tool: np.ndarray  # (N,) tool name of each sequence
-    recognised: np.ndarray  # (N,) bool: fitted by recognition (weights fixed), not trained
+    seq: np.ndarray  # (N,) its index in the tool's babbling data set
+    role: np.ndarray  # (N,) "train" | "heldout" | "unseen"
     V: np.ndarray  # PB weights
     path: Path
     cache_key: str
     cache_hit: bool
-    run_id: str
+    run_id: Optional[str]
     metrics: dict
+    body: "body_stage.BodyResult"  # model and extractor
+    data: dict  # tool -> BabbleResult
+
+    @property
+    def model(self) -> MTRNN:
+        return self.body.model
 
 
-def validate(cfg) -> None:
-    body_stage.validate(cfg)
+def tool_names(cfg) -> tuple[list[str], list[str]]:
+    trained = list(cfg.mtrnn.pb_tools)
+    return trained, [t for t in cfg.mtrnn.recognize_tools if t not in trained]
+
+
+def cache_key(cfg) -> str:
+    trained, unseen = tool_names(cfg)
+    data = [(t, babble_stage.cache_key(features_stage.tool_cfg(cfg, t, "mtrnn.pb_tools"))) for t in trained + unseen]
+    return cache.key(STAGE, VERSION, select(cfg, KEY), [("body", body_stage.cache_key(cfg))] + data, CODE)
+
+
+def rows(cfg, data: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(tool, seq, role) of every sequence the stage fits: trained tools' training then
+    held-out sequences (of the one split, within the selection), then every selected
+    sequence of each unseen tool, in the config's tool order."""
+    trained, unseen = tool_names(cfg)
+    tool, seq, role = [], [], []
+    for t in trained:
+        tr, he = partition(data[t].arrays, cfg.split, cfg.babble.select)
+        for idx, r in ((tr, "train"), (he, "heldout")):
+            tool += [t] * len(idx)
+            seq += list(idx)
+            role += [r] * len(idx)
+    for t in unseen:
+        tr, he = partition(data[t].arrays, cfg.split, cfg.babble.select)
+        idx = np.union1d(tr, he)
+        tool += [t] * len(idx)
+        seq += list(idx)
+        role += ["unseen"] * len(idx)
+    return np.array(tool), np.array(seq, np.int64), np.array(role)
+
+
+def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
     m = cfg.mtrnn
-    if m.tools_cs0 not in ("body", "learn"):
-        raise ConfigError(f"mtrnn.tools_cs0 must be 'body' or 'learn', got {m.tools_cs0!r}")
-    if len(m.pb_tools) < 1:
-        raise ConfigError("mtrnn.pb_tools is empty: name the tools whose sequences train the PB weights")
-    for key, names in (("mtrnn.pb_tools", m.pb_tools), ("mtrnn.recognize_tools", m.recognize_tools)):
-        for name in names:
-            features_stage.tool_cfg(cfg, name, key)
+    model, ex = body.model, body.features.extractor
+    tool, seq, role = rows(cfg, data)
+    if not (role == "train").any():
+        raise ConfigError(f"babble.select={m.pb_tools} leaves no training sequence of mtrnn.pb_tools to train PB on")
+    x = torch.cat([teacher.make(ex, data[t].arrays, seq[tool == t]) for t in dict.fromkeys(tool)])  # (N, T, io)
+    reuse = m.tools_cs0 == ToolsCs0.body
+    # the same seed moves the arm the same way with every tool: sequence k's twin is bare-hand sequence k
+    twin_cs0 = torch.from_numpy(body.cs0_by_sequence[seq])
+    tr = torch.from_numpy(role == "train")
+    cs0 = twin_cs0.clone() if reuse else torch.zeros(len(x), model.sizes.slow)
+    pbv = torch.zeros(len(x), model.sizes.pb)
+    before = {k: getattr(model, k).detach().clone() for k in ("W", "b")}
+    with torch.no_grad():  # small random PB weights: zero V would give PB no gradient
+        model.V.normal_(0.0, 0.1, generator=torch.Generator().manual_seed(m.seed))
+    train_cs0, train_pb = cs0[tr].clone(), pbv[tr].clone()
+    curve = fit.fit(model, x[tr], train_cs0, train_pb, [model.V, train_pb] + ([] if reuse else [train_cs0]),
+                    m.feedback, m.pb_epochs, m.pb_lr, label="tools: PB")
+    cs0[tr], pbv[tr] = train_cs0, train_pb
+    recognise = ~tr
+    if recognise.any():
+        r = recognition.recognise(model, x[recognise], m.recognition_epochs, m.pb_lr, m.feedback,
+                                  cs0=twin_cs0[recognise] if reuse else None, label="tools: recognition")
+        cs0[recognise], pbv[recognise] = r.cs0, r.pb
+    for k, v in before.items():
+        if not torch.equal(v, getattr(model, k)):
+            raise RuntimeError(f"the tools phase changed body weight {k}: it must stay frozen")
+    metrics = analyse(pbv.numpy(), tool, role)
+    metrics["pb.train_mse"] = fit.mse(model, x[tr], cs0[tr], pbv[tr], 0.0)
+    for r_name in ("heldout", "unseen"):
+        sel = torch.from_numpy(role == r_name)
+        if sel.any():
+            metrics[f"pb.recognition_mse.{r_name}"] = fit.mse(model, x[sel], cs0[sel], pbv[sel], 0.0)
+    held = torch.from_numpy(role == "heldout")
+    if held.any():  # honest: PB (and Cs(0)) from a prefix, the rest closed loop
+        metrics["pb.heldout_mse"], _ = recognition.prefix_scores(
+            model, x[held], m.recognition_epochs, m.pb_lr, m.feedback, m.prefix_steps,
+            cs0=twin_cs0[held] if reuse else None)
+    st.save_metrics(metrics)
+    _figures(st, cfg, model, ex, x, cs0, pbv, tool, role)
+    return {"V": model.V.detach().numpy(), "pb": pbv.numpy(), "cs0": cs0.numpy(), "tool": tool, "seq": seq,
+            "role": role, "curve_step": np.array([r["step"] for r in curve]),
+            "curve_loss": np.array([r["loss"] for r in curve])}
 
 
-def _data(cfg, names: list[str], ex, parent: str) -> dict:
-    out = {}
-    for name in names:
-        c = features_stage.tool_cfg(cfg, name, "mtrnn.pb_tools")
-        r = babble_stage.run(c, quiet=True, parent=parent)
-        seqs = body_stage.selected(r.arrays, cfg.babble.select)
-        out[name] = (body_stage.teacher(ex, r.arrays, seqs), r.cache_key, seqs)
-    return out
+def _check_stored(path: Path, meta: dict, cfg, model: MTRNN) -> None:
+    """A cache entry must hold what this config asks for; refuse a mismatch by name."""
+    trained, unseen = tool_names(cfg)
+    asked = {"trained": trained, "unseen": unseen, "select": cfg.babble.select.value,
+             "sizes": {"pb": model.sizes.pb, "slow": model.sizes.slow, "io": model.sizes.io}}
+    for k, v in asked.items():
+        if meta.get(k) != v:
+            raise ArtifactError(f"tools cache entry {path} holds {k}={meta.get(k)!r} but the config asks for {v!r}: "
+                                f"delete {path.parent} and rerun")
 
 
-def scatter_figure(path: Path, coords: np.ndarray, tools: np.ndarray, recognised: np.ndarray,
+def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
+    validate(cfg)
+    key = cache_key(cfg)
+    trained, unseen = tool_names(cfg)
+    with runner.begin(cfg, STAGE, key, "tools.npz", run_name="tools", parent=parent) as st:
+        pid = st.run.run_id
+        body = (body_stage.load(cfg) if st.hit else None) or body_stage.run(cfg, quiet=True, parent=pid)
+        data = {**{t: r for t, r in body.features.data.items() if t in trained + unseen},
+                **features_stage.load_data(cfg, [t for t in trained + unseen if t not in body.features.data],
+                                           pid, "mtrnn.pb_tools")}
+        if st.hit:
+            arrays, meta = load_arrays(st.main, what="tools result")
+            _check_stored(st.main, meta, cfg, body.model)
+        else:
+            arrays = _fit(cfg, st, body, data)
+            meta = {"format": FORMAT, "version": VERSION, "trained": trained, "unseen": unseen,
+                    "select": cfg.babble.select.value, "cache_key": key,
+                    "sizes": {"pb": body.model.sizes.pb, "slow": body.model.sizes.slow, "io": body.model.sizes.io}}
+            artifacts.save_arrays(st.main, arrays, meta)
+        with torch.no_grad():
+            body.model.V.copy_(torch.from_numpy(arrays["V"]))
+        st.publish()
+        tracking.log_curve(st.run, [{"step": s, "loss": v} for s, v in zip(arrays["curve_step"], arrays["curve_loss"])],
+                           "pb.curve", ("loss",))
+    result = ToolsResult(arrays["pb"], arrays["cs0"], arrays["tool"], arrays["seq"], arrays["role"], arrays["V"],
+                         st.main, key, st.hit, st.run.run_id, st.metrics, body, data)
+    if not quiet:
+        m = st.metrics
+        print(runner.summary(st, f"tools: PB of {', '.join(trained)} trained, {', '.join(unseen) or 'none'} recognised; "
+                                 f"PB silhouette by tool {m['pb.silhouette']:.3f} (trained sequences "
+                                 f"{m.get('pb.silhouette.trained', float('nan')):.3f}, held out "
+                                 f"{m.get('pb.silhouette.heldout', float('nan')):.3f})\n"
+                                 + variance_table(result.pb, result.tool, result.role).rstrip(),
+                             {"PB values": st.main, "figure": st.outputs / "figures" / "pb_pca.png"}))
+    return result
+
+
+def analyse(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray) -> dict:
+    """Silhouette of PB by tool over all sequences and per role; per-tool variance."""
+    m = {"pb.silhouette": pb_analysis.silhouette(pb_values, tool)}
+    for r in ("train", "heldout"):
+        sel = role == r
+        if len(set(tool[sel])) > 1:
+            m[f"pb.silhouette.{'trained' if r == 'train' else r}"] = pb_analysis.silhouette(pb_values[sel], tool[sel])
+    for t, s in pb_analysis.per_tool(pb_values, tool).items():
+        m[f"pb.variance.{t}"] = s["variance"]
+    return {k: v for k, v in m.items() if np.isfinite(v)}
+
+
+def _figures(st: runner.Stage, cfg, model: MTRNN, ex, x: torch.Tensor, cs0: torch.Tensor, pbv: torch.Tensor,
+             tool: np.ndarray, role: np.ndarray) -> None:
+    pb = pbv.numpy()
+    coords, _, explained = pb_analysis.pca(pb)
+    stats = pb_analysis.per_tool(coords, tool)
+    scatter_figure(st.output("figures", "pb_pca.png"), coords, tool, role, {t: s["centroid"] for t, s in stats.items()},
+                   f"PB space (PCA {100 * explained.sum():.0f} % of variance), select={cfg.babble.select.value}")
+    artifacts.write_text(st.output("tables", "pb_variance.md"), variance_table(pb, tool, role))
+    recording.predictions(st.output("recordings", "tools.rrd"), model, ex, x, cs0, cfg.mtrnn.record_sequences,
+                          st.run.run_id, pbv, "tools")
+
+
+def scatter_figure(path: Path, coords: np.ndarray, tools: np.ndarray, role: np.ndarray,
                    centroids: dict, title: str) -> Path:
     plt = figures.pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 4.5))
-    for t in dict.fromkeys(tools):
-        sel = tools == t
-        marker = "x" if recognised[sel].all() else "o"
-        pts = ax.scatter(coords[sel, 0], coords[sel, 1], s=12, marker=marker, alpha=0.6,
-                         label=f"{t}{' (recognised)' if marker == 'x' else ''}")
+    markers = {"train": "o", "heldout": "^", "unseen": "x"}
+    palette = plt.get_cmap("tab10")
+    for i, t in enumerate(dict.fromkeys(tools)):
+        for r in ROLES:
+            sel = (tools == t) & (role == r)
+            if sel.any():
+                ax.scatter(coords[sel, 0], coords[sel, 1], s=12, marker=markers[r], alpha=0.6, color=palette(i % 10),
+                           label=f"{t} ({'trained' if r == 'train' else 'recognised, ' + r})")
         c = centroids[t]
-        ax.scatter([c[0]], [c[1]], s=120, marker="*", color=pts.get_facecolor()[0] if marker == "o" else None,
-                   edgecolors="black", zorder=5)
+        ax.scatter([c[0]], [c[1]], s=120, marker="*", color=palette(i % 10), edgecolors="black", zorder=5)
     ax.set_xlabel("PB PC 1")
     ax.set_ylabel("PB PC 2")
     ax.set_title(title)
@@ -83,108 +233,11 @@ def scatter_figure(path: Path, coords: np.ndarray, tools: np.ndarray, recognised
     return figures.save_figure(path, fig)
 
 
-def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
-    validate(cfg)
-    m = cfg.mtrnn
-    with tracking.stage_run(cfg, STAGE, "pending", run_name="tools", parent=parent) as sr:
-        body = body_stage.run(cfg, quiet=True, parent=sr.run_id)
-        model, ex = body.model, body.features.extractor
-        trained = list(m.pb_tools)
-        unseen = [t for t in m.recognize_tools if t not in trained]
-        data = _data(cfg, trained + unseen, ex, sr.run_id)
-        key = cache.key(STAGE, VERSION, {"body": body.cache_key, "pb_epochs": m.pb_epochs, "pb_lr": m.pb_lr,
-                                         "tools_cs0": m.tools_cs0,
-                                         "recognition_epochs": m.recognition_epochs, "feedback": m.feedback,
-                                         "data": {t: data[t][1] for t in trained + unseen}, "trained": trained})
-        sr.client.set_tag(sr.run_id, "tba.cache_key", key)
-        entry = cache.entry(cfg.paths.cache, STAGE, key)
-        path = entry / "tools.npz"
-        train_x = torch.cat([data[t][0] for t in trained])
-        train_tool = np.concatenate([[t] * len(data[t][0]) for t in trained])
-        before = {k: v.detach().clone() for k, v in (("W", model.W), ("b", model.b))}
-        hit = path.exists()
-        if hit:
-            arrays, _ = load_arrays(path, what="tools result")
-            with torch.no_grad():
-                model.V.copy_(torch.from_numpy(arrays["V"]))
-            pb_all, cs0_all = arrays["pb"], arrays["cs0"]
-        else:
-            artifacts.remove_stale_temporaries(entry)
-            reuse = m.tools_cs0 == "body"
-            body_cs0 = lambda t: torch.from_numpy(body.cs0_by_sequence[data[t][2]])  # noqa: E731
-            cs0 = torch.cat([body_cs0(t) for t in trained]) if reuse else torch.zeros(len(train_x), model.sizes.slow)
-            pbv = torch.zeros(len(train_x), model.sizes.pb)
-            torch.manual_seed(m.seed)
-            with torch.no_grad():  # small random PB weights: zero V would give PB no gradient
-                model.V.normal_(0.0, 0.1, generator=torch.Generator().manual_seed(m.seed))
-
-            def report(row):
-                tracking.log_metrics(sr, {"pb.curve.loss": row["loss"]}, step=row["step"])
-                if row["step"] % 500 == 0:
-                    print(f"  tools: PB epoch {row['step']}, {row['seconds']:.1f} s, loss {row['loss']:.5f}", flush=True)
-
-            fit.fit(model, train_x, cs0, pbv, [model.V, pbv] + ([] if reuse else [cs0]), m.feedback, m.pb_epochs,
-                    m.pb_lr, report)
-            parts_pb, parts_cs0 = [pbv.detach().numpy()], [cs0.detach().numpy()]
-            for t in unseen:
-                c, p, _ = body_stage.recognise(model, data[t][0], cfg, with_pb=True, cs0=body_cs0(t) if reuse else None)
-                parts_pb.append(p.numpy())
-                parts_cs0.append(c.numpy())
-            pb_all, cs0_all = np.concatenate(parts_pb), np.concatenate(parts_cs0)
-            artifacts.save_arrays(path, {"V": model.V.detach().numpy(), "pb": pb_all, "cs0": cs0_all},
-                                  {"format": "tba.tools", "version": VERSION, "trained": trained, "unseen": unseen})
-        for k, v in before.items():
-            if not torch.equal(v, getattr(model, k)):
-                raise RuntimeError(f"the tools phase changed body weight {k}: it must stay frozen")
-        tool = np.concatenate([train_tool, *[[t] * len(data[t][0]) for t in unseen]])
-        recognised = np.isin(tool, unseen)
-        all_x = torch.cat([data[t][0] for t in trained + unseen])
-        metrics = analyse(pb_all, tool, recognised)
-        metrics["pb.train_mse"] = fit.mse(model, train_x, torch.from_numpy(cs0_all[: len(train_x)]),
-                                          torch.from_numpy(pb_all[: len(train_x)]), 0.0)
-        if unseen:
-            n = len(train_x)
-            metrics["pb.recognition_mse"] = fit.mse(model, all_x[n:], torch.from_numpy(cs0_all[n:]),
-                                                    torch.from_numpy(pb_all[n:]), 0.0)
-        sr.client.set_tag(sr.run_id, "tba.cache_hit", str(hit).lower())
-        tracking.log_metrics(sr, {k: v for k, v in metrics.items() if isinstance(v, float)})
-        coords, _, explained = pb_analysis.pca(pb_all)
-        stats = pb_analysis.per_tool(coords, tool)
-        fig = scatter_figure(sr.files / "pb_pca.png", coords, tool, recognised,
-                             {t: s["centroid"] for t, s in stats.items()},
-                             f"PB space (PCA {100 * explained.sum():.0f} % of variance), select={cfg.babble.select}")
-        tracking.log_artifact(sr, fig, "figures")
-        table = variance_table(pb_all, tool, recognised)
-        tab = artifacts.write_text(sr.files / "pb_variance.md", table)
-        tracking.log_artifact(sr, tab, "tables")
-        rrd = body_stage.record(sr.files / "tools.rrd", model, ex, all_x, torch.from_numpy(cs0_all),
-                                cfg.mtrnn.record_sequences, sr.run_id, torch.from_numpy(pb_all), "tools")
-        tracking.log_artifact(sr, rrd, "recordings")
-    if not quiet:
-        print(f"tools: PB of {len(train_x)} sequences of {', '.join(trained)} trained, {', '.join(unseen) or 'none'} "
-              f"recognised{' (cache hit)' if hit else ''}; PB silhouette by tool {metrics['pb.silhouette']:.3f}")
-        print(table)
-        print(f"  PB values  {path}")
-        print(f"  MLflow     {tracking.describe(sr)}")
-        print(f"  figure     {fig}")
-    return ToolsResult(pb_all, tool, recognised, model.V.detach().numpy(), path, key, hit, sr.run_id, metrics)
-
-
-def analyse(pb_values: np.ndarray, tool: np.ndarray, recognised: np.ndarray) -> dict:
-    m = {"pb.silhouette": pb_analysis.silhouette(pb_values, tool)}
-    trained = ~recognised
-    if len(set(tool[trained])) > 1:
-        m["pb.silhouette.trained"] = pb_analysis.silhouette(pb_values[trained], tool[trained])
-    for t, s in pb_analysis.per_tool(pb_values, tool).items():
-        m[f"pb.variance.{t}"] = s["variance"]
-    return m
-
-
-def variance_table(pb_values: np.ndarray, tool: np.ndarray, recognised: np.ndarray) -> str:
+def variance_table(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray) -> str:
     stats = pb_analysis.per_tool(pb_values, tool)
     lines = ["| tool | how | sequences | PB variance | centroid |", "|---|---|---|---|---|"]
     for t, s in stats.items():
-        how = "recognised" if recognised[tool == t].all() else "trained"
+        how = "recognised" if (role[tool == t] == "unseen").all() else "trained"
         lines.append(f"| {t} | {how} | {s['n']} | {s['variance']:.4f} | "
                      f"{' '.join(f'{c:+.3f}' for c in s['centroid'])} |")
     return "\n".join(lines) + "\n"

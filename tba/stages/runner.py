@@ -1,0 +1,112 @@
+"""The skeleton every stage shares: its cache entry, its MLflow run, what it logs, and the
+lines it prints.
+
+A stage reads:
+
+    with runner.begin(cfg, STAGE, key, "result.npz", parent=parent) as st:
+        if not st.hit:
+            ... compute, write figures etc. under st.outputs, then
+            st.save_metrics(metrics); write st.main last
+        st.publish()                 # metrics and outputs -> MLflow, from the entry
+    runner.summary(st, "headline", {"label": path, ...})
+
+Everything a stage shows is stored in its cache entry (`outputs/<artifact folder>/<file>`,
+`metrics.json`), so a cache hit logs the same metrics, figures and recordings to its new
+run without recomputing anything.
+"""
+
+from __future__ import annotations
+
+import json
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterator, Optional
+
+from tba import artifacts, cache, tracking
+from tba.artifacts import ArtifactError
+
+
+@dataclass
+class Stage:
+    name: str
+    key: str
+    dir: Path  # the cache entry
+    main: Path  # written last: the entry is complete once it exists
+    hit: bool
+    run: tracking.StageRun
+    metrics: dict = field(default_factory=dict)
+
+    @property
+    def outputs(self) -> Path:
+        """Files logged as MLflow artifacts: outputs/<artifact folder>/<file>."""
+        return self.dir / "outputs"
+
+    def output(self, folder: str, name: str) -> Path:
+        (self.outputs / folder).mkdir(parents=True, exist_ok=True)
+        return self.outputs / folder / name
+
+    def save_metrics(self, metrics: dict[str, float]) -> None:
+        self.metrics = {k: float(v) for k, v in metrics.items()}
+        artifacts.write_text(self.dir / "metrics.json", json.dumps(self.metrics, indent=1, sort_keys=True))
+
+    def load_metrics(self) -> dict[str, float]:
+        try:
+            self.metrics = json.loads((self.dir / "metrics.json").read_text())
+        except (OSError, ValueError) as err:
+            raise ArtifactError(f"cache entry {self.dir} lacks a readable metrics.json ({err}): "
+                                f"delete the folder and rerun to regenerate it") from err
+        return self.metrics
+
+    def publish(self) -> None:
+        """Log the metrics and every output file of the entry to this stage's run."""
+        if not self.metrics:
+            self.load_metrics()
+        tracking.log_metrics(self.run, self.metrics)
+        if self.outputs.is_dir():
+            for folder in sorted(p for p in self.outputs.iterdir() if p.is_dir()):
+                for f in sorted(folder.iterdir()):
+                    if f.is_file() and not f.name.startswith("."):
+                        tracking.log_artifact(self.run, f, folder.name)
+
+
+@contextmanager
+def entry_lock(entry: Path) -> Iterator[None]:
+    """Hold the entry's lock: one process computes an entry, any other waits, then finds it
+    complete. A killed holder's lock is released by the operating system."""
+    from filelock import FileLock, Timeout
+
+    entry.mkdir(parents=True, exist_ok=True)
+    lock = FileLock(str(entry / ".lock"))
+    try:
+        lock.acquire(timeout=0)
+    except Timeout:
+        print(f"  waiting for another process to finish {entry}", flush=True)
+        lock.acquire()
+    try:
+        yield
+    finally:
+        lock.release()
+
+
+@contextmanager
+def begin(cfg, name: str, key: str, main: str, tool: Optional[str] = None, run_name: Optional[str] = None,
+          parent: Optional[str] = None) -> Iterator[Stage]:
+    """Find the entry of (stage, key), lock it, and open the stage's MLflow run (FAILED if it
+    raises). Under the lock no other writer is alive, so leftover temporaries are stale."""
+    entry = cache.entry(cfg.paths.cache, name, key)
+    with entry_lock(entry):
+        hit = (entry / main).exists()
+        with tracking.stage_run(cfg, name, key, tool=tool, run_name=run_name, parent=parent) as sr:
+            if not hit:
+                artifacts.remove_stale_temporaries(entry, recursive=True)
+            tracking.set_tag(sr, "tba.cache_hit", str(hit).lower())
+            yield Stage(name, key, entry, entry / main, hit, sr)
+
+
+def summary(st: Stage, headline: str, items: dict[str, object]) -> str:
+    """The lines a stage prints when it ends: what it made and where everything went."""
+    lines = [f"{headline}{' (cache hit)' if st.hit else ''}"]
+    lines += [f"  {label:<10} {value}" for label, value in items.items()]
+    lines.append(f"  {'MLflow':<10} {tracking.describe(st.run)}")
+    return "\n".join(lines)

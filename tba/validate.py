@@ -1,0 +1,218 @@
+"""Check the whole config before any work: every value that can be wrong fails here,
+with a message naming its key and what is allowed.
+
+Two kinds of checks:
+- RANGES: the allowed range of every number in the config, by dotted key (`*` matches any
+  list index). A test makes sure every numeric setting has a rule here.
+- checks that relate several values (a SOM's size and the feature count, a tool that must
+  fit the scene, stage names, the tracking store), below.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import functools
+import math
+import re
+from dataclasses import dataclass
+from typing import Iterator
+
+from omegaconf import DictConfig, ListConfig, OmegaConf
+
+from tba.config import ConfigError, Kind, to_container
+
+
+@dataclass(frozen=True)
+class Range:
+    lo: float = -math.inf
+    hi: float = math.inf
+    lo_open: bool = False  # lo itself is not allowed
+    hi_open: bool = False
+
+    def admits(self, v: float) -> bool:
+        if not math.isfinite(v):
+            return False
+        above = v > self.lo if self.lo_open else v >= self.lo
+        below = v < self.hi if self.hi_open else v <= self.hi
+        return above and below
+
+    def describe(self) -> str:
+        lo = "" if self.lo == -math.inf else f"{'>' if self.lo_open else '>='} {self.lo:g}"
+        hi = "" if self.hi == math.inf else f"{'<' if self.hi_open else '<='} {self.hi:g}"
+        return " and ".join(p for p in (lo, hi) if p) or "finite"
+
+
+ANY = Range()
+POSITIVE = Range(0.0, lo_open=True)
+NON_NEGATIVE = Range(0.0)
+AT_LEAST_1 = Range(1)
+UNIT = Range(0.0, 1.0)  # a brightness or a share
+FRACTION = Range(0.0, 1.0, lo_open=True, hi_open=True)
+
+RANGES: dict[str, Range] = {
+    "seed": NON_NEGATIVE,
+    # tool
+    "tool.segments.*.length": POSITIVE, "tool.segments.*.width": POSITIVE,
+    "tool.segments.*.x": ANY, "tool.segments.*.y": ANY, "tool.segments.*.angle": ANY,
+    "tool.thickness": POSITIVE, "tool.height": POSITIVE, "tool.mass": POSITIVE, "tool.gray": UNIT,
+    # scene
+    "scene.arm.shoulder.*": ANY, "scene.arm.upper_arm_length": POSITIVE, "scene.arm.forearm_length": POSITIVE,
+    "scene.arm.hand_length": POSITIVE, "scene.arm.hand_drop": POSITIVE, "scene.arm.upper_arm_radius": POSITIVE,
+    "scene.arm.forearm_radius": POSITIVE, "scene.arm.link_mass.*": POSITIVE, "scene.arm.damping": NON_NEGATIVE,
+    "scene.arm.armature": NON_NEGATIVE,
+    "scene.arm.joints.*.axis.*": ANY, "scene.arm.joints.*.range.*": Range(-math.pi, math.pi),
+    "scene.arm.joints.*.fixed": ANY, "scene.arm.joints.*.kp": POSITIVE, "scene.arm.joints.*.kv": NON_NEGATIVE,
+    "scene.camera.pos.*": ANY, "scene.camera.target.*": ANY, "scene.camera.fovy": Range(1.0, 170.0),
+    "scene.camera.width": Range(4, 1024), "scene.camera.height": Range(4, 1024),
+    "scene.camera.supersample": Range(1, 16),
+    "scene.object.pos.*": ANY, "scene.object.radius": POSITIVE, "scene.object.height": POSITIVE,
+    "scene.object.mass": POSITIVE, "scene.object.friction": POSITIVE, "scene.object.gray": UNIT,
+    "scene.desk.center.*": ANY, "scene.desk.half_size.*": POSITIVE, "scene.desk.thickness": POSITIVE,
+    "scene.desk.floor_z": Range(hi=0.0, hi_open=True), "scene.desk.gray": UNIT,
+    "scene.physics.timestep": Range(1e-5, 0.05),
+    # babbling
+    "babble.sequences_per_pose": AT_LEAST_1, "babble.initial_poses.*.*": ANY, "babble.pose_low.*": ANY,
+    "babble.pose_high.*": ANY, "babble.random_poses": AT_LEAST_1, "babble.samples": Range(2),
+    "babble.sample_period_s": POSITIVE, "babble.control_period_s": POSITIVE, "babble.workers": NON_NEGATIVE,
+    "babble.chunk": AT_LEAST_1,
+    "split.heldout_fraction": FRACTION, "split.seed": NON_NEGATIVE,
+    # features
+    "features.n_features": AT_LEAST_1, "features.hidden.*": AT_LEAST_1, "features.iterations": AT_LEAST_1,
+    "features.time_budget_s": NON_NEGATIVE, "features.eval_every": AT_LEAST_1, "features.seed": NON_NEGATIVE,
+    "features.record_sequences": NON_NEGATIVE,
+    "features.hf.damping": POSITIVE, "features.hf.max_cg": AT_LEAST_1, "features.hf.cg_eps": POSITIVE,
+    "features.hf.warm_decay": UNIT, "features.hf.precond_exponent": UNIT, "features.hf.backtrack": Range(1.0, lo_open=True),
+    "features.hf.weight_decay": NON_NEGATIVE, "features.hf.boost": Range(1.0, lo_open=True),
+    "features.hf.drop": FRACTION, "features.hf.armijo": FRACTION, "features.hf.line_search_steps": NON_NEGATIVE,
+    "features.hf.line_search_shrink": FRACTION, "features.hf.grad_batch": NON_NEGATIVE,
+    "features.hf.curv_batch": AT_LEAST_1, "features.hf.precond_cases": NON_NEGATIVE,
+    "features.adam.lr": POSITIVE, "features.adam.batch": AT_LEAST_1, "features.adam.weight_decay": NON_NEGATIVE,
+    "features.som.rows": AT_LEAST_1, "features.som.cols": AT_LEAST_1, "features.som.iterations": AT_LEAST_1,
+    "features.som.sigma_start": NON_NEGATIVE, "features.som.sigma_end": POSITIVE,
+    # MTRNN
+    "mtrnn.fast": AT_LEAST_1, "mtrnn.slow": AT_LEAST_1, "mtrnn.pb": AT_LEAST_1,
+    "mtrnn.tau_io": Range(1.0), "mtrnn.tau_fast": Range(1.0), "mtrnn.tau_slow": Range(1.0),
+    "mtrnn.feedback": Range(0.0, 1.0, hi_open=True), "mtrnn.lr": POSITIVE, "mtrnn.pb_lr": POSITIVE,
+    "mtrnn.body_epochs": AT_LEAST_1, "mtrnn.pb_epochs": AT_LEAST_1, "mtrnn.recognition_epochs": AT_LEAST_1,
+    "mtrnn.prefix_steps": AT_LEAST_1, "mtrnn.seed": NON_NEGATIVE, "mtrnn.record_sequences": NON_NEGATIVE,
+    # tracking
+    "tracking.contact_sheet_sequences": AT_LEAST_1, "tracking.record_sequences": NON_NEGATIVE,
+}
+
+
+def numeric_leaves(cfg: DictConfig, prefix: str = "") -> Iterator[tuple[str, object]]:
+    """(dotted key, value) of every int or float in cfg, list items numbered."""
+    items = enumerate(cfg) if isinstance(cfg, ListConfig) else cfg.items()
+    for k, v in items:
+        key = f"{prefix}{k}"
+        if isinstance(v, (DictConfig, ListConfig)):
+            yield from numeric_leaves(v, key + ".")
+        elif isinstance(v, (int, float)) and not isinstance(v, bool):
+            yield key, v
+
+
+def rule_for(key: str) -> Range | None:
+    for pattern, rule in RANGES.items():
+        if fnmatch.fnmatchcase(key, pattern) and key.count(".") == pattern.count("."):
+            return rule
+    return None
+
+
+def display(key: str) -> str:
+    """'tool.segments.1.width' -> 'tool.segments[1].width', as a user writes it in YAML terms."""
+    return re.sub(r"\.(\d+)", r"[\1]", key)
+
+
+def check_ranges(cfg: DictConfig, context: str = "") -> None:
+    for key, value in numeric_leaves(cfg):
+        rule = rule_for(key)
+        if rule is not None and not rule.admits(float(value)):
+            raise ConfigError(f"{display(key)} must be {rule.describe()}, got {value}{context}")
+
+
+def _tool_lists(cfg) -> list[tuple[str, list[str]]]:
+    return [("features.tools", list(cfg.features.tools)), ("features.eval_tools", list(cfg.features.eval_tools)),
+            ("mtrnn.pb_tools", list(cfg.mtrnn.pb_tools)), ("mtrnn.recognize_tools", list(cfg.mtrnn.recognize_tools))]
+
+
+def check_tools(cfg) -> None:
+    """Every tool the config names exists, is well formed and fits the scene."""
+    from tba.sim.scene import check_tool_fits
+    from tba.sim.tools import load_tool, validate_tool
+
+    def check(tool, key: str) -> None:
+        validate_tool(tool)
+        where = "" if key == "tool" else f" (tool '{tool.name}', named in {key})"
+        check_ranges(OmegaConf.create({"tool": OmegaConf.to_container(tool)}), where)
+        check_tool_fits(cfg.scene, tool, cfg.babble, key)
+
+    check(cfg.tool, "tool")
+    for key, names in _tool_lists(cfg):
+        if len(set(names)) != len(names):
+            raise ConfigError(f"{key} names a tool twice: {names}")
+        for name in names:
+            if name != cfg.tool.name:
+                check(load_tool(name, key), key)
+
+
+def check_features(cfg) -> None:
+    f = cfg.features
+    if not f.tools:
+        raise ConfigError("features.tools is empty: name the tools whose images train the extractor")
+    if "bare" not in f.tools:
+        raise ConfigError("features.tools must include 'bare': the body model learns from bare-hand images")
+    if f.kind == Kind.som and f.n_features != f.som.rows * f.som.cols:
+        raise ConfigError(f"features.n_features={f.n_features} must equal features.som.rows * features.som.cols = "
+                          f"{f.som.rows * f.som.cols} for a SOM (its features are the map's activations)")
+    pixels = cfg.scene.camera.width * cfg.scene.camera.height
+    if f.kind == Kind.dnn and f.n_features > pixels:
+        raise ConfigError(f"features.n_features={f.n_features} exceeds the image's {pixels} pixels: "
+                          f"an autoencoder's code must be narrower than its input")
+
+
+def check_split(cfg) -> None:
+    n = cfg.babble.sequences_per_pose * len(cfg.babble.initial_poses)
+    held = max(1, int(round(cfg.split.heldout_fraction * n)))
+    if held >= n:
+        raise ConfigError(f"split.heldout_fraction={cfg.split.heldout_fraction} holds out all {n} sequences of a "
+                          f"data set: lower it or babble more (babble.sequences_per_pose)")
+
+
+def check_mtrnn(cfg) -> None:
+    m = cfg.mtrnn
+    if m.prefix_steps > cfg.babble.samples - 2:
+        raise ConfigError(f"mtrnn.prefix_steps={m.prefix_steps} leaves nothing to predict in sequences of "
+                          f"babble.samples={cfg.babble.samples}: it must be at most babble.samples - 2")
+    if not m.pb_tools:
+        raise ConfigError("mtrnn.pb_tools is empty: name the tools whose sequences train the PB weights")
+
+
+def check_stage(cfg) -> None:
+    from tba.stages import STAGES
+
+    if cfg.stage not in STAGES:
+        raise ConfigError(f"stage={cfg.stage!r} is not a stage; choose one of {', '.join(STAGES)}")
+
+
+@functools.lru_cache(maxsize=64)
+def _validate_text(text: str) -> None:
+    from tba.sim import babble, physics
+    from tba.sim.scene import check_scene
+    from tba.tracking import check_store
+
+    cfg = OmegaConf.create(text)
+    check_ranges(cfg)
+    check_scene(cfg.scene)
+    babble.plan(cfg)
+    physics.timing(cfg.babble, cfg.scene)
+    check_split(cfg)
+    check_features(cfg)
+    check_mtrnn(cfg)
+    check_tools(cfg)
+    check_store(cfg.tracking)
+
+
+def validate(cfg: DictConfig) -> None:
+    """Raise ConfigError naming the first bad key of `cfg`; do nothing else."""
+    check_stage(cfg)
+    _validate_text(OmegaConf.to_yaml(to_container(cfg)))

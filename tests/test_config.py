@@ -1,0 +1,123 @@
+"""The config: each default declared once, choices Hydra validates, seeds that follow `seed`,
+and every bad value refused before any work with a message naming its key."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+from hydra.errors import ConfigCompositionException
+from omegaconf import OmegaConf
+
+from tba.config import CONF_DIR, Config, ConfigError
+from tba.validate import numeric_leaves, rule_for, validate
+
+# groups whose option files describe one choice each; scale (and experiment) files override
+DESCRIBING = ("scene", "tool", "babble", "features", "mtrnn")
+
+
+def _leaves(d, prefix=""):
+    for k, v in d.items():
+        if isinstance(v, dict):
+            yield from _leaves(v, f"{prefix}{k}.")
+        else:
+            yield f"{prefix}{k}", v
+
+
+def test_every_default_is_declared_once(make_cfg):
+    schema = OmegaConf.structured(Config)
+    for group in DESCRIBING:
+        for path in sorted((Path(CONF_DIR) / group).glob("*.yaml")):
+            values = OmegaConf.to_container(OmegaConf.load(path)) or {}
+            for key, _ in _leaves(values):
+                parent, _, leaf = f"{group}.{key}".rpartition(".")
+                node = OmegaConf.select(schema, parent)
+                assert leaf in node.keys(), f"{path}: {key} is not in the schema"
+                assert OmegaConf.is_missing(node, leaf), \
+                    f"{path.name}: {key} also has a default in the schema (tba/config.py)"
+
+
+def test_every_schema_field_is_documented_where_it_is_declared():
+    source = (Path(CONF_DIR).parent / "tba" / "config.py").read_text().splitlines()
+    for cls in (c for c in vars(__import__("tba.config", fromlist=["x"])).values()
+                if dataclasses.is_dataclass(c) and isinstance(c, type)):
+        for f in dataclasses.fields(cls):
+            line = next(i for i, text in enumerate(source) if text.strip().startswith(f"{f.name}:")
+                        and any(t.startswith((f"class {cls.__name__}:", f"class {cls.__name__}("))
+                                for t in source[:i]))
+            documented = "#" in source[line] or source[line - 1].strip().startswith("#")
+            nested = dataclasses.is_dataclass(f.type) or "Config" in str(f.type)
+            assert documented or nested, f"{cls.__name__}.{f.name} has no comment"
+
+
+def test_every_number_in_the_config_has_an_allowed_range(make_cfg):
+    for overrides in ((), ("features=som",), ("tool=C",)):
+        cfg = make_cfg(*overrides)
+        missing = [k for k, _ in numeric_leaves(cfg) if rule_for(k) is None]
+        assert not missing, f"add these keys to tba.validate.RANGES: {missing}"
+
+
+def test_the_top_level_seed_drives_every_stage_unless_a_stage_seed_is_set(make_cfg):
+    cfg = make_cfg("seed=3")
+    assert (cfg.split.seed, cfg.features.seed, cfg.mtrnn.seed) == (3, 3, 3)
+    cfg = make_cfg("seed=3", "features.seed=5")
+    assert (cfg.split.seed, cfg.features.seed, cfg.mtrnn.seed) == (3, 5, 3)
+
+
+@pytest.mark.parametrize("override,allowed", [("babble.select=some", "all, contact"),
+                                              ("features.optimizer=sgd", "hf, adam"),
+                                              ("mtrnn.tools_cs0=guess", "body, learn"),
+                                              ("features.init=zeros", "sparse, xavier")])
+def test_choices_are_enums_that_hydra_validates(make_cfg, override, allowed):
+    with pytest.raises(ConfigCompositionException) as err:
+        make_cfg(override)
+    text = str(err.value) + str(err.value.__cause__)
+    assert override.split("=")[0] in text and allowed in text
+
+
+BAD = [
+    (["seed=-1"], r"^seed must be >= 0, got -1"),
+    (["features.n_features=0"], r"features\.n_features must be >= 1"),
+    (["features.n_features=1000"], r"features\.n_features=1000 exceeds the image's 768 pixels"),
+    (["features=som", "features.n_features=16"], r"features\.n_features=16 must equal features\.som\.rows"),
+    (["features.hidden=[64,0]"], r"features\.hidden\[1\] must be >= 1"),
+    (["tool.segments.0.length=1.5"], r"tool 'T' is too long for the desk"),
+    (["tool.segments.0.angle=180"], r"tool 'T' passes through the arm"),
+    (["tool.height=0.01"], r"tool 'T' reaches .* into the desk"),
+    (["tool.height=0.3"], r"tool 'T' passes over the object"),
+    (["tool.gray=2"], r"tool\.gray must be >= 0 and <= 1"),
+    (["split.heldout_fraction=1.0"], r"split\.heldout_fraction must be > 0 and < 1"),
+    (["split.heldout_fraction=0.9", "babble.sequences_per_pose=1"], r"holds out all 2 sequences"),
+    (["mtrnn.prefix_steps=9"], r"mtrnn\.prefix_steps=9 leaves nothing to predict"),
+    (["mtrnn.feedback=1.0"], r"mtrnn\.feedback must be >= 0 and < 1"),
+    (["mtrnn.fast=0"], r"mtrnn\.fast must be >= 1"),
+    (["babble.pose_low=[-2.0,0.4,-1.0]"], r"babble pose range \[-2.0, 0.2\] of shoulder_yaw leaves its joint range"),
+    (["babble.initial_poses=[[0.0,1.0]]"], r"babble\.initial_poses\[0\] has 2 values"),
+    (["babble.sample_period_s=0.015"], r"babble\.sample_period_s=0\.015 must be a whole number"),
+    (["babble.samples=1"], r"babble\.samples must be >= 2"),
+    (["scene.camera.width=0"], r"scene\.camera\.width must be >= 4"),
+    (["scene.object.pos=[5.0,5.0]"], r"scene\.object\.pos=\[5\.0, 5\.0\] is off the desk"),
+    (["scene.physics.timestep=0"], r"scene\.physics\.timestep must be >= 1e-05"),
+    (["features.tools=[I,T]"], r"features\.tools must include 'bare'"),
+    (["features.tools=[bare,I,I]"], r"features\.tools names a tool twice"),
+    (["mtrnn.recognize_tools=[L,spoon]"], r"mtrnn\.recognize_tools names unknown tool 'spoon'; known tools: C, I, J"),
+    (["mtrnn.pb_tools=[]"], r"mtrnn\.pb_tools is empty"),
+    (["features.hf.backtrack=1.0"], r"features\.hf\.backtrack must be > 1"),
+    (["stage=plan_everything"], r"stage='plan_everything' is not a stage; choose one of babble, features"),
+    (["tracking.uri=file:./mlruns"], r"tracking\.uri='file:\./mlruns' is not a store tba can use"),
+]
+
+
+@pytest.mark.parametrize("overrides,message", BAD, ids=[" ".join(o) for o, _ in BAD])
+def test_a_bad_value_is_refused_before_any_work_naming_its_key(make_cfg, overrides, message, tmp_path):
+    cfg = make_cfg(*overrides)
+    with pytest.raises(ConfigError, match=message):
+        validate(cfg)
+    assert not Path(cfg.paths.cache).exists()
+
+
+def test_the_schema_keeps_no_default_that_a_scene_file_sets():
+    schema = OmegaConf.structured(Config)
+    assert OmegaConf.is_missing(schema.scene.camera, "fovy") and OmegaConf.is_missing(schema.scene.object, "gray")
+    assert OmegaConf.is_missing(schema.tool, "segments")
