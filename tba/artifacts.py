@@ -67,7 +67,9 @@ def remove_stale_temporaries(directory: str | os.PathLike, recursive: bool = Fal
 
 def _member(zf: zipfile.ZipFile, name: str, array: np.ndarray) -> None:
     buf = io.BytesIO()
-    np.lib.format.write_array(buf, np.ascontiguousarray(array), allow_pickle=False)
+    array = np.asarray(array)
+    array = array if array.flags.c_contiguous else array.copy(order="C")  # (ascontiguousarray makes 0-d 1-d)
+    np.lib.format.write_array(buf, array, allow_pickle=False)
     info = zipfile.ZipInfo(f"{name}.npy", date_time=_EPOCH)
     info.compress_type = zipfile.ZIP_DEFLATED
     info.external_attr = 0o644 << 16

@@ -50,8 +50,21 @@ class Init(str, Enum):
 
 
 class ToolsCs0(str, Enum):
-    body = "body"  # a tool sequence keeps the Cs(0) of the bare-hand sequence with the same motion
-    learn = "learn"  # Cs(0) is fitted next to PB
+    shared = "shared"  # one Cs(0) per motion, shared by every tool's sequence of that motion, fitted next to PB
+    body = "body"  # a tool sequence keeps the Cs(0) the body model recognises on the same motion's bare-hand sequence
+    learn = "learn"  # each sequence's own Cs(0), fitted next to its PB
+
+
+class BodyMotions(str, Enum):
+    own = "own"  # its own bare-hand babbling (babble.motions=body), disjoint from the tools' motions
+    shared = "shared"  # the tools' bare-hand data set
+
+
+class Motions(str, Enum):
+    """Which set of random babbling motions a data set draws (the same set for every tool)."""
+
+    tools = "tools"  # the tools' data sets (the features, PB and goals come from these)
+    body = "body"  # the body model's own bare-hand babbling: motions PB is never fitted on
 
 
 # --------------------------------------------------------------------------- tools
@@ -73,7 +86,9 @@ class ToolConfig:
     thickness: float = 0.03  # vertical extent of every segment (m)
     height: float = 0.04  # segment centre above the desk (m): below the object's top
     mass: float = 0.1  # whole tool (kg), spread over segments by volume
-    gray: float = 0.8  # rendered brightness, 0..1 (the camera is grayscale)
+    # rendered brightness, 0..1: one level for every tool, black against the mid-gray desk
+    # (0.4), the bright arm (0.8) and the white object, so that tools differ by shape alone
+    gray: float = 0.0
 
 
 # --------------------------------------------------------------------------- scene
@@ -95,10 +110,13 @@ class ArmConfig:
     upper_arm_length: float = MISSING  # (m); the scene file gives adult-human sizes
     forearm_length: float = MISSING  # (m)
     hand_length: float = MISSING  # (m)
+    hand_width: float = MISSING  # across the palm (m): the hand is a box hanging from the wrist
     hand_drop: float = MISSING  # the hand hangs this far below the arm plane to reach the object (m)
     upper_arm_radius: float = MISSING  # capsule radii (m), seen by the camera only
     forearm_radius: float = MISSING  # (m)
     link_mass: list[float] = MISSING  # upper arm, forearm, hand (kg)
+    gray: float = MISSING  # the links' rendered brightness, 0..1
+    hand_gray: float = MISSING  # the hand's
     damping: float = MISSING  # joint damping (N m s / rad)
     armature: float = MISSING  # joint armature (kg m^2)
     joints: list[JointConfig] = MISSING  # all seven, from the shoulder out
@@ -161,12 +179,18 @@ class BabbleConfig:
     pose_low: list[float] = field(default_factory=lambda: [-1.2, 0.4, -1.0])  # random poses drawn in [low, high]
     pose_high: list[float] = field(default_factory=lambda: [0.2, 1.9, 1.0])  # (rad, assumed)
     random_poses: int = 2  # paper: initial -> pose 2 -> pose 3, two quintic legs
+    # each sequence's object starts uniformly in scene.object.pos +- this (m; assumed): the
+    # trained region, so that tool parts other than the shaft engage the object
+    object_spread: list[float] = field(default_factory=lambda: [0.08, 0.14])
     samples: int = 30  # paper: 30 samples ...
     sample_period_s: float = 0.2  # ... every 0.2 s (6 s)
     control_period_s: float = 0.01  # servo set-point update period (assumed)
+    motions: Motions = Motions.tools  # set by the stages: the body stage babbles its own motions
     workers: int = 0  # processes; 0 = one per core (speed only: not in the cache key)
     chunk: int = 5  # sequences per work item (speed only)
     select: Select = Select.all  # the sequences the MTRNN learns from: all | contact (Fig. 13 vs 14)
+    # contact: a tool's distinctive part touched the object, or hand or tool moved it this far (px; assumed)
+    select_min_px: float = 4.0
 
 
 @dataclass
@@ -180,8 +204,9 @@ class SplitConfig:
 # --------------------------------------------------------------------------- features
 @dataclass
 class HFConfig:
-    damping: float = 1.0  # initial Levenberg-Marquardt lambda (assumed; Martens 2010 used 45)
-    max_cg: int = 250  # CG iterations per HF step at most (Martens 2010)
+    iterations: int = 50  # HF iterations: the training budget
+    damping: float = 10.0  # initial Levenberg-Marquardt lambda (assumed; Martens 2010 used 45)
+    max_cg: int = 30  # CG iterations per HF step at most (assumed; Martens 2010: 250)
     cg_eps: float = 5e-4  # Martens' relative-progress tolerance
     warm_decay: float = 0.95  # CG starts at this times the previous solution
     precond_exponent: float = 0.75  # M = (diag + lambda) ** exponent
@@ -192,13 +217,14 @@ class HFConfig:
     armijo: float = 1e-2  # sufficient-decrease constant of the line search (Martens & Sutskever 2012)
     line_search_steps: int = 20  # shrinks tried before a step is rejected
     line_search_shrink: float = 0.8  # step scale per shrink
-    grad_batch: int = 0  # images for the gradient; 0 = the whole training set
-    curv_batch: int = 1000  # images for the Gauss-Newton products
+    grad_batch: int = 1000  # images for the gradient (assumed); 0 = the whole training set
+    curv_batch: int = 100  # images for the Gauss-Newton products, drawn from the gradient's (assumed)
     precond_cases: int = 256  # images for the preconditioner's squared gradients; 0 = no preconditioner
 
 
 @dataclass
 class AdamConfig:
+    epochs: int = 50  # the training budget
     lr: float = 1e-3  # learning rate
     batch: int = 128  # images per mini-batch
     weight_decay: float = 0.0  # L2 penalty (torch.optim.Adam's)
@@ -220,10 +246,12 @@ class FeaturesConfig:
     eval_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # evaluated only (unseen)
     n_features: int = 25  # paper: 25 image features
     hidden: list[int] = field(default_factory=lambda: [1000, 500, 250])  # DNN encoder widths (assumed)
-    optimizer: Optimizer = Optimizer.hf  # DNN only
+    linear_code: bool = True  # DNN: a linear code layer, as in Martens (2010) (false: logistic)
+    # DNN only. Adam by default: at paper scale HF reaches 2.2x Adam's held-out error in the
+    # same time (docs/method.md, "Features"); hf is the paper's method, one override away
+    optimizer: Optimizer = Optimizer.adam
     init: Init = Init.sparse  # DNN only
-    iterations: int = 50  # HF iterations or Adam epochs at most
-    time_budget_s: float = 0.0  # also stop after this many seconds of training; 0 = no limit
+    time_budget_s: float = 0.0  # also stop after this many seconds (machine-dependent); 0 = no limit
     eval_every: int = 1  # held-out error every this many iterations (learning curve)
     seed: int = II("seed")  # initial weights and mini-batches; follows the top-level seed unless set
     hf: HFConfig = field(default_factory=HFConfig)
@@ -249,7 +277,10 @@ class MTRNNConfig:
     pb_epochs: int = 2000  # tools phase
     recognition_epochs: int = 1000  # recognition of Cs(0) / PB with every weight fixed
     prefix_steps: int = 5  # held-out scores: recognise from this many steps, predict the rest closed loop
-    tools_cs0: ToolsCs0 = ToolsCs0.body  # where a tool sequence's Cs(0) comes from
+    tools_cs0: ToolsCs0 = ToolsCs0.shared  # where a tool sequence's Cs(0) comes from
+    # the body learns from its own bare-hand babbling (own), so that PB is fitted on motions it
+    # never trained on for every tool, the bare hand included; or from the tools' bare-hand set (shared)
+    body_motions: BodyMotions = BodyMotions.own
     pb_tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])  # trained PB (paper)
     recognize_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # PB by recognition
     seed: int = II("seed")  # initial weights; follows the top-level seed unless set

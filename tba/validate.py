@@ -57,7 +57,7 @@ RANGES: dict[str, Range] = {
     "tool.thickness": POSITIVE, "tool.height": POSITIVE, "tool.mass": POSITIVE, "tool.gray": UNIT,
     # scene
     "scene.arm.shoulder.*": ANY, "scene.arm.upper_arm_length": POSITIVE, "scene.arm.forearm_length": POSITIVE,
-    "scene.arm.hand_length": POSITIVE, "scene.arm.hand_drop": POSITIVE, "scene.arm.upper_arm_radius": POSITIVE,
+    "scene.arm.hand_length": POSITIVE, "scene.arm.hand_drop": POSITIVE, "scene.arm.hand_width": POSITIVE, "scene.arm.gray": UNIT, "scene.arm.hand_gray": UNIT, "scene.arm.upper_arm_radius": POSITIVE,
     "scene.arm.forearm_radius": POSITIVE, "scene.arm.link_mass.*": POSITIVE, "scene.arm.damping": NON_NEGATIVE,
     "scene.arm.armature": NON_NEGATIVE,
     "scene.arm.joints.*.axis.*": ANY, "scene.arm.joints.*.range.*": Range(-math.pi, math.pi),
@@ -74,10 +74,10 @@ RANGES: dict[str, Range] = {
     "babble.sequences_per_pose": AT_LEAST_1, "babble.initial_poses.*.*": ANY, "babble.pose_low.*": ANY,
     "babble.pose_high.*": ANY, "babble.random_poses": AT_LEAST_1, "babble.samples": Range(2),
     "babble.sample_period_s": POSITIVE, "babble.control_period_s": POSITIVE, "babble.workers": NON_NEGATIVE,
-    "babble.chunk": AT_LEAST_1,
+    "babble.chunk": AT_LEAST_1, "babble.object_spread.*": NON_NEGATIVE, "babble.select_min_px": NON_NEGATIVE,
     "split.heldout_fraction": FRACTION, "split.seed": NON_NEGATIVE,
     # features
-    "features.n_features": AT_LEAST_1, "features.hidden.*": AT_LEAST_1, "features.iterations": AT_LEAST_1,
+    "features.n_features": AT_LEAST_1, "features.hidden.*": AT_LEAST_1, "features.hf.iterations": AT_LEAST_1, "features.adam.epochs": AT_LEAST_1,
     "features.time_budget_s": NON_NEGATIVE, "features.eval_every": AT_LEAST_1, "features.seed": NON_NEGATIVE,
     "features.record_sequences": NON_NEGATIVE,
     "features.hf.damping": POSITIVE, "features.hf.max_cg": AT_LEAST_1, "features.hf.cg_eps": POSITIVE,

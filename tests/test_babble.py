@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -49,11 +50,15 @@ def test_babbling_starts_and_ends_at_rest_within_joint_ranges(make_cfg):
 
 def test_both_initial_poses_are_babbled_and_sequences_differ(make_cfg):
     cfg = make_cfg("tool=bare")
-    points, pose = babble.plan(cfg)
+    points, pose, starts = babble.plan(cfg)
     assert list(pose) == [0, 0, 1, 1]
     assert not np.allclose(points[0, 1:], points[1, 1:])
-    # the tool is not in the seed: the same seed moves the arm the same way with every tool
-    assert np.array_equal(points, babble.plan(make_cfg("tool=T"))[0])
+    # the object starts anywhere in its region, a different place for each sequence
+    centre, spread = np.array(cfg.scene.object.pos), np.array(cfg.babble.object_spread)
+    assert np.all(np.abs(starts - centre) <= spread) and len(np.unique(starts[:, 0])) == len(starts)
+    # the tool is not in the seed: the same seed moves the arm (and starts the object) the same way
+    same = babble.plan(make_cfg("tool=T"))
+    assert np.array_equal(points, same[0]) and np.array_equal(starts, same[2])
     assert not np.array_equal(points, babble.plan(make_cfg("tool=bare", "seed=1"))[0])
 
 
@@ -119,7 +124,8 @@ def test_the_data_set_summary_counts_touches_and_moves_per_sequence():
     n, t = 4, 5
     arrays = {"joints": np.zeros((n, t, 3)), "targets": np.zeros((n, t, 3)), "contact": np.zeros((n, t), bool),
               "object_px": np.zeros((n, t, 2)), "object_pos": np.ones((n, t, 3)), "pose_index": np.array([0, 0, 1, 1])}
-    arrays["contact"][1, 2] = True  # one of four sequences touched the object ...
+    arrays["contact_parts"] = np.zeros((n, t), np.uint16)
+    arrays["contact"][1, 2], arrays["contact_parts"][1, 2] = True, 4  # one of four touched it (crossbar) ...
     arrays["object_px"][1, -1] = [3.0, 4.0]  # ... and pushed it 5 px
     arrays["object_px"][2, -1] = [0.5, 0.0]  # another drifted 0.5 px: not "moved"
     arrays["object_pos"][3, -1, 2] = -0.5  # and one fell off the desk
@@ -127,3 +133,29 @@ def test_the_data_set_summary_counts_touches_and_moves_per_sequence():
     assert m["babble.contact_fraction"] == 0.25 and m["babble.moved_fraction"] == 0.25
     assert m["babble.contact_fraction.pose0"] == 0.5 and m["babble.contact_fraction.pose1"] == 0.0
     assert m["babble.median_displacement_px"] == 0.25 and m["babble.off_desk_fraction"] == 0.25
+    assert m["babble.distinctive_contact_fraction"] == 0.25 and m["babble.hand_contact_fraction"] == 0.0
+
+
+def test_a_touch_of_the_crossbar_is_recorded_as_the_crossbar(make_cfg):
+    cfg = make_cfg("tool=T", "babble.samples=6")
+    sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
+    m, d = sim.model, sim.data
+    start = np.array(cfg.babble.initial_poses[1])
+    turned = start + [0.0, 0.0, 0.7]  # the wrist swings the crossbar's far end round
+
+    def bar_end(pose):
+        d.qpos[sim.moving_qpos] = pose
+        mujoco.mj_kinematics(m, d)
+        g = m.geom("tool_1").id
+        return d.geom_xpos[g] + d.geom_xmat[g].reshape(3, 3)[:, 0] * m.geom_size[g, 0]
+
+    e0, e1 = bar_end(start), bar_end(start + [0.0, 0.0, 0.1])
+    ahead = (e1 - e0) / np.linalg.norm(e1 - e0)  # where the bar's end moves first
+    object_xy = (e0 + ahead * (cfg.scene.object.radius + 0.03))[:2]
+    steps, controls = physics.timing(cfg.babble, cfg.scene)
+    setpoints = np.repeat(turned[None], (cfg.babble.samples - 1) * controls, axis=0)
+    out = physics.run_setpoints(sim, start, setpoints, cfg.babble, cfg.scene, object_xy)
+    parts = np.bitwise_or.reduce(out["contact_parts"])
+    assert parts & physics.part_bit("tool_1"), "the crossbar should have hit the object"
+    assert not parts & (physics.part_bit("tool_0") | physics.part_bit("hand"))
+    assert np.linalg.norm(out["object_pos"][-1, :2] - object_xy) > 0.01  # and pushed it

@@ -76,7 +76,8 @@ def test_the_all_tools_sweep_definition_babbles_every_shipped_tool(tmp_path):
 def test_the_pb_selection_sweep_runs_the_tools_stage_once_per_condition(tmp_path):
     sweeps = Path(__file__).resolve().parent.parent / "sweeps"
     out = run_tba(tmp_path, "-m", "--config-dir", str(sweeps), "--config-name", "pb_all_vs_contact",
-                  "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]")
+                  "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]", "babble.sequences_per_pose=6",
+                  "split.heldout_fraction=0.3")
     assert out.returncode == 0, out.stderr
     client = mlflow.MlflowClient(tracking_uri=f"sqlite:///{tmp_path / 'mlflow.db'}")
     runs = client.search_runs([client.get_experiment_by_name("tba").experiment_id])

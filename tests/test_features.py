@@ -109,9 +109,10 @@ def test_the_features_stage_logs_per_tool_metrics_figures_and_a_recording(traine
     usual = np.concatenate([result.data[t].arrays["object_px"][s].reshape(-1, 2) for t, s in train_seqs.items()]).mean(0)
     px = result.data["L"].arrays["object_px"][heldout["L"]].reshape(-1, 2)
     assert m["features.object_pos_usual_place_px.L"] == pytest.approx(np.linalg.norm(px - usual, axis=1).mean())
-    assert {"features.recon_vs_mean", "features.images_per_s", "features.seconds_per_iteration"} <= set(m)
+    assert {"features.recon_vs_mean", "features.images_per_s", "features.tool_id_accuracy.trained",
+            "features.tool_id_brightness_accuracy.all", "data.outcome_differs.I.T"} <= set(m)
     curve = client.get_metric_history(result.run_id, "features.curve.heldout_mse")
-    assert len(curve) == cfg.features.iterations
+    assert len(curve) == cfg.features.adam.epochs
     assert curve[-1].value < curve[0].value  # training reduced the held-out error
     figures = {a.path for a in client.list_artifacts(result.run_id, "figures")}
     assert {"figures/recon_T.png", "figures/recon_C.png", "figures/learning_curve.png"} <= figures
@@ -122,8 +123,9 @@ def test_the_features_stage_logs_per_tool_metrics_figures_and_a_recording(traine
 
 
 def test_the_autoencoder_reconstructs_better_than_the_mean_image(make_cfg):
-    cfg = make_cfg("stage=features", "features.optimizer=adam", "features.iterations=100", "features.adam.lr=3e-3",
-                   "features.eval_tools=[L]")
+    # 6 sequences per pose: with the tiny scale's 2 the 108 training images cannot generalise
+    cfg = make_cfg("stage=features", "features.optimizer=adam", "features.adam.epochs=100", "features.adam.lr=3e-3",
+                   "features.eval_tools=[L]", "babble.sequences_per_pose=6")
     m = stage.run(cfg, quiet=True).metrics
     for t in ("bare", "I", "T", "L"):
         assert m[f"features.recon_mse.{t}"] < 0.8 * m[f"features.mean_image_mse.{t}"], t
@@ -162,3 +164,79 @@ def test_features_config_mistakes_are_named(make_cfg):
         validate(make_cfg("features.tools=[bare,spoon]"))
     with pytest.raises(ConfigCompositionException, match="features.optimizer"):
         make_cfg("features.optimizer=sgd")
+
+
+def test_the_tool_identity_probe_finds_a_planted_tool_and_nothing_in_shuffled_labels():
+    from tba.features import evaluate as fe
+
+    rng = np.random.default_rng(0)
+    tools = np.repeat(["bare", "I", "T"], 400)
+    code = {"bare": [0, 0], "I": [1, 0], "T": [0, 1]}
+    feats = np.array([code[t] for t in tools], float) + rng.normal(0, 0.2, (len(tools), 2))
+    feats = np.hstack([feats, rng.normal(size=(len(tools), 8))])  # plus uninformative features
+    fit, test = np.arange(len(tools)) % 4 != 0, np.arange(len(tools)) % 4 == 0
+    for nonlinear in (False, True):
+        assert fe.classify(feats[fit], tools[fit], feats[test], tools[test], nonlinear) > 0.9
+        shuffled = rng.permutation(tools)
+        assert fe.classify(feats[fit], shuffled[fit], feats[test], shuffled[test], nonlinear) < 0.45
+
+
+def test_the_moved_object_probe_beats_the_start_only_when_the_features_carry_the_position():
+    from tba.features import evaluate as fe
+
+    rng = np.random.default_rng(1)
+    n, t = 60, 10
+    start = rng.uniform(5, 25, (n, 1, 2))
+    px = start + np.cumsum(rng.normal(0, 1.0, (n, t, 2)), axis=1) * (np.arange(t) > 3)[None, :, None]
+    px[:, 0] = start[:, 0]
+    arrays = {"object_px": px.astype(np.float32)}
+    idx, moved, starts = fe.moved_frames(arrays, np.arange(n))
+    assert len(idx) and np.all(np.linalg.norm(moved - starts, axis=1) >= fe.MOVED_PX)
+    carrying = px.reshape(-1, 2) + rng.normal(0, 0.2, (n * t, 2))  # features that hold the position
+    blind = rng.normal(size=(n * t, 2))
+    for feats, ok in ((carrying, True), (blind, False)):
+        f = feats.reshape(n, t, 2)
+        model = fe.mlp("regressor").fit(f[: n // 2].reshape(-1, 2), px[: n // 2].reshape(-1, 2))
+        i2, m2, s2 = fe.moved_frames(arrays, np.arange(n // 2, n))
+        err = np.linalg.norm(model.predict(f[i2[:, 0], i2[:, 1]]) - m2, axis=1).mean()
+        base = np.linalg.norm(m2 - s2, axis=1).mean()
+        assert (err < 0.5 * base) == ok, (err, base)
+
+
+def test_the_hessian_free_extractor_logs_why_cg_stopped(make_cfg):
+    cfg = make_cfg("stage=features", "features.optimizer=hf", "features.eval_tools=[L]")
+    result = stage.run(cfg, quiet=True)
+    m = result.metrics
+    assert m["features.hf_iterations"] == cfg.features.hf.iterations and m["features.seconds_per_iteration"] > 0
+    assert sum(m[f"features.hf_cg_stop.{why}"] for why in ("progress", "max_cg", "curvature")) == pytest.approx(1.0)
+    client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
+    assert len(client.get_metric_history(result.run_id, "features.curve.cg_stop")) == cfg.features.hf.iterations
+
+
+def test_hf_leaves_the_mean_image_plateau_where_the_settings_before_it_stalled(make_cfg):
+    # real babbling images, a small autoencoder, 50 HF iterations: the settings before
+    # issue 8 (logistic code layer, lambda 1, full-batch gradient) barely leave the error of
+    # predicting the mean image; the defaults (linear code, lambda 10, mini-batches) do
+    from tba.features import train
+    from tba.stages import babble
+
+    images = []
+    for tool in ("bare", "I", "T"):
+        cfg = make_cfg(f"tool={tool}", "babble.sequences_per_pose=10")
+        images.append(babble.run(cfg, quiet=True).arrays["images"].reshape(-1, 768))
+    x = torch.tensor(np.concatenate(images), dtype=torch.float32) / 255
+    x = x[torch.randperm(len(x), generator=torch.Generator().manual_seed(0))]
+    train_x, held_x = x[:500], x[500:]
+    mean_mse = ((held_x - train_x.mean(0)) ** 2).mean().item()
+    ratio = {}
+    for name, overrides in (("before", ["features.linear_code=false", "features.hf.damping=1.0",
+                                        "features.hf.grad_batch=0"]),
+                            ("defaults", ["features.hf.grad_batch=250"])):
+        fc = make_cfg("features.optimizer=hf", "features.hf.iterations=50", "features.hf.curv_batch=100",
+                      "features.hf.precond_cases=64", "features.hidden=[64,32]", *overrides).features
+        _, _, curve = train.train_dnn(fc, train_x, held_x)
+        ratio[name] = [row["heldout_mse"] / mean_mse for row in curve]
+    # the mean image's error is 1: "before" creeps down from it (0.89 after 50 iterations
+    # here), the defaults pass 0.8 within about 35
+    assert min(ratio["before"]) > 0.85, ratio["before"]
+    assert min(ratio["defaults"]) < 0.75, ratio["defaults"]

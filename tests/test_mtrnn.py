@@ -215,3 +215,15 @@ def test_training_progress_is_silent_off_a_terminal_and_in_ci(capsys, monkeypatc
     assert not progress.enabled()
     monkeypatch.delenv("CI")
     assert progress.enabled()
+
+
+def test_pb_motion_distances_tell_tool_coding_from_motion_coding():
+    rng = np.random.default_rng(0)
+    motions = np.tile(np.arange(20), 2)
+    tools = np.repeat(["a", "b"], 20)
+    by_tool = np.where(tools[:, None] == "a", -1.0, 1.0) + rng.normal(0, 0.1, (40, 2))  # PB says the tool
+    by_motion = rng.normal(size=(20, 2))[motions] + rng.normal(0, 0.1, (40, 2))  # PB says the motion
+    same, between = pb_analysis.motion_distances(by_tool, tools, motions)
+    assert same / between > 2
+    same, between = pb_analysis.motion_distances(by_motion, tools, motions)
+    assert same / between < 0.2

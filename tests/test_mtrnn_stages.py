@@ -13,7 +13,7 @@ from tba import artifacts, cache
 from tba.artifacts import ArtifactError
 from tba.model import pb as pb_analysis
 from tba.recording import entity_rows
-from tba.sim import dataset
+from tba.sim import dataset, physics
 from tba.stages import babble as babble_stage
 from tba.stages import body as body_stage
 from tba.stages import features as features_stage
@@ -52,8 +52,10 @@ def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tiny_pipelin
     assert {"body.heldout_mse", "body.baseline.hold_prefix_mse", "body.heldout_mse.full_fit_open_loop"} <= set(bm)
     # training fits the bare-hand sequences better than their mean sequence does
     assert bm["body.train_mse.open_loop"] < bm["body.baseline.mean_sequence_mse"]
-    features_runs = _children(client, body_runs[0].info.run_id)
-    assert [r.data.tags["tba.stage"] for r in features_runs] == ["features"]
+    # the body babbles its own bare-hand motions (mtrnn.body_motions=own) beside the features
+    below_body = _children(client, body_runs[0].info.run_id)
+    assert sorted(r.data.tags["tba.stage"] for r in below_body) == ["babble", "features"]
+    features_runs = [r for r in below_body if r.data.tags["tba.stage"] == "features"]
     babble_runs = _children(client, features_runs[0].info.run_id)
     assert sorted(r.data.tags["tba.tool"] for r in babble_runs) == sorted(["bare", "I", "T", "L", "C"])
     every_babble_run = client.search_runs([run.info.experiment_id], filter_string="tags.`tba.stage` = 'babble'")
@@ -105,30 +107,35 @@ def test_a_cache_hit_redoes_no_work_and_babbles_nothing(tiny_pipeline, monkeypat
     assert {a.path for a in client.list_artifacts(again.run_id, "figures")} == {"figures/pb_pca.png"}
 
 
-@pytest.mark.parametrize("select", ["all", "contact"])
-def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, select):
-    cfg = make_cfg("stage=tools", f"babble.select={select}", "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]",
-                   "babble.sequences_per_pose=5", "split.heldout_fraction=0.3", "mtrnn.pb_epochs=5",
-                   "mtrnn.body_epochs=5", "mtrnn.recognition_epochs=5", "features.iterations=1")
-    for t in ("bare", "I", "T"):  # make a contact selection actually select
-        arrays = babble_stage.run(features_stage.tool_cfg(cfg, t), quiet=True).arrays
-        assert 0 < arrays["contact"].any(1).sum() < len(arrays["contact"]) or select == "all"
+@pytest.mark.parametrize("select,body_motions", [("all", "shared"), ("contact", "shared"), ("contact", "own")])
+def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, select, body_motions):
+    cfg = make_cfg("stage=tools", f"babble.select={select}", f"mtrnn.body_motions={body_motions}",
+                   "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]", "babble.sequences_per_pose=8",
+                   "split.heldout_fraction=0.3", "mtrnn.pb_epochs=5", "mtrnn.body_epochs=5",
+                   "mtrnn.recognition_epochs=5", "features.adam.epochs=1")
     tools = tools_stage.run(cfg, quiet=True)
     body, feat = tools.body, tools.body.features
+    for t in ("bare", "I", "T"):  # a contact selection actually selects
+        kept = len(dataset.selected(feat.data[t].arrays, cfg.babble))
+        assert 0 < kept < 16 or select == "all"
     f_train, f_held = features_stage.splits(cfg, feat.data)
     used = {  # tool -> stage -> (trained on, held out)
         t: {"features": (set(f_train[t]), set(f_held[t])),
             "tools": (set(tools.seq[(tools.tool == t) & (tools.role == "train")]),
                       set(tools.seq[(tools.tool == t) & (tools.role == "heldout")]))}
         for t in ("bare", "I", "T")}
-    used["bare"]["body"] = (set(body.train), set(body.heldout))
+    if body_motions == "shared":  # the body learns from the tools' bare-hand data set
+        assert body.data.path == feat.data["bare"].path
+        used["bare"]["body"] = (set(body.train), set(body.heldout))
+    else:  # its own babbling: motions no tool's data set has
+        assert not np.isin(body.data.arrays["waypoints"][:, 1:], feat.data["bare"].arrays["waypoints"][:, 1:]).any()
     for t, stages in used.items():
         trained = set().union(*(tr for tr, _ in stages.values()))
         held = set().union(*(he for _, he in stages.values()))
         assert trained and held and not trained & held, (t, stages)
     if select == "contact":
-        touched = set(np.flatnonzero(feat.data["bare"].arrays["contact"].any(1)))
-        assert set(body.train) | set(body.heldout) <= touched
+        kept = set(dataset.selected(body.data.arrays, cfg.babble))
+        assert set(body.train) | set(body.heldout) <= kept
 
 
 def test_cache_keys_keep_the_order_of_tools_and_a_hit_checks_what_it_holds(tiny_pipeline, make_cfg):
@@ -171,28 +178,44 @@ def test_the_body_key_is_built_from_what_determines_the_body_only(make_cfg):
     for later in ("mtrnn.pb_epochs=7", "mtrnn.recognize_tools=[L]", "mtrnn.tools_cs0=learn", "tracking.record_sequences=1",
                   "features.eval_tools=[C]", "mtrnn.record_sequences=0", "babble.workers=2"):
         assert body_stage.cache_key(make_cfg("stage=tools", later)) == base, later
-    for own in ("mtrnn.fast=7", "split.seed=3", "babble.select=contact", "seed=1", "features.iterations=4"):
+    for own in ("mtrnn.fast=7", "split.seed=3", "babble.select=contact", "seed=1", "features.adam.epochs=4"):
         assert body_stage.cache_key(make_cfg("stage=tools", own)) != base, own
 
 
-def test_tools_cs0_learn_fits_cs0_next_to_pb(tiny_pipeline):
-    cfg, result = tiny_pipeline
-    learn = cfg.copy()
-    learn.mtrnn.tools_cs0 = "learn"
-    learnt = tools_stage.run(learn, quiet=True)
-    twins = result.body.cs0_by_sequence[result.seq]
-    assert np.allclose(result.cs0, twins)  # "body": each sequence keeps its bare-hand twin's Cs(0)
-    train = learnt.role == "train"
-    assert not np.allclose(learnt.cs0[train], result.body.cs0_by_sequence[learnt.seq[train]], atol=1e-4)
-    assert learnt.metrics["pb.train_mse"] <= result.metrics["pb.train_mse"] * 1.05
+def test_each_tools_cs0_mode_gives_cs0_as_documented(tiny_pipeline):
+    cfg, shared = tiny_pipeline  # the default: one Cs(0) per motion, shared by every tool's sequence of it
+    assert cfg.mtrnn.tools_cs0 == "shared"
+    tr = shared.role == "train"
+    motions = np.unique(shared.seq[tr])
+    assert len(motions) < tr.sum()  # several tools' sequences of one motion ...
+    for k in motions:
+        assert np.allclose(shared.cs0[tr & (shared.seq == k)], shared.cs0[tr & (shared.seq == k)][0])  # ... one Cs(0)
+    for mode in ("learn", "body"):
+        c = cfg.copy()
+        c.mtrnn.tools_cs0 = mode
+        r = tools_stage.run(c, quiet=True)
+        same = [np.allclose(r.cs0[r.seq == k], r.cs0[r.seq == k][0]) for k in motions]
+        # learn: each sequence its own Cs(0); body: the bare-hand twin's, the same for every tool
+        assert (not any(same)) if mode == "learn" else all(same), mode
+        assert {"pb.same_motion_ratio.trained", "pb.heldout_mse.no_pb", "pb.centroid_distance.L.I"} <= set(r.metrics)
 
 
-def test_contact_selection_learns_from_touching_sequences_only(make_cfg):
-    cfg = make_cfg("tool=bare")
+def test_purposeful_selection_keeps_distinctive_touches_and_real_pushes(make_cfg):
+    cfg = make_cfg("tool=T", "babble.select=contact", "babble.select_min_px=4")
     arrays = babble_stage.run(cfg, quiet=True).arrays
-    arrays["contact"][:] = False
-    arrays["contact"][0, 3] = True  # one sequence with a touch
-    assert list(dataset.selected(arrays, "contact")) == [0]
-    assert list(dataset.selected(arrays, "all")) == list(range(len(arrays["contact"])))
-    train, held = dataset.partition(arrays, cfg.split, "contact")
-    assert set(train) | set(held) == {0}
+    arrays["contact_parts"][:] = 0
+    arrays["object_px"][:] = 10.0
+    arrays["contact_parts"][0, 3] = physics.part_bit("tool_1")  # the crossbar grazed it: kept
+    arrays["contact_parts"][1, 3] = physics.part_bit("tool_0")  # the shaft pushed it 5 px: kept
+    arrays["object_px"][1, -1] += [3.0, 4.0]
+    arrays["contact_parts"][2, 3] = physics.part_bit("hand")  # the hand nudged it 1 px: not kept
+    arrays["object_px"][2, -1] += [1.0, 0.0]
+    arrays["contact"] = arrays["contact_parts"] > 0  # sequence 3 never touched it
+    assert list(dataset.selected(arrays, cfg.babble)) == [0, 1]
+    assert list(dataset.selected(arrays, None)) == [0, 1, 2, 3]
+    train, held = dataset.partition(arrays, cfg.split, cfg.babble)
+    assert set(train) | set(held) == {0, 1}
+    # for the bare hand, the hand is the distinctive part: any touch is purposeful
+    arrays["tool_segments"] = np.int16(0)
+    arrays["contact_parts"][arrays["contact"]] = physics.part_bit("hand")
+    assert list(dataset.selected(arrays, cfg.babble)) == [0, 1, 2]

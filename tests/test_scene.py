@@ -47,11 +47,13 @@ def test_tool_segments_are_placed_in_the_hand_frame_as_configured(make_cfg):
     m = mujoco.MjModel.from_xml_string(compile_scene(cfg.scene, cfg.tool))
     stick, bar = m.geom("tool_0"), m.geom("tool_1")
     grip_x = cfg.scene.arm.hand_length / 2
-    # the stick runs 0.20 m along the hand's x: centre 0.10 m out from the grip point
-    assert stick.pos[0] == pytest.approx(grip_x + 0.10) and stick.pos[1] == pytest.approx(0.0)
-    assert stick.size[0] == pytest.approx(0.10) and stick.size[1] == pytest.approx(0.01)
-    # the crossbar starts at (0.20, -0.06) and runs 0.12 m at 90 degrees: centred on the tip
-    assert bar.pos[0] == pytest.approx(grip_x + 0.20) and bar.pos[1] == pytest.approx(0.0)
+    shaft, cross = cfg.tool.segments
+    # the stick runs along the hand's x: its centre half its length out from the grip point
+    assert stick.pos[0] == pytest.approx(grip_x + shaft.length / 2) and stick.pos[1] == pytest.approx(0.0)
+    assert stick.size[0] == pytest.approx(shaft.length / 2) and stick.size[1] == pytest.approx(shaft.width / 2)
+    # the crossbar starts at (L, -l/2) and runs l at 90 degrees: centred on the tip
+    assert cross.y == pytest.approx(-cross.length / 2) and cross.angle == 90
+    assert bar.pos[0] == pytest.approx(grip_x + shaft.length) and bar.pos[1] == pytest.approx(0.0)
     assert abs(bar.quat[0]) == pytest.approx(math.cos(math.pi / 4))
     # both at the configured height above the desk, below the object's top
     z_world = bar.pos[2] + cfg.scene.arm.shoulder[2]

@@ -41,7 +41,9 @@ def test_babble_run_logs_config_tags_and_metrics(finished):
         assert name in m
     assert m["babble.frames"] == 40 and m["babble.frames_per_s"] > 0
     assert m == pytest.approx({**stage.summarize(result.arrays), **{k: m[k] for k in m if k.startswith(
-        ("babble.seconds", "babble.frames_per_s", "babble.workers"))}})
+        ("babble.seconds", "babble.frames_per_s", "babble.workers", "babble.cm_per_px", "babble.tool_width_px"))}})
+    # the camera's scale at the object, and the tool at least ~1.5 px wide there
+    assert m["babble.cm_per_px"] < 3.8 and m["babble.tool_width_px"] >= 1.5
 
 
 def test_babble_run_logs_contact_sheet_and_recording(finished):

@@ -1,11 +1,14 @@
 # @package _global_
-# The paper's sizes: 75 babbling sequences per initial pose and tool; the feature
-# extractor trains on all of them (13,500 images) within a 9-minute budget on 2 cores (an HF iteration in progress finishes first).
+# The paper's sizes: 75 babbling sequences per initial pose and tool. Training budgets are
+# counts, so results do not depend on the machine's speed; on 2 cores each extractor's
+# budget takes about 9 minutes (Adam 130 epochs, HF 220 iterations: equal wall-clock time).
 babble:
   sequences_per_pose: 75
 features:
-  iterations: 1000
-  time_budget_s: 540
+  hf:
+    iterations: 220
+  adam:
+    epochs: 130
 mtrnn:
   body_epochs: 20000
   pb_epochs: 2000

@@ -1,10 +1,14 @@
 # @package _global_
-# A quick scale for trying things out: same protocol, fewer sequences.
+# A quick scale for trying things out (the main job, `make run`): the same protocol with a
+# third of the paper's sequences, and shorter training.
 babble:
-  sequences_per_pose: 10
+  sequences_per_pose: 25
 features:
-  iterations: 20
+  hf:
+    iterations: 40
+  adam:
+    epochs: 60
 mtrnn:
-  body_epochs: 1000
+  body_epochs: 1500
   pb_epochs: 800
   recognition_epochs: 400

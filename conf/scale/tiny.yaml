@@ -6,12 +6,14 @@ babble:
   samples: 10
 features:
   hidden: [64, 32]
-  iterations: 3
   hf:
+    iterations: 3
     max_cg: 20
+    grad_batch: 0
     curv_batch: 40
     precond_cases: 16
   adam:
+    epochs: 3
     batch: 16
 mtrnn:
   body_epochs: 60

@@ -40,7 +40,7 @@ def compose(tool: str, overrides: list[str] = ()):
         return hydra_compose("config", overrides=[f"tool={tool}", "scale=paper", *overrides])
 
 
-def dm_control_default_fps(cfg, points: np.ndarray) -> float:
+def dm_control_default_fps(cfg, points: np.ndarray, starts: np.ndarray) -> float:
     """The same sequences through dm_control's Physics with its default rendering."""
     from dm_control import mjcf
 
@@ -56,10 +56,11 @@ def dm_control_default_fps(cfg, points: np.ndarray) -> float:
     t_ctrl = (np.arange((b.samples - 1) * controls) + 1) * b.control_period_s
     moving = [j.name for j in cfg.scene.arm.joints if j.moving]
     start = time.perf_counter()
-    for pts in points:
+    for pts, xy in zip(points, starts):
         ref = reference(pts, t_ctrl, duration)
         with phys.reset_context():
             phys.named.data.qpos[moving] = pts[0]
+            phys.named.data.qpos["object"][:2] = xy
             phys.data.ctrl[:] = pts[0]
         for k in range(b.samples):
             if k > 0:
@@ -71,12 +72,12 @@ def dm_control_default_fps(cfg, points: np.ndarray) -> float:
     return len(points) * b.samples / (time.perf_counter() - start)
 
 
-def single_process_fps(cfg, points: np.ndarray) -> float:
+def single_process_fps(cfg, points: np.ndarray, starts: np.ndarray) -> float:
     sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
-    physics.run_sequence(sim, points[0], cfg.babble, cfg.scene)  # warm-up
+    physics.run_sequence(sim, points[0], cfg.babble, cfg.scene, starts[0])  # warm-up
     start = time.perf_counter()
-    for pts in points:
-        physics.run_sequence(sim, pts, cfg.babble, cfg.scene)
+    for pts, xy in zip(points, starts):
+        physics.run_sequence(sim, pts, cfg.babble, cfg.scene, xy)
     return len(points) * cfg.babble.samples / (time.perf_counter() - start)
 
 
@@ -103,10 +104,11 @@ def main() -> None:
     args = ap.parse_args()
 
     cfg = compose("T")
-    points, _ = babble.plan(cfg)
+    points, _, starts = babble.plan(cfg)
     idx = np.linspace(0, len(points) - 1, args.sequences).round().astype(int)
-    ours = single_process_fps(cfg, points[idx])
-    dmc = dm_control_default_fps(cfg, points[idx[: max(2, args.sequences // 5)]])
+    ours = single_process_fps(cfg, points[idx], starts[idx])
+    few = idx[: max(2, args.sequences // 5)]
+    dmc = dm_control_default_fps(cfg, points[few], starts[few])
     print(f"single process, tool T, {cfg.babble.samples} samples x {cfg.babble.sample_period_s} s:")
     print(f"  tba hot loop (mj_step + Renderer)      {ours:8.0f} frames/s")
     print(f"  dm_control Physics.step + .render      {dmc:8.0f} frames/s")

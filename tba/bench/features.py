@@ -1,15 +1,18 @@
 """Feature extractor comparison: DNN vs SOM, and Hessian-free vs Adam, on the same images.
 
-    python -m tba.bench.features                   # paper scale, 300 s per DNN optimiser
-    python -m tba.bench.features --scale quick --budget-s 60
+    python -m tba.bench.features                   # paper scale, its HF iterations and Adam epochs
+    python -m tba.bench.features --budget-s 300    # 300 s per DNN optimiser instead
+    python -m tba.bench.features --scale quick
 
 Runs the real `features` stage (so every variant is also an MLflow run, and cached) for
-DNN/HF, DNN/Adam (same network, initialisation, data and wall-clock budget) and SOMs of
-two sizes (5x5 and 8x8), then prints
+DNN/HF, DNN/Adam (same network, initialisation and data; the paper scale's budgets, 220 HF
+iterations and 130 Adam epochs, take about equal time on 2 cores) and SOMs of two sizes
+(5x5 and 8x8), then prints
 1. per tool, held-out reconstruction MSE and the linear probe's object-position error (px);
 2. HF vs Adam: held-out MSE against wall-clock time and epochs, Adam's best, and when (if
    ever) HF reached it;
-3. feature-extraction speed (images/s) and HF's seconds per iteration.
+3. the tool-identity and moved-object probes beside their baselines;
+4. feature-extraction speed (images/s) and HF's seconds per iteration.
 """
 
 from __future__ import annotations
@@ -27,12 +30,29 @@ TOOLS = ["bare", "I", "T", "L", "J", "Y", "C"]
 
 
 def variants(budget: float) -> dict[str, list[str]]:
-    dnn = [f"features.time_budget_s={budget}", "features.iterations=100000"]
+    # budget 0: the scale's own iteration and epoch budgets (about equal time at paper scale)
+    dnn = [f"features.time_budget_s={budget}", "features.hf.iterations=100000",
+           "features.adam.epochs=100000"] if budget > 0 else []
     return {
         "DNN / HF": ["features=dnn", "features.optimizer=hf", *dnn],
         "DNN / Adam": ["features=dnn", "features.optimizer=adam", *dnn],
         "SOM 5x5": ["features=som"],
         "SOM 8x8": ["features=som", "features.som.rows=8", "features.som.cols=8", "features.n_features=64"],
+    }
+
+
+def what_features_keep(m: dict) -> dict:
+    """The tool-identity and moved-object probes of one extractor, with their baselines."""
+    return {
+        "tool bare/I/T": m["features.tool_id_accuracy.trained"],
+        "linear": m["features.tool_id_linear_accuracy.trained"],
+        "brightness": m["features.tool_id_brightness_accuracy.trained"],
+        "chance": m["features.tool_id_chance.trained"],
+        "tool all 7": m["features.tool_id_accuracy.all"],
+        "brightness 7": m["features.tool_id_brightness_accuracy.all"],
+        "moved obj px": m["features.moved_object_error_px.heldout"],
+        "its start px": m["features.moved_object_start_px.heldout"],
+        "ratio": m["features.moved_object_vs_start"],
     }
 
 
@@ -46,7 +66,8 @@ def time_to_reach(curve: list[dict], target: float) -> float | None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scale", default="paper", help="tiny | quick | paper")
-    ap.add_argument("--budget-s", type=float, default=300.0, help="wall-clock training budget per DNN optimiser")
+    ap.add_argument("--budget-s", type=float, default=0.0,
+                    help="wall-clock training budget per DNN optimiser (0: the scale's iteration/epoch budgets)")
     args = ap.parse_args()
 
     results, curves = {}, {}
@@ -70,6 +91,9 @@ def main() -> None:
     print(table.pivot(index="extractor", columns="tool", values="recon_mse")[TOOLS].to_string(float_format="%.5f"))
     print("\nObject-position linear probe error (px, held-out images) per tool:")
     print(table.pivot(index="extractor", columns="tool", values="object_px_error")[TOOLS].to_string(float_format="%.2f"))
+    print("\nWhat one held-out frame's features tell (each beside its trivial answer):")
+    print(pd.DataFrame([what_features_keep(m) for m in results.values()], index=list(results)).to_string(
+        float_format="%.3f"))
 
     hf, adam = curves["DNN / HF"], curves["DNN / Adam"]
     best = min(adam, key=lambda r: r["heldout_mse"])
@@ -85,9 +109,14 @@ def main() -> None:
     if t_hf is not None:
         print(f"HF reached it at {t_hf:.1f} s: {t_hf / best['seconds']:.2f}x Adam's time")
     else:
-        print(f"HF did not reach it within {args.budget_s:.0f} s: HF's best {hf_best['heldout_mse']:.6f} at "
+        print(f"HF did not reach it within {hf[-1]['seconds']:.0f} s: HF's best {hf_best['heldout_mse']:.6f} at "
               f"{hf_best['seconds']:.1f} s ({hf_best['heldout_mse'] / best['heldout_mse']:.2f}x Adam's best error); "
               f"Adam reached HF's best at {time_to_reach(adam, hf_best['heldout_mse']):.1f} s")
+    mean = results["DNN / HF"]["features.mean_image_mse.heldout"]
+    for label, curve in (("HF", hf), ("Adam", adam)):
+        t = time_to_reach(curve, 0.8 * mean)
+        print(f"{label} below 0.8x the mean image's error ({0.8 * mean:.5f}): "
+              + (f"at {t:.1f} s" if t is not None else "never"))
     print(f"\nfeature extraction: DNN {results['DNN / HF']['features.images_per_s']:.0f} images/s, "
           f"SOM 5x5 {results['SOM 5x5']['features.images_per_s']:.0f} images/s")
     print(f"HF: {results['DNN / HF']['features.seconds_per_iteration']:.2f} s per iteration "

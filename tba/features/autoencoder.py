@@ -1,8 +1,9 @@
 """Deep sand-glass autoencoder (docs/method.md, "Features"), as pure functions of a flat parameter vector.
 
-Encoder 768 -> 1000 -> 500 -> 250 -> 25 and its mirror, logistic units everywhere. The
-parameters live in one flat vector so that second-order optimisers (hessian_free.py) can
-treat them as a point in R^n; `layout` says which slice is which layer.
+Encoder 768 -> 1000 -> 500 -> 250 -> 25 and its mirror, logistic units, except the code
+layer when it is linear (as in Martens' 2010 autoencoders) and the output, whose logistic
+lives in the loss. The parameters live in one flat vector so that second-order optimisers
+(hessian_free.py) can treat them as a point in R^n; the layout says which slice is which layer.
 """
 
 from __future__ import annotations
@@ -17,6 +18,13 @@ Layout = list[tuple[int, int]]  # (fan_in, fan_out) per layer
 def layout(n_in: int, hidden: list[int], n_code: int) -> Layout:
     sizes = [n_in, *hidden, n_code, *reversed(hidden), n_in]
     return list(zip(sizes[:-1], sizes[1:]))
+
+
+def activation(k: int, lay: Layout, linear_code: bool):
+    """Layer k's nonlinearity: logistic, identity for a linear code layer, none at the output."""
+    if k == len(lay) - 1 or (linear_code and k == len(lay) // 2 - 1):
+        return lambda z: z
+    return torch.sigmoid
 
 
 def n_params(lay: Layout) -> int:
@@ -55,23 +63,29 @@ def init_params(lay: Layout, kind: str, generator: torch.Generator) -> torch.Ten
     return torch.cat(parts)
 
 
-def encode(theta: torch.Tensor, lay: Layout, x: torch.Tensor) -> torch.Tensor:
-    """x (B, 768) in [0, 1] -> code (B, 25) in (0, 1)."""
+def run_layers(theta: torch.Tensor, lay: Layout, h: torch.Tensor, linear_code: bool, first: int, last: int):
+    """Layers first..last-1 applied to h: h_l = act_l(h_{l-1} W_l + b_l)."""
     layers = unflatten(theta, lay)
-    h = x
-    for W, b in layers[: len(layers) // 2]:
-        h = torch.sigmoid(h @ W + b)  # h_l = sigma(h_{l-1} W_l + b_l)
+    for k in range(first, last):
+        W, b = layers[k]
+        h = activation(k, lay, linear_code)(h @ W + b)
     return h
 
 
-def logits(theta: torch.Tensor, lay: Layout, x: torch.Tensor) -> torch.Tensor:
-    """x (B, 768) -> reconstruction logits (B, 768); the reconstruction is sigmoid(logits)."""
-    layers = unflatten(theta, lay)
-    h = x
-    for W, b in layers[:-1]:
-        h = torch.sigmoid(h @ W + b)
-    W, b = layers[-1]
-    return h @ W + b  # the output's nonlinearity lives in the matching loss
+def encode(theta: torch.Tensor, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
+    """x (B, 768) in [0, 1] -> code (B, 25): in (0, 1), or unbounded for a linear code layer."""
+    return run_layers(theta, lay, x, linear_code, 0, len(lay) // 2)
+
+
+def decode_logits(theta: torch.Tensor, lay: Layout, code: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
+    """code (B, 25) -> reconstruction logits (B, 768)."""
+    return run_layers(theta, lay, code, linear_code, len(lay) // 2, len(lay))
+
+
+def logits(theta: torch.Tensor, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
+    """x (B, 768) -> reconstruction logits (B, 768); the reconstruction is sigmoid(logits):
+    the output's nonlinearity lives in the matching loss."""
+    return run_layers(theta, lay, x, linear_code, 0, len(lay))
 
 
 def loss_from_logits(z: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
@@ -80,19 +94,20 @@ def loss_from_logits(z: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
     return torch.nn.functional.binary_cross_entropy_with_logits(z, x, reduction="sum") / x.shape[0]
 
 
-def loss(theta: torch.Tensor, lay: Layout, x: torch.Tensor) -> torch.Tensor:
-    return loss_from_logits(logits(theta, lay, x), x)
+def loss(theta: torch.Tensor, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
+    return loss_from_logits(logits(theta, lay, x, linear_code), x)
 
 
-def recon_mse(theta: torch.Tensor, lay: Layout, x: torch.Tensor, batch: int = 2048) -> float:
+def recon_mse(theta: torch.Tensor, lay: Layout, x: torch.Tensor, linear_code: bool = False,
+              batch: int = 2048) -> float:
     """Mean squared pixel error of sigmoid(logits) against x (pixels in [0, 1])."""
     with torch.no_grad():
-        err = sum(((torch.sigmoid(logits(theta, lay, x[s:s + batch])) - x[s:s + batch]) ** 2).sum().item()
+        err = sum(((torch.sigmoid(logits(theta, lay, x[s:s + batch], linear_code)) - x[s:s + batch]) ** 2).sum().item()
                   for s in range(0, len(x), batch))
     return err / x.numel()
 
 
-def mean_squared_gradients(theta: torch.Tensor, lay: Layout, x: torch.Tensor) -> torch.Tensor:
+def mean_squared_gradients(theta: torch.Tensor, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
     """diag(mean_i grad f_i ** 2), f_i the loss of image i, exactly and in one backward pass.
 
     For a layer z = h W + b, image i's gradient of W is the outer product h_i^T delta_i with
@@ -107,7 +122,7 @@ def mean_squared_gradients(theta: torch.Tensor, lay: Layout, x: torch.Tensor) ->
         hs.append(h)
         z = h @ W + b
         zs.append(z)
-        h = torch.sigmoid(z) if k < len(layers) - 1 else z
+        h = activation(k, lay, linear_code)(z)
     total = torch.nn.functional.binary_cross_entropy_with_logits(h, x, reduction="sum")  # sum_i f_i
     deltas = torch.autograd.grad(total, zs)  # row i of delta_l = d f_i / d z_l(i)
     parts = []

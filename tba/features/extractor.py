@@ -7,7 +7,8 @@ unlike the training ones may map slightly outside and are clipped to [0, 1], the
 the MTRNN's logistic outputs.
 
 File: a tba archive (`tba.artifacts`, a pickle-free `.npz`) with meta
-`{format: "tba.features", version, kind: "dnn"|"som", image_shape, n_features, layout, tau}`
+`{format: "tba.features", version, kind: "dnn"|"som", image_shape, n_features, layout, tau,
+linear_code}`
 and arrays `theta` (DNN parameters, flat) or `weights` (SOM reference vectors), `lo`, `hi`.
 """
 
@@ -23,7 +24,7 @@ from tba.artifacts import ArtifactError, load_arrays, save_arrays
 from tba.features import autoencoder, som
 
 FORMAT = "tba.features"
-VERSION = 1
+VERSION = 2
 LOW, HIGH = 0.1, 0.9
 
 
@@ -36,6 +37,7 @@ class Extractor:
     tau: float  # SOM activation temperature, 0 for a DNN
     lo: torch.Tensor  # (F,) raw feature value mapped to LOW
     hi: torch.Tensor  # (F,) raw feature value mapped to HIGH
+    linear_code: bool  # DNN: the code layer is linear (else logistic)
 
     @property
     def n_features(self) -> int:
@@ -53,26 +55,33 @@ def as_pixels(images: np.ndarray | torch.Tensor, image_shape: tuple[int, int]) -
     return x.to(torch.float32) / 255.0
 
 
-def raw_features(kind: str, params: torch.Tensor, layout: list, tau: float, x: torch.Tensor,
-                 batch: int = 4096) -> torch.Tensor:
+def raw_features(ex: Extractor, x: torch.Tensor, batch: int = 4096) -> torch.Tensor:
+    """Pixels (N, H*W) -> the code layer's (DNN) or the map's (SOM) values, unnormalised."""
+    def one(xb):
+        if ex.kind == "dnn":
+            return autoencoder.encode(ex.params, ex.layout, xb, ex.linear_code)
+        return som.activations(xb, ex.params, ex.tau)
+
     with torch.no_grad():
-        return torch.cat([autoencoder.encode(params, layout, x[s:s + batch]) if kind == "dnn"
-                          else som.activations(x[s:s + batch], params, tau) for s in range(0, max(len(x), 1), batch)])
+        return torch.cat([one(x[s:s + batch]) for s in range(0, max(len(x), 1), batch)])
 
 
-def fit(kind: str, params: torch.Tensor, layout: list, tau: float, image_shape, train_x: torch.Tensor) -> Extractor:
+def fit(kind: str, params: torch.Tensor, layout: list, tau: float, image_shape, train_x: torch.Tensor,
+        linear_code: bool = False) -> Extractor:
     """Fit the [0.1, 0.9] normalisation on the training images."""
-    f = raw_features(kind, params, layout, tau, train_x)
+    params = params.detach().cpu()
+    ex = Extractor(kind, tuple(image_shape), params, layout, tau, torch.zeros(0), torch.zeros(0), linear_code)
+    f = raw_features(ex, train_x.cpu())
     lo, hi = f.min(0).values, f.max(0).values
-    hi = torch.where(hi - lo < 1e-6, lo + 1e-6, hi)  # a constant feature maps to LOW, not to inf
-    return Extractor(kind, tuple(image_shape), params, layout, tau, lo, hi)
+    ex.lo, ex.hi = lo, torch.where(hi - lo < 1e-6, lo + 1e-6, hi)  # a constant feature maps to LOW, not to inf
+    return ex
 
 
 def extract(ex: Extractor, images) -> np.ndarray:
     """uint8 images (..., H, W) -> float32 features (..., F) in [0, 1] (training range [0.1, 0.9])."""
     lead = tuple(images.shape[:-2])
     x = as_pixels(images, ex.image_shape)
-    f = raw_features(ex.kind, ex.params, ex.layout, ex.tau, x)
+    f = raw_features(ex, x)
     f = LOW + (HIGH - LOW) * (f - ex.lo) / (ex.hi - ex.lo)
     return f.clamp(0.0, 1.0).numpy().reshape(*lead, ex.n_features)
 
@@ -83,7 +92,7 @@ def reconstruct(ex: Extractor, images) -> np.ndarray:
     x = as_pixels(images, ex.image_shape)
     with torch.no_grad():
         if ex.kind == "dnn":
-            r = torch.sigmoid(autoencoder.logits(ex.params, ex.layout, x))
+            r = torch.sigmoid(autoencoder.logits(ex.params, ex.layout, x, ex.linear_code))
         else:
             r = som.reconstruct(x, ex.params, ex.tau)
     return r.numpy().reshape(shape)
@@ -98,13 +107,7 @@ def decode(ex: Extractor, features: np.ndarray) -> np.ndarray:
     raw = ex.lo + (f - LOW) / (HIGH - LOW) * (ex.hi - ex.lo)
     with torch.no_grad():
         if ex.kind == "dnn":
-            h = raw
-            layers = autoencoder.unflatten(ex.params, ex.layout)
-            decoder = layers[len(layers) // 2:]
-            for W, b in decoder:
-                h = h @ W + b
-                h = torch.sigmoid(h)  # hidden units and the output alike are logistic
-            images = h
+            images = torch.sigmoid(autoencoder.decode_logits(ex.params, ex.layout, raw, ex.linear_code))
         else:
             a = raw.clamp_min(0)
             images = (a / a.sum(1, keepdim=True).clamp_min(1e-12)) @ ex.params
@@ -114,7 +117,8 @@ def decode(ex: Extractor, features: np.ndarray) -> np.ndarray:
 def save(path: str | Path, ex: Extractor) -> Path:
     arrays = {"params": ex.params.numpy(), "lo": ex.lo.numpy(), "hi": ex.hi.numpy()}
     meta = {"format": FORMAT, "version": VERSION, "kind": ex.kind, "image_shape": list(ex.image_shape),
-            "layout": [list(l) for l in ex.layout], "tau": ex.tau, "n_features": ex.n_features}
+            "layout": [list(l) for l in ex.layout], "tau": ex.tau, "n_features": ex.n_features,
+            "linear_code": ex.linear_code}
     return save_arrays(path, arrays, meta)
 
 
@@ -125,4 +129,4 @@ def load(path: str | Path) -> Extractor:
                             f"(format {meta.get('format')!r}, version {meta.get('version')!r})")
     return Extractor(meta["kind"], tuple(meta["image_shape"]), torch.from_numpy(arrays["params"]),
                      [tuple(l) for l in meta["layout"]], float(meta["tau"]),
-                     torch.from_numpy(arrays["lo"]), torch.from_numpy(arrays["hi"]))
+                     torch.from_numpy(arrays["lo"]), torch.from_numpy(arrays["hi"]), bool(meta["linear_code"]))

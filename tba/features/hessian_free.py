@@ -13,7 +13,8 @@ What Martens (2010) prescribes, each in its own function below:
 - CG-iterate backtracking: of the iterates saved at i = ceil(gamma^j), take the last one
   before the objective starts rising when walking back from the end;
 - diagonal preconditioner M = (diag(mean_i grad f_i ** 2) + lambda) ** alpha;
-- lambda *= 3/2 if rho < 1/4, *= 2/3 if rho > 3/4, rho = (f(theta + p) - f(theta)) / q(p);
+- lambda *= 3/2 if rho < 1/4, *= 2/3 if rho > 3/4, rho = (f(theta + p) - f(theta)) / (q(p) - f(theta))
+  with q the undamped model;
 - gradient and curvature on separate mini-batches.
 Beyond the 2010 paper, from Martens & Sutskever (2012): CG restarts from zero when the
 warm start is uphill, and an Armijo line search shrinks the chosen step until the objective
@@ -197,7 +198,10 @@ def step(theta: torch.Tensor, state: HFState, settings: HFSettings, output: Outp
             if fp >= best_f:
                 break
             best_i, best_p, best_phi, best_f = i, p, phi, fp
-    rho = (best_f - f0) / best_phi if best_phi < 0 else -math.inf  # actual / predicted reduction
+    # rho = actual / predicted reduction, predicted by the undamped model (Martens 2010):
+    # q(p) - f = g^T p + 1/2 p^T (G + wd I) p = phi(p) - lambda/2 |p|^2
+    predicted = best_phi - 0.5 * lam * float(best_p.dot(best_p))
+    rho = (best_f - f0) / predicted if predicted < 0 else -math.inf
     if rho < 0.25:
         lam *= settings.boost
     elif rho > 0.75:

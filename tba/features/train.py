@@ -23,25 +23,38 @@ def _eval_rows(x: torch.Tensor, limit: int, generator: torch.Generator) -> torch
     return x if len(x) <= limit else x[torch.randperm(len(x), generator=generator)[:limit]]
 
 
+def device() -> torch.device:
+    """Where the autoencoder trains: a CUDA GPU when there is one, else the CPU."""
+    return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+
+
+CG_STOPS = ("progress", "max_cg", "curvature")  # why CG ended, as logged (curve column cg_stop: index)
+
+
 def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Optional[Report] = None):
-    """fc: the `features` config. Returns (theta, layout, curve)."""
+    """fc: the `features` config. Returns (theta (on the CPU), layout, curve).
+
+    Stops after fc.hf.iterations HF iterations (fc.adam.epochs Adam epochs) or, when
+    fc.time_budget_s > 0, once that many seconds have passed, whichever comes first."""
     gen = torch.Generator().manual_seed(fc.seed)
     lay = autoencoder.layout(train_x.shape[1], list(fc.hidden), fc.n_features)
-    theta = autoencoder.init_params(lay, fc.init, gen)
-    probe_x = _eval_rows(heldout_x, 2000, gen)
-    n = len(train_x)
-    output = lambda t, xb: autoencoder.logits(t, lay, xb)  # noqa: E731
+    dev = device()
+    theta = autoencoder.init_params(lay, fc.init, gen).to(dev)
+    train_x = train_x.to(dev)
+    probe_x = _eval_rows(heldout_x, 2000, gen).to(dev)
+    n, linear = len(train_x), fc.linear_code
+    output = lambda t, xb: autoencoder.logits(t, lay, xb, linear)  # noqa: E731
     loss = autoencoder.loss_from_logits
     curve: list[dict] = []
     start = time.perf_counter()
     epochs = 0.0
-
-    bar = progress.bar(fc.iterations, f"features dnn/{fc.optimizer.value}",
+    budget = fc.hf.iterations if fc.optimizer == "hf" else fc.adam.epochs
+    bar = progress.bar(budget, f"features dnn/{fc.optimizer.value}",
                        unit="iteration" if fc.optimizer == "hf" else "epoch")
 
     def record(step: int, train_loss: float, **extra) -> None:
-        row = {"step": step, "epochs": epochs, "seconds": time.perf_counter() - start,
-               "train_loss": train_loss, "heldout_mse": autoencoder.recon_mse(theta, lay, probe_x), **extra}
+        row = {"step": step, "epochs": epochs, "seconds": time.perf_counter() - start, "train_loss": train_loss,
+               "heldout_mse": autoencoder.recon_mse(theta, lay, probe_x, linear), **extra}
         curve.append(row)
         bar.update(step - bar.n)
         bar.set_postfix(heldout_mse=f"{row['heldout_mse']:.5f}")
@@ -55,29 +68,33 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
         h = fc.hf
         settings = hessian_free.HFSettings.from_config(h)
         state = hessian_free.HFState(damping=h.damping)
-        for it in range(1, fc.iterations + 1):
+        squared = lambda t, c: autoencoder.mean_squared_gradients(t, lay, c, linear)  # noqa: E731
+        for it in range(1, budget + 1):
             g_idx = torch.randperm(n, generator=gen)[: h.grad_batch] if 0 < h.grad_batch < n else torch.arange(n)
             # the curvature batch is a subset of the gradient batch (Martens & Sutskever 2012)
             c_idx = g_idx[torch.randperm(len(g_idx), generator=gen)[: min(h.curv_batch, len(g_idx))]]
+            g_idx, c_idx = g_idx.to(dev), c_idx.to(dev)
             curv = train_x[c_idx]
             precond = curv[: h.precond_cases] if h.precond_cases > 0 else None
             theta, info = hessian_free.step(theta, state, settings, output, loss, train_x[g_idx], curv, precond,
-                                            lambda t, c: autoencoder.mean_squared_gradients(t, lay, c))
+                                            squared)
             epochs += (len(g_idx) + info.cg_iterations * len(c_idx)) / n
-            if it % fc.eval_every == 0 or it == fc.iterations or out_of_time():
-                record(it, info.loss_after, damping=info.damping, rho=info.rho, cg_iterations=info.cg_iterations)
+            if it % fc.eval_every == 0 or it == budget or out_of_time():
+                record(it, info.loss_after, damping=info.damping, rho=info.rho, cg_iterations=info.cg_iterations,
+                       cg_stop=CG_STOPS.index(info.cg_stop), accepted=float(info.accepted),
+                       warm_started=float(info.warm_started))
             if out_of_time():
                 break
     elif fc.optimizer == "adam":
         a = fc.adam
         theta = theta.clone().requires_grad_(True)
         opt = torch.optim.Adam([theta], lr=a.lr, weight_decay=a.weight_decay)
-        for ep in range(1, fc.iterations + 1):
+        for ep in range(1, budget + 1):
             total, seen = 0.0, 0
             for b in torch.randperm(n, generator=gen).split(a.batch):
-                xb = train_x[b]
+                xb = train_x[b.to(dev)]
                 opt.zero_grad(set_to_none=True)
-                value = autoencoder.loss(theta, lay, xb)
+                value = autoencoder.loss(theta, lay, xb, linear)
                 value.backward()
                 opt.step()
                 total += value.item() * len(b)
@@ -85,7 +102,7 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
                 epochs += len(b) / n
                 if out_of_time():
                     break
-            if ep % fc.eval_every == 0 or ep == fc.iterations or out_of_time():
+            if ep % fc.eval_every == 0 or ep == budget or out_of_time():
                 record(ep, total / seen)
             if out_of_time():
                 break
@@ -93,7 +110,7 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
     else:
         raise ValueError(f"features.optimizer must be 'hf' or 'adam', got {fc.optimizer!r}")
     bar.close()
-    return theta, lay, curve
+    return theta.cpu(), lay, curve
 
 
 def train_som(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Optional[Report] = None):

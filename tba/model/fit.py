@@ -18,11 +18,13 @@ from tba.model.mtrnn import MTRNN, prediction_loss
 
 def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, train: list[torch.Tensor],
         feedback: float, epochs: int, lr: float, report: Optional[Callable[[dict], None]] = None,
-        report_every: int = 50, steps: Optional[int] = None, label: str = "BPTT") -> list[dict]:
+        report_every: int = 50, steps: Optional[int] = None, label: str = "BPTT",
+        cs0_index: Optional[torch.Tensor] = None) -> list[dict]:
     """Adam on the tensors in `train` (full batch), minimising the prediction error of the
     first `steps` predictions (default: all T - 1).
 
-    teacher (B, T, io); cs0 (B, slow) and pb (B, pb) are updated in place when listed.
+    teacher (B, T, io); pb (B, pb) and cs0 (B, slow), or with `cs0_index` (B,) cs0 (M, slow)
+    shared by the rows that index the same entry, are updated in place when listed.
     Returns the learning curve [{step, seconds, loss}].
     """
     frozen = [p for p in model.parameters() if not any(p is t for t in train)]
@@ -37,7 +39,8 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
     try:
         for epoch in range(1, epochs + 1):
             opt.zero_grad(set_to_none=True)
-            loss = prediction_loss(model(teacher, cs0, pb, feedback, steps), teacher)
+            rows_cs0 = cs0 if cs0_index is None else cs0[cs0_index]  # (B, slow)
+            loss = prediction_loss(model(teacher, rows_cs0, pb, feedback, steps), teacher)
             loss.backward()
             opt.step()
             bar.update()

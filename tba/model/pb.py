@@ -30,3 +30,23 @@ def per_tool(values: np.ndarray, labels: np.ndarray) -> dict[str, dict]:
         out[str(t)] = {"n": len(v), "centroid": v.mean(0),
                        "variance": float(v.var(0, ddof=1).sum()) if len(v) > 1 else 0.0}
     return out
+
+
+def motion_distances(values: np.ndarray, tool: np.ndarray, motion: np.ndarray) -> tuple[float, float]:
+    """(mean PB distance between two tools' sequences of the same motion, mean PB distance
+    between one tool's sequences of different motions). PB that encodes the tool rather than
+    the motion makes the first large against the second."""
+    same, between = [], []
+    tools = list(dict.fromkeys(tool))
+    by = {t: {int(k): v for k, v in zip(motion[tool == t], values[tool == t])} for t in tools}
+    for i, a in enumerate(tools):
+        for b in tools[i + 1:]:
+            shared = sorted(set(by[a]) & set(by[b]))
+            same += [np.linalg.norm(by[a][k] - by[b][k]) for k in shared]
+    for t in tools:
+        v = values[tool == t]
+        if len(v) > 1:
+            d = np.linalg.norm(v[:, None] - v[None], axis=-1)
+            between.append(d[np.triu_indices(len(v), 1)])
+    return (float(np.mean(same)) if same else float("nan"),
+            float(np.mean(np.concatenate(between))) if between else float("nan"))

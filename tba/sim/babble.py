@@ -27,8 +27,11 @@ from tba.sim.trajectory import waypoints
 Progress = Callable[[int, int], None]  # (sequences done, sequences total)
 
 
-def plan(cfg) -> tuple[np.ndarray, np.ndarray]:
-    """Every sequence's waypoints (N, random_poses + 1, J) and initial-pose index (N,)."""
+def plan(cfg) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every sequence's waypoints (N, random_poses + 1, J), initial-pose index (N,) and object
+    start (N, 2): uniform in scene.object.pos +- babble.object_spread, drawn after the poses
+    from the sequence's own generator (so the same seed also starts the object at the same
+    place with every tool)."""
     b = cfg.babble
     moving = [j for j in cfg.scene.arm.joints if j.moving]
     J = len(moving)
@@ -43,15 +46,20 @@ def plan(cfg) -> tuple[np.ndarray, np.ndarray]:
             raise ConfigError(f"babble pose range [{lo}, {hi}] of {j.name} leaves its joint range {list(j.range)}")
     if b.sequences_per_pose < 1 or b.samples < 2 or b.random_poses < 1:
         raise ConfigError("babble.sequences_per_pose and babble.random_poses must be >= 1, babble.samples >= 2")
-    points, pose_index = [], []
+    if len(b.object_spread) != 2:
+        raise ConfigError(f"babble.object_spread needs (dx, dy) half-widths in metres, got {list(b.object_spread)}")
+    centre, spread = np.array(cfg.scene.object.pos, float), np.array(b.object_spread, float)
+    points, pose_index, starts = [], [], []
     for p, initial in enumerate(b.initial_poses):
         if len(initial) != J:
             raise ConfigError(f"babble.initial_poses[{p}] has {len(initial)} values; the scene has {J} moving joints")
         for i in range(b.sequences_per_pose):
-            rng = np.random.default_rng([cfg.seed, p, i])
+            # the tools' motions keep the original seeding; the body's own set draws other ones
+            rng = np.random.default_rng([cfg.seed, p, i] + ([1] if b.motions == "body" else []))
             points.append(waypoints(np.array(initial, float), low, high, b.random_poses, rng))
+            starts.append(centre + rng.uniform(-spread, spread))
             pose_index.append(p)
-    return np.stack(points), np.array(pose_index, np.int16)
+    return np.stack(points), np.array(pose_index, np.int16), np.stack(starts)
 
 
 # One simulator per scene and worker process, built on first use: building the renderer
@@ -59,12 +67,12 @@ def plan(cfg) -> tuple[np.ndarray, np.ndarray]:
 _WORKER_SIMS: dict[str, physics.Sim] = {}
 
 
-def _simulate_chunk(xml: str, scene, babble, items: list[tuple[int, np.ndarray]]):
+def _simulate_chunk(xml: str, scene, babble, items: list[tuple[int, np.ndarray, np.ndarray]]):
     key = physics.sim_key(xml)
     if key not in _WORKER_SIMS:
         _WORKER_SIMS[key] = physics.make_sim(xml, scene)
     sim = _WORKER_SIMS[key]
-    return [(i, physics.run_sequence(sim, pts, babble, scene)) for i, pts in items]
+    return [(i, physics.run_sequence(sim, pts, babble, scene, xy)) for i, pts, xy in items]
 
 
 def worker_count(babble) -> int:
@@ -87,14 +95,14 @@ def simulate(cfg, pool: Optional[ProcessPoolExecutor] = None,
     """
     from omegaconf import OmegaConf
 
-    points, pose_index = plan(cfg)
+    points, pose_index, starts = plan(cfg)
     xml = compile_scene(cfg.scene, cfg.tool)
     physics.timing(cfg.babble, cfg.scene)  # fail on bad timing before starting workers
     # plain containers travel to spawned workers without OmegaConf's node machinery
     scene = OmegaConf.create(OmegaConf.to_container(cfg.scene, resolve=True))
     babble = OmegaConf.create(OmegaConf.to_container(cfg.babble, resolve=True))
     n, chunk = len(points), max(1, cfg.babble.chunk)
-    items = [(i, points[i]) for i in range(n)]
+    items = [(i, points[i], starts[i]) for i in range(n)]
     chunks = [items[s:s + chunk] for s in range(0, n, chunk)]
     results: dict[int, dict] = {}
     start = time.perf_counter()
@@ -121,5 +129,6 @@ def simulate(cfg, pool: Optional[ProcessPoolExecutor] = None,
     data = {k: np.stack([results[i][k] for i in range(n)]) for k in results[0]}
     data["waypoints"] = points.astype(np.float32)
     data["pose_index"] = pose_index
+    data["tool_segments"] = np.int16(len(cfg.tool.segments))  # which contact_parts bits exist
     data["seconds"] = np.float64(seconds)
     return data

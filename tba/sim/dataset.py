@@ -12,9 +12,11 @@ samples, J moving joints, images H x W:
 | object_quat  | float32 | (N, T, 4)      | object orientation (w, x, y, z); evaluation only         |
 | object_px    | float32 | (N, T, 2)      | object centre projected into the image (u right, v down) |
 | contact      | bool    | (N, T)         | hand or tool touched the object since the last sample    |
+| contact_parts| uint16  | (N, T)         | which: bit 0 the hand, bit i + 1 tool segment i          |
 | waypoints    | float32 | (N, P+1, J)    | initial pose and the P random poses of each sequence     |
 | pose_index   | int16   | (N,)           | which initial pose the sequence started from             |
 | joint_range  | float32 | (J, 2)         | the moving joints' ranges, for normalisation to [0, 1]   |
+| tool_segments| int16   | ()             | the tool's segment count (0: the bare hand)              |
 
 The `__meta__` member is JSON: `format` ("tba.babble"), `version`, `tool`, `joint_names`,
 `sample_period_s`, `cache_key` and `config` (the resolved config that produced the file).
@@ -29,7 +31,7 @@ import numpy as np
 from tba.artifacts import ArtifactError, load_arrays, save_arrays
 
 FORMAT = "tba.babble"
-VERSION = 1
+VERSION = 2
 # array -> (dtype, number of dimensions)
 SCHEMA = {
     "joints": ("float32", 3),
@@ -39,9 +41,11 @@ SCHEMA = {
     "object_quat": ("float32", 3),
     "object_px": ("float32", 3),
     "contact": ("bool", 2),
+    "contact_parts": ("uint16", 2),
     "waypoints": ("float32", 3),
     "pose_index": ("int16", 1),
     "joint_range": ("float32", 2),
+    "tool_segments": ("int16", 0),
 }
 
 
@@ -74,7 +78,7 @@ def _check(path: Path, arrays: dict[str, np.ndarray]) -> None:
             raise ArtifactError(f"babbling data set {path}: {name} is {a.dtype}{list(a.shape)}, "
                                 f"expected {dtype} with {ndim} dimensions")
     n, t = arrays["joints"].shape[:2]
-    for name in ("targets", "images", "object_pos", "object_quat", "object_px", "contact"):
+    for name in ("targets", "images", "object_pos", "object_quat", "object_px", "contact", "contact_parts"):
         if arrays[name].shape[:2] != (n, t):
             raise ArtifactError(f"babbling data set {path}: {name} has shape {list(arrays[name].shape)}, "
                                 f"not {n} sequences x {t} samples like joints")
@@ -87,19 +91,40 @@ def split_sequences(n: int, fraction: float, seed: int) -> tuple[np.ndarray, np.
     return np.sort(order[k:]), np.sort(order[:k])
 
 
-def selected(arrays: dict, select: str) -> np.ndarray:
-    """Indices of the sequences the MTRNN learns from: all, or those with a touch (Fig. 14)."""
-    if select == "contact":
-        return np.flatnonzero(arrays["contact"].any(axis=1))
+DISTINCTIVE = ~np.uint16(0b11)  # contact bits of tool segments 1, 2, ...: not the hand, not the shaft
+HAND = np.uint16(1)
+
+
+def displacement_px(arrays: dict) -> np.ndarray:
+    """(N,) how far each sequence moved the object, start to end, in image pixels."""
+    return np.linalg.norm(arrays["object_px"][:, -1] - arrays["object_px"][:, 0], axis=-1)
+
+
+def purposeful(arrays: dict, min_px: float) -> np.ndarray:
+    """(N,) bool, the paper's "purposeful" babbling (Fig. 14): the tool's distinctive part
+    touched the object (any segment after the first, the shaft; for the bare hand, the hand),
+    or hand or tool touched it and moved it at least `min_px` pixels."""
+    parts = np.bitwise_or.reduce(arrays["contact_parts"], axis=1)  # (N,) everything that touched
+    bare = int(arrays["tool_segments"]) == 0
+    distinctive = (parts & (HAND if bare else DISTINCTIVE)) > 0
+    return distinctive | ((parts > 0) & (displacement_px(arrays) >= min_px))
+
+
+def selected(arrays: dict, babble) -> np.ndarray:
+    """Indices of the sequences the MTRNN learns from under babble.select: all, or the
+    purposeful ones (babble.select=contact, threshold babble.select_min_px)."""
+    if babble is not None and babble.select == "contact":
+        return np.flatnonzero(purposeful(arrays, babble.select_min_px))
     return np.arange(arrays["joints"].shape[0])
 
 
-def partition(arrays: dict, split, select: str = "all") -> tuple[np.ndarray, np.ndarray]:
+def partition(arrays: dict, split, babble=None) -> tuple[np.ndarray, np.ndarray]:
     """(train, held-out) babbling indices of one data set: the config's one split (`split`:
-    heldout_fraction and seed, over raw babbling indices), intersected with the selection.
+    heldout_fraction and seed, over raw babbling indices), intersected with the selection
+    of `babble` (babble.select; None: all sequences).
 
     Every stage calls this, so a sequence held out anywhere is held out everywhere."""
     n = arrays["joints"].shape[0]
     train, held = split_sequences(n, split.heldout_fraction, split.seed)
-    keep = selected(arrays, select)
+    keep = selected(arrays, babble)
     return np.intersect1d(train, keep), np.intersect1d(held, keep)

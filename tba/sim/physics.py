@@ -35,7 +35,7 @@ class Sim:
     fixed_value: np.ndarray
     object_qpos: int  # address of the object's free joint (x y z qw qx qy qz)
     object_geom: int
-    is_effector: np.ndarray  # (ngeom,) bool: hand and tool geoms
+    part_bit: np.ndarray  # (ngeom,) int: 1 for the hand, 2 << i for tool segment i, 0 otherwise
 
 
 def make_sim(xml: str, scene) -> Sim:
@@ -62,8 +62,17 @@ def make_sim(xml: str, scene) -> Sim:
         fixed_value=np.array([j.fixed for j in joints if not j.moving], float),
         object_qpos=addr("object"),
         object_geom=int(model.geom("object").id),
-        is_effector=np.array([n == "hand" or n.startswith("tool_") for n in names], bool),
+        part_bit=np.array([part_bit(n) for n in names], np.int64),
     )
+
+
+def part_bit(geom_name: str) -> int:
+    """The contact bit of a geom: bit 0 the hand, bit i + 1 tool segment i (tool_i)."""
+    if geom_name == "hand":
+        return 1
+    if geom_name.startswith("tool_"):
+        return 2 << int(geom_name[len("tool_"):])
+    return 0
 
 
 def sim_key(xml: str) -> str:
@@ -80,11 +89,14 @@ def render_gray(sim: Sim) -> np.ndarray:
     return np.clip(np.rint(small), 0, 255).astype(np.uint8)
 
 
-def object_touched(sim: Sim) -> bool:
-    # hand and tool collide with the object alone (scene.EFFECTOR's bits), so any contact
-    # of theirs is a touch of the object
+def touching_parts(sim: Sim) -> int:
+    """Bit mask of the hand and tool segments in contact now (see part_bit). Hand and tool
+    collide with the object alone (scene.EFFECTOR's bits), so any contact of theirs is a
+    touch of the object."""
     n = sim.data.ncon
-    return n > 0 and bool(sim.is_effector[sim.data.contact.geom[:n]].any())
+    if n == 0:
+        return 0
+    return int(np.bitwise_or.reduce(sim.part_bit[sim.data.contact.geom[:n]].ravel()))
 
 
 def project(sim: Sim, points: np.ndarray) -> np.ndarray:
@@ -121,23 +133,41 @@ def timing(babble, scene) -> tuple[int, int]:
 SETTLE_S = 0.2  # the object settles on the desk before the first sample
 
 
-def run_sequence(sim: Sim, points: np.ndarray, babble, scene) -> dict[str, np.ndarray]:
-    """Drive the arm through `points` (poses of the moving joints) and sample it.
+def waypoint_setpoints(points: np.ndarray, babble, scene) -> np.ndarray:
+    """Servo set-points (controls * (T - 1), J) along babbling's quintic legs through `points`:
+    the set-point at the end of each control update."""
+    _, controls = timing(babble, scene)
+    T = babble.samples
+    t_ctrl = (np.arange((T - 1) * controls) + 1) * babble.control_period_s
+    return reference(points, t_ctrl, (T - 1) * babble.sample_period_s)
 
-    Returns per-sample arrays over babble.samples samples at babble.sample_period_s: the
-    first sample is the initial pose at rest, the last the final pose at rest.
+
+def run_sequence(sim: Sim, points: np.ndarray, babble, scene, object_xy=None) -> dict[str, np.ndarray]:
+    """Babbling: drive the arm through `points` (poses of the moving joints) along quintic legs."""
+    return run_setpoints(sim, points[0], waypoint_setpoints(points, babble, scene), babble, scene, object_xy)
+
+
+def run_setpoints(sim: Sim, initial: np.ndarray, setpoints: np.ndarray, babble, scene,
+                  object_xy=None) -> dict[str, np.ndarray]:
+    """The one stepping loop: from `initial` at rest, follow `setpoints` (controls * (T - 1), J),
+    one per control update, and sample every babble.sample_period_s.
+
+    The object starts at `object_xy` (default: scene.object.pos). Returns per-sample arrays
+    over T = babble.samples samples: the first is the initial pose at rest after the object
+    settled; `contact_parts` is the bit mask of what touched the object since the previous sample.
     """
     m, d = sim.model, sim.data
     steps, controls = timing(babble, scene)
     T = babble.samples
-    duration = (T - 1) * babble.sample_period_s
-    t_ctrl = (np.arange((T - 1) * controls) + 1) * babble.control_period_s
-    ref = reference(points, t_ctrl, duration)  # (controls*(T-1), J): set-point at each update's end
-
+    if setpoints.shape != ((T - 1) * controls, len(sim.moving_qpos)):
+        raise ValueError(f"set-points of shape {list(setpoints.shape)}; {T} samples need "
+                         f"[{(T - 1) * controls}, {len(sim.moving_qpos)}] (one per control update)")
     mujoco.mj_resetData(m, d)
-    d.qpos[sim.moving_qpos] = points[0]
+    d.qpos[sim.moving_qpos] = initial
     d.qpos[sim.fixed_qpos] = sim.fixed_value
-    d.ctrl[:] = points[0]
+    if object_xy is not None:
+        d.qpos[sim.object_qpos:sim.object_qpos + 2] = object_xy
+    d.ctrl[:] = initial
     mujoco.mj_step(m, d, nstep=int(round(SETTLE_S / m.opt.timestep)))
     mujoco.mj_forward(m, d)
 
@@ -147,22 +177,32 @@ def run_sequence(sim: Sim, points: np.ndarray, babble, scene) -> dict[str, np.nd
         "targets": np.empty((T, J), np.float32),
         "object_pos": np.empty((T, 3), np.float32),
         "object_quat": np.empty((T, 4), np.float32),
-        "contact": np.zeros(T, bool),
+        "contact_parts": np.zeros(T, np.uint16),
         "images": np.empty((T, sim.height, sim.width), np.uint8),
     }
     for k in range(T):
         if k > 0:
-            touched = False
+            parts = 0
             for c in range((k - 1) * controls, k * controls):
-                d.ctrl[:] = ref[c]
+                d.ctrl[:] = setpoints[c]
                 mujoco.mj_step(m, d, nstep=steps)
-                touched = touched or object_touched(sim)
-            out["contact"][k] = touched
+                parts |= touching_parts(sim)
+            out["contact_parts"][k] = parts
         out["joints"][k] = d.qpos[sim.moving_qpos]
-        out["targets"][k] = ref[k * controls - 1] if k > 0 else points[0]
+        out["targets"][k] = setpoints[k * controls - 1] if k > 0 else initial
         out["object_pos"][k] = d.qpos[sim.object_qpos:sim.object_qpos + 3]
         out["object_quat"][k] = d.qpos[sim.object_qpos + 3:sim.object_qpos + 7]
         mujoco.mj_kinematics(m, d)  # mj_step leaves geom poses one step behind qpos
         out["images"][k] = render_gray(sim)
+    out["contact"] = out["contact_parts"] > 0
     out["object_px"] = project(sim, out["object_pos"]).astype(np.float32)  # (T, 2)
     return out
+
+
+def cm_per_px(sim: Sim, point: np.ndarray) -> float:
+    """Desk centimetres per image pixel at a desk point (mean over the x and y directions)."""
+    p = np.asarray(point, float)
+    d = 0.05
+    du = np.linalg.norm(project(sim, p + [d, 0, 0]) - project(sim, p - [d, 0, 0]))
+    dv = np.linalg.norm(project(sim, p + [0, d, 0]) - project(sim, p - [0, d, 0]))
+    return float(100 * 2 * d / np.mean([du, dv]))

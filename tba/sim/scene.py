@@ -217,12 +217,12 @@ def build_scene(scene, tool) -> mjcf.RootElement:
         if link == "hand":
             # the hand hangs from the wrist down to just above the desk
             top, bottom = arm.forearm_radius, -arm.hand_drop
-            body.add("geom", name="hand", type="box", mass=mass, rgba=_rgba(0.8),
-                     size=[length / 2, 0.015, (top - bottom) / 2], pos=[length / 2, 0, (top + bottom) / 2],
+            body.add("geom", name="hand", type="box", mass=mass, rgba=_rgba(arm.hand_gray),
+                     size=[length / 2, arm.hand_width / 2, (top - bottom) / 2], pos=[length / 2, 0, (top + bottom) / 2],
                      **EFFECTOR)
         else:
             radius = arm.upper_arm_radius if link == "upper_arm" else arm.forearm_radius
-            body.add("geom", name=link, type="capsule", mass=mass, rgba=_rgba(0.7),
+            body.add("geom", name=link, type="capsule", mass=mass, rgba=_rgba(arm.gray),
                      fromto=[0, 0, 0, length, 0, 0], size=[radius], **GHOST)
         links[link] = body
         parent, pos = body, [length, 0.0, 0.0]

@@ -11,13 +11,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
+import mujoco
 import numpy as np
 from omegaconf import OmegaConf
 
 from tba import artifacts, cache, figures, progress, tracking
 from tba.config import select
 from tba.sim import babble as sim_babble
-from tba.sim import dataset
+from tba.sim import dataset, physics
 from tba.sim.scene import compile_scene
 from tba.stages import runner
 from tba.validate import validate
@@ -27,7 +28,7 @@ STAGE = "babble"
 # counts, chunk sizes or the selection later stages apply
 KEY = ["seed", "scene", "tool", "babble.sequences_per_pose", "babble.initial_poses", "babble.pose_low",
        "babble.pose_high", "babble.random_poses", "babble.samples", "babble.sample_period_s",
-       "babble.control_period_s"]
+       "babble.control_period_s", "babble.motions"]
 CODE = ["tba.sim.babble", "tba.sim.physics", "tba.sim.scene", "tba.sim.tools", "tba.sim.trajectory",
         "tba.sim.dataset"]
 
@@ -54,13 +55,15 @@ def summarize(arrays: dict[str, np.ndarray]) -> dict[str, float]:
     """The data set's metrics, named as MLflow logs them (a function of the data alone)."""
     n, t = arrays["joints"].shape[:2]
     touched = arrays["contact"].any(axis=1)  # (N,)
-    px = arrays["object_px"]
-    shift = np.linalg.norm(px[:, -1] - px[:, 0], axis=-1)  # (N,) final displacement in pixels
+    shift = dataset.displacement_px(arrays)  # (N,) final displacement in pixels
     moved = shift >= 1.0
+    parts = np.bitwise_or.reduce(arrays["contact_parts"], axis=1)  # (N,) what touched it in the sequence
     m = {
         "babble.sequences": n,
         "babble.frames": n * t,
         "babble.contact_fraction": touched.mean(),
+        "babble.hand_contact_fraction": (parts & 1 > 0).mean(),
+        "babble.distinctive_contact_fraction": (parts & dataset.DISTINCTIVE > 0).mean(),
         "babble.moved_fraction": moved.mean(),
         "babble.median_displacement_px": float(np.median(shift)),
         "babble.off_desk_fraction": (arrays["object_pos"][:, -1, 2] < 0).mean(),
@@ -158,12 +161,17 @@ def _simulate(cfg, st: runner.Stage, pool) -> tuple[dict, dict]:
         "config": cache_payload(cfg),
     }
     tool = cfg.tool.name
+    sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
+    mujoco.mj_forward(sim.model, sim.data)
+    scale = physics.cm_per_px(sim, [*cfg.scene.object.pos, 0.0])  # at the object's central start
+    widths = [s.width for s in cfg.tool.segments]
+    view = {"babble.cm_per_px": scale, **({"babble.tool_width_px": 100 * min(widths) / scale} if widths else {})}
     figures.save_png(st.output("figures", f"contact_sheet_{tool}.png"),
                      contact_sheet(data, cfg.tracking.contact_sheet_sequences))
     record(st.output("recordings", f"babble_{tool}.rrd"), cfg, data, meta, st.run.run_id)
     artifacts.write_text(st.output("dataset", "config.yaml"), OmegaConf.to_yaml(cfg, resolve=True))
     # how fast it was made stays out of the data set, so the same config gives the same bytes
-    st.save_metrics({**summarize(data), "babble.seconds": seconds, "babble.frames_per_s": n * t / seconds,
+    st.save_metrics({**summarize(data), **view, "babble.seconds": seconds, "babble.frames_per_s": n * t / seconds,
                      "babble.workers": float(sim_babble.worker_count(cfg.babble))})
     dataset.save(st.main, data, meta)  # last: the entry is complete once dataset.npz exists
     return data, meta

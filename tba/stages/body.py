@@ -1,6 +1,8 @@
 """Stage `body`: the MTRNN body model learnt from bare-hand babbling (docs/method.md, "Body model").
 
-Runs or reuses the features stage (which runs or reuses babbling), turns each bare-hand
+Runs or reuses the features stage (which runs or reuses babbling) and the body's own
+bare-hand babbling (mtrnn.body_motions=own: motions no tool's data set shares, so that PB
+is later fitted on motions the body never trained on, the bare hand's included), turns each
 sequence into a teacher sequence, and trains W, b and every training sequence's Cs(0) by
 BPTT on the training sequences of the one split (intersected with babble.select).
 
@@ -21,10 +23,11 @@ import numpy as np
 import torch
 
 from tba import cache, figures, recording, tracking
-from tba.config import ConfigError, select
+from tba.config import BodyMotions, ConfigError, Motions, select
 from tba.model import checkpoint, fit, recognition, teacher
 from tba.model.mtrnn import MTRNN, Sizes
 from tba.sim.dataset import partition
+from tba.stages import babble as babble_stage
 from tba.stages import features as features_stage
 from tba.stages import runner
 from tba.validate import validate
@@ -32,8 +35,9 @@ from tba.validate import validate
 STAGE = "body"
 VERSION = 2
 KEY = ["mtrnn.fast", "mtrnn.slow", "mtrnn.pb", "mtrnn.tau_io", "mtrnn.tau_fast", "mtrnn.tau_slow", "mtrnn.feedback",
+       "mtrnn.body_motions",
        "mtrnn.lr", "mtrnn.body_epochs", "mtrnn.recognition_epochs", "mtrnn.pb_lr", "mtrnn.prefix_steps",
-       "mtrnn.seed", "babble.select", "split"]
+       "mtrnn.seed", "babble.select", "babble.select_min_px", "split"]
 CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.checkpoint",
         "tba.sim.dataset"]
 
@@ -41,8 +45,8 @@ CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.
 @dataclass
 class BodyResult:
     model: MTRNN
-    cs0_by_sequence: np.ndarray  # (N_babbled, slow) Cs(0) of every bare-hand sequence: learnt or recognised
-    train: np.ndarray  # bare-hand babbling indices trained on
+    cs0: np.ndarray  # (len(train), slow) learnt Cs(0) of the training sequences
+    train: np.ndarray  # babbling indices of the body's data set trained on
     heldout: np.ndarray  # ... held out (selected ones)
     path: Path
     cache_key: str
@@ -50,13 +54,20 @@ class BodyResult:
     run_id: Optional[str]
     metrics: dict
     features: "features_stage.FeaturesResult"
+    data: "babble_stage.BabbleResult"  # the bare-hand babbling it learnt from
+
+
+def data_cfg(cfg):
+    """The config of the body's bare-hand babbling: its own motions (mtrnn.body_motions=own),
+    which no tool's data set shares, or the tools' bare-hand set (shared)."""
+    c = features_stage.tool_cfg(cfg, "bare")
+    if cfg.mtrnn.body_motions == BodyMotions.own:
+        c.babble.motions = Motions.body
+    return c
 
 
 def upstream(cfg) -> list[tuple[str, str]]:
-    bare = features_stage.tool_cfg(cfg, "bare")
-    from tba.stages import babble as babble_stage
-
-    return [("features", features_stage.cache_key(cfg)), ("bare", babble_stage.cache_key(bare))]
+    return [("features", features_stage.cache_key(cfg)), ("bare", babble_stage.cache_key(data_cfg(cfg)))]
 
 
 def cache_key(cfg) -> str:
@@ -72,14 +83,13 @@ def baselines(data: torch.Tensor, train: torch.Tensor, prefix: int) -> dict[str,
     return {"body.baseline.hold_prefix_mse": hold, "body.baseline.mean_sequence_mse": mean}
 
 
-def _train(cfg, st: runner.Stage, feat) -> tuple[MTRNN, np.ndarray, np.ndarray, np.ndarray, list[dict]]:
+def _train(cfg, st: runner.Stage, ex, bare: dict) -> tuple[MTRNN, torch.Tensor, np.ndarray, np.ndarray, list]:
     m = cfg.mtrnn
-    bare = feat.data["bare"].arrays
-    train, held = partition(bare, cfg.split, cfg.babble.select)
+    train, held = partition(bare, cfg.split, cfg.babble)
     if len(train) < 1 or len(held) < 1:
         raise ConfigError(f"babble.select={cfg.babble.select.value} leaves {len(train)} training and {len(held)} "
                           f"held-out bare-hand sequences: babble more (babble.sequences_per_pose)")
-    train_x, held_x = teacher.make(feat.extractor, bare, train), teacher.make(feat.extractor, bare, held)
+    train_x, held_x = teacher.make(ex, bare, train), teacher.make(ex, bare, held)
     torch.manual_seed(m.seed)
     model = MTRNN(Sizes.from_config(cfg), torch.Generator().manual_seed(m.seed))
     cs0 = torch.zeros(len(train_x), model.sizes.slow)
@@ -87,17 +97,10 @@ def _train(cfg, st: runner.Stage, feat) -> tuple[MTRNN, np.ndarray, np.ndarray, 
     curve = fit.fit(model, train_x, cs0, zero(len(train_x)), [*model.body_parameters(), cs0], m.feedback,
                     m.body_epochs, m.lr, label="body")
     cs0 = cs0.detach()
-    rec = lambda x, **kw: recognition.recognise(model, x, m.recognition_epochs, m.pb_lr, m.feedback,  # noqa: E731
-                                                with_pb=False, **kw)
-    full = rec(held_x, label="recognition (held out)")
+    full = recognition.recognise(model, held_x, m.recognition_epochs, m.pb_lr, m.feedback, with_pb=False,
+                                 label="recognition (held out)")
     honest, _ = recognition.prefix_scores(model, held_x, m.recognition_epochs, m.pb_lr, m.feedback,
                                           m.prefix_steps, with_pb=False)
-    # Cs(0) of every babbled bare-hand sequence, for the tools phase to reuse (mtrnn.tools_cs0=body)
-    by_seq = np.zeros((bare["joints"].shape[0], model.sizes.slow), np.float32)
-    by_seq[train], by_seq[held] = cs0.numpy(), full.cs0.numpy()
-    rest = np.setdiff1d(np.arange(len(by_seq)), np.concatenate([train, held]))
-    if len(rest):
-        by_seq[rest] = rec(teacher.make(feat.extractor, bare, rest), label="recognition (unselected)").cs0.numpy()
     metrics = {
         "body.heldout_mse": honest,
         **baselines(held_x, train_x, m.prefix_steps),
@@ -112,36 +115,41 @@ def _train(cfg, st: runner.Stage, feat) -> tuple[MTRNN, np.ndarray, np.ndarray, 
     }
     st.save_metrics(metrics)
     curve_figure(st.output("figures", "body_learning_curve.png"), curve)
-    recording.predictions(st.output("recordings", "body.rrd"), model, feat.extractor, held_x, full.cs0,
+    recording.predictions(st.output("recordings", "body.rrd"), model, ex, held_x, full.cs0,
                           m.record_sequences, st.run.run_id)
-    return model, by_seq, train, held, curve
+    return model, cs0, train, held, curve
 
 
 def load(cfg) -> Optional[BodyResult]:
     """The cached body model with its upstream results, without a run; None if absent."""
     path = cache.entry(cfg.paths.cache, STAGE, cache_key(cfg)) / "body.npz"
     feat = features_stage.load(cfg) if path.exists() else None
-    if feat is None:
+    bare = babble_stage.load(data_cfg(cfg)) if feat is not None else None
+    if bare is None:
         return None
     model = MTRNN(Sizes.from_config(cfg))
     arrays, _ = checkpoint.load(path, model)
-    return BodyResult(model, arrays["cs0_by_sequence"], arrays["train"], arrays["heldout"], path, cache_key(cfg),
-                      True, None, {}, feat)
+    return BodyResult(model, arrays["cs0"], arrays["train"], arrays["heldout"], path, cache_key(cfg),
+                      True, None, {}, feat, bare)
 
 
 def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
     validate(cfg)
     key = cache_key(cfg)
     with runner.begin(cfg, STAGE, key, "body.npz", tool="bare", run_name="body", parent=parent) as st:
+        pid = st.run.run_id
+        feat = (features_stage.load(cfg) if st.hit else None) or features_stage.run(cfg, quiet=True, parent=pid)
+        shared = cfg.mtrnn.body_motions == BodyMotions.shared
+        bare = feat.data["bare"] if shared else (babble_stage.load(data_cfg(cfg)) if st.hit else None) or \
+            babble_stage.run(data_cfg(cfg), quiet=True, parent=pid)
+        model = MTRNN(Sizes.from_config(cfg))
         if st.hit:
-            feat = features_stage.load(cfg) or features_stage.run(cfg, quiet=True, parent=st.run.run_id)
-            model = MTRNN(Sizes.from_config(cfg))
             arrays, meta = checkpoint.load(st.main, model)
-            by_seq, train, held, curve = arrays["cs0_by_sequence"], arrays["train"], arrays["heldout"], meta["curve"]
+            cs0, train, held, curve = arrays["cs0"], arrays["train"], arrays["heldout"], meta["curve"]
         else:
-            feat = features_stage.run(cfg, quiet=True, parent=st.run.run_id)
-            model, by_seq, train, held, curve = _train(cfg, st, feat)
-            checkpoint.save(st.main, model, {"cs0_by_sequence": by_seq, "train": train, "heldout": held},
+            model, cs0, train, held, curve = _train(cfg, st, feat.extractor, bare.arrays)
+            cs0 = cs0.numpy()
+            checkpoint.save(st.main, model, {"cs0": cs0, "train": train, "heldout": held},
                             {"cache_key": key, "curve": curve})
         st.publish()
         tracking.log_curve(st.run, curve, "body.curve", ("loss",))
@@ -151,9 +159,10 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
         print(runner.summary(st, f"body: MTRNN {model.sizes.n} nodes + {model.sizes.pb} PB on {len(train)} bare-hand "
                                  f"sequences; held out, closed loop after a {cfg.mtrnn.prefix_steps}-step prefix: "
                                  f"mse {mt['body.heldout_mse']:.5f} (holding the prefix's last frame "
-                                 f"{mt['body.baseline.hold_prefix_mse']:.5f})",
+                                 f"{mt['body.baseline.hold_prefix_mse']:.5f}, the mean sequence "
+                                 f"{mt['body.baseline.mean_sequence_mse']:.5f})",
                              {"checkpoint": st.main, "recording": f"{rrd}  (view: rerun {rrd})"}))
-    return BodyResult(model, by_seq, train, held, st.main, key, st.hit, st.run.run_id, st.metrics, feat)
+    return BodyResult(model, cs0, train, held, st.main, key, st.hit, st.run.run_id, st.metrics, feat, bare)
 
 
 def curve_figure(path: Path, curve: list[dict]) -> Path:

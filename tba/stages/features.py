@@ -28,6 +28,7 @@ from tba.features import evaluate as fe
 from tba.features import extractor as fx
 from tba.features import train
 from tba.sim import babble as sim_babble
+from tba.sim import signal
 from tba.sim.dataset import partition
 from tba.sim.tools import load_tool
 from tba.stages import babble as babble_stage
@@ -37,13 +38,13 @@ from tba.validate import validate
 STAGE = "features"
 EXTRACTOR = "extractor"
 VERSION = 2
-KEY_DNN = ["features.kind", "features.tools", "features.n_features", "features.hidden", "features.optimizer",
-           "features.init", "features.iterations", "features.time_budget_s", "features.seed", "features.hf",
-           "features.adam", "split"]
+KEY_DNN = ["features.kind", "features.tools", "features.n_features", "features.hidden", "features.linear_code",
+           "features.optimizer", "features.init", "features.time_budget_s", "features.seed", "split"]  # + the optimizer's
 KEY_SOM = ["features.kind", "features.tools", "features.n_features", "features.seed", "features.som", "split"]
 CODE = ["tba.features.autoencoder", "tba.features.hessian_free", "tba.features.som", "tba.features.train",
         "tba.features.extractor", "tba.sim.dataset"]
-EVAL_CODE = ["tba.features.evaluate", "tba.features.probe", "tba.features.extractor", "tba.sim.dataset"]
+EVAL_CODE = ["tba.features.evaluate", "tba.features.probe", "tba.features.extractor", "tba.sim.dataset",
+             "tba.sim.signal"]
 
 
 @dataclass
@@ -77,7 +78,8 @@ def babble_keys(cfg, names: list[str]) -> list[tuple[str, str]]:
 
 def cache_key(cfg) -> str:
     """The extractor's key: what trains it, never what it is evaluated on."""
-    fields = KEY_DNN if cfg.features.kind == Kind.dnn else KEY_SOM
+    f = cfg.features
+    fields = KEY_DNN + [f"features.{f.optimizer.value}"] if f.kind == Kind.dnn else KEY_SOM
     return cache.key(EXTRACTOR, VERSION, select(cfg, fields), babble_keys(cfg, tools(cfg)[0]), CODE)
 
 
@@ -132,7 +134,7 @@ def _train(cfg, train_x: torch.Tensor, held_x: torch.Tensor) -> tuple[fx.Extract
     torch.manual_seed(f.seed)
     if f.kind == Kind.dnn:
         theta, lay, curve = train.train_dnn(f, train_x, held_x)
-        return fx.fit("dnn", theta, lay, 0.0, shape, train_x), curve
+        return fx.fit("dnn", theta, lay, 0.0, shape, train_x, f.linear_code), curve
     w, tau, curve = train.train_som(f, train_x, held_x)
     return fx.fit("som", w, [], tau, shape, train_x), curve
 
@@ -180,13 +182,18 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> FeaturesResul
         ex, curve, _ = extractor(cfg, data, train_seqs, heldout)
         if not st.hit:
             arrays = {t: r.arrays for t, r in data.items()}
-            metrics = fe.evaluate(ex, arrays, train_seqs, heldout)
+            id_split = {t: partition(arrays[t], cfg.split) for t in trained + unseen}
+            metrics = fe.evaluate(ex, arrays, train_seqs, heldout, id_split)
+            data_signal = signal.tool_signal(arrays)  # do the tools differ in this data at all?
+            metrics.update(data_signal)
+            artifacts.write_text(st.output("tables", "tool_signal.md"), signal.table(data_signal, trained + unseen))
             metrics.update(_speed(ex, data[trained[0]].arrays["images"], curve, f))
             _figures(st, ex, cfg, data, heldout, curve, label)
             st.save_metrics(metrics)
             artifacts.write_text(st.main, json.dumps({"extractor": cache_key(cfg), "tools": trained + unseen}))
         st.publish()
-        tracking.log_curve(st.run, curve, "features.curve", ("train_loss", "heldout_mse", "seconds", "epochs"))
+        tracking.log_curve(st.run, curve, "features.curve", ("train_loss", "heldout_mse", "seconds", "epochs", "rho",
+                                                             "damping", "cg_iterations", "cg_stop", "accepted"))
     path = cache.entry(cfg.paths.cache, EXTRACTOR, cache_key(cfg)) / "extractor.npz"
     if not quiet:
         m = st.metrics
@@ -210,6 +217,9 @@ def _speed(ex: fx.Extractor, images: np.ndarray, curve: list[dict], f) -> dict[s
          "features.train_seconds": curve[-1]["seconds"], "features.train_epochs": curve[-1]["epochs"]}
     if f.kind == Kind.dnn and f.optimizer == "hf":
         m["features.seconds_per_iteration"] = curve[-1]["seconds"] / curve[-1]["step"]
+        m["features.hf_iterations"] = float(curve[-1]["step"])
+        for i, why in enumerate(train.CG_STOPS):  # why CG stopped, over the logged iterations
+            m[f"features.hf_cg_stop.{why}"] = float(np.mean([r["cg_stop"] == i for r in curve]))
     return m
 
 

@@ -23,6 +23,7 @@ from tba.config import ConfigError, ToolsCs0, select
 from tba.model import fit, recognition, teacher
 from tba.model import pb as pb_analysis
 from tba.model.mtrnn import MTRNN
+from tba.sim import dataset
 from tba.sim.dataset import partition
 from tba.stages import babble as babble_stage
 from tba.stages import body as body_stage
@@ -34,7 +35,7 @@ STAGE = "tools"
 VERSION = 2
 FORMAT = "tba.tools"
 KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.recognition_epochs", "mtrnn.feedback",
-       "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools", "mtrnn.recognize_tools", "babble.select", "split"]
+       "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools", "mtrnn.recognize_tools", "babble.select", "babble.select_min_px", "split"]
 CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.pb",
         "tba.sim.dataset"]
 ROLES = ("train", "heldout", "unseen")  # PB trained; recognised on a trained tool's held-out sequence; unseen tool
@@ -79,13 +80,13 @@ def rows(cfg, data: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     trained, unseen = tool_names(cfg)
     tool, seq, role = [], [], []
     for t in trained:
-        tr, he = partition(data[t].arrays, cfg.split, cfg.babble.select)
+        tr, he = partition(data[t].arrays, cfg.split, cfg.babble)
         for idx, r in ((tr, "train"), (he, "heldout")):
             tool += [t] * len(idx)
             seq += list(idx)
             role += [r] * len(idx)
     for t in unseen:
-        tr, he = partition(data[t].arrays, cfg.split, cfg.babble.select)
+        tr, he = partition(data[t].arrays, cfg.split, cfg.babble)
         idx = np.union1d(tr, he)
         tool += [t] * len(idx)
         seq += list(idx)
@@ -93,50 +94,121 @@ def rows(cfg, data: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.array(tool), np.array(seq, np.int64), np.array(role)
 
 
+def _cs0_plan(cfg, model: MTRNN, ex, data: dict, tool: np.ndarray, seq: np.ndarray, role: np.ndarray,
+              x: torch.Tensor) -> dict:
+    """How each row gets its Cs(0) under mtrnn.tools_cs0, as keyword arguments of the fits:
+    shared: rows of one motion (the same babbling index: the same seed moves the arm alike
+    with every tool) share one Cs(0); body: each row keeps the Cs(0) the frozen body recognises
+    on the bare-hand sequence of its motion; learn: each row has its own."""
+    m = cfg.mtrnn
+    if m.tools_cs0 == ToolsCs0.shared:
+        return {"motions": torch.from_numpy(seq)}
+    if m.tools_cs0 == ToolsCs0.body:
+        bare = data["bare"].arrays  # the tools' bare-hand set, from the features stage
+        twins = np.unique(seq)
+        r = recognition.recognise(model, teacher.make(ex, bare, twins), m.recognition_epochs, m.pb_lr, m.feedback,
+                                  with_pb=False, label="tools: bare-hand twins' Cs(0)")
+        return {"cs0": r.cs0[torch.from_numpy(np.searchsorted(twins, seq))]}
+    return {}
+
+
+def _rows(kw: dict, sel: np.ndarray) -> dict:
+    """The Cs(0) plan of the rows `sel`."""
+    return {k: v[torch.from_numpy(sel)] for k, v in kw.items()}
+
+
 def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
     m = cfg.mtrnn
     model, ex = body.model, body.features.extractor
     tool, seq, role = rows(cfg, data)
     if not (role == "train").any():
-        raise ConfigError(f"babble.select={m.pb_tools} leaves no training sequence of mtrnn.pb_tools to train PB on")
+        raise ConfigError(f"babble.select={cfg.babble.select.value} leaves no training sequence of "
+                          f"mtrnn.pb_tools={list(m.pb_tools)} to train PB on")
     x = torch.cat([teacher.make(ex, data[t].arrays, seq[tool == t]) for t in dict.fromkeys(tool)])  # (N, T, io)
-    reuse = m.tools_cs0 == ToolsCs0.body
-    # the same seed moves the arm the same way with every tool: sequence k's twin is bare-hand sequence k
-    twin_cs0 = torch.from_numpy(body.cs0_by_sequence[seq])
-    tr = torch.from_numpy(role == "train")
-    cs0 = twin_cs0.clone() if reuse else torch.zeros(len(x), model.sizes.slow)
-    pbv = torch.zeros(len(x), model.sizes.pb)
+    plan = _cs0_plan(cfg, model, ex, body.features.data, tool, seq, role, x)
     before = {k: getattr(model, k).detach().clone() for k in ("W", "b")}
     with torch.no_grad():  # small random PB weights: zero V would give PB no gradient
         model.V.normal_(0.0, 0.1, generator=torch.Generator().manual_seed(m.seed))
-    train_cs0, train_pb = cs0[tr].clone(), pbv[tr].clone()
-    curve = fit.fit(model, x[tr], train_cs0, train_pb, [model.V, train_pb] + ([] if reuse else [train_cs0]),
-                    m.feedback, m.pb_epochs, m.pb_lr, label="tools: PB")
-    cs0[tr], pbv[tr] = train_cs0, train_pb
-    recognise = ~tr
-    if recognise.any():
-        r = recognition.recognise(model, x[recognise], m.recognition_epochs, m.pb_lr, m.feedback,
-                                  cs0=twin_cs0[recognise] if reuse else None, label="tools: recognition")
-        cs0[recognise], pbv[recognise] = r.cs0, r.pb
+    tr = role == "train"
+    # phase 2: V, the training rows' PB and (unless given) their Cs(0)
+    train_plan = _rows(plan, tr)
+    if "cs0" in train_plan:
+        cs0_table, index = train_plan["cs0"].clone(), None
+    elif "motions" in train_plan:
+        ids, index = torch.unique(train_plan["motions"], return_inverse=True)
+        cs0_table = torch.zeros(len(ids), model.sizes.slow)
+    else:
+        cs0_table, index = torch.zeros(int(tr.sum()), model.sizes.slow), None
+    pb_train = torch.zeros(int(tr.sum()), model.sizes.pb)
+    curve = fit.fit(model, x[tr], cs0_table, pb_train, [model.V, pb_train] + ([] if "cs0" in train_plan else [cs0_table]),
+                    m.feedback, m.pb_epochs, m.pb_lr, label="tools: PB", cs0_index=index)
+    cs0 = torch.zeros(len(x), model.sizes.slow)
+    pbv = torch.zeros(len(x), model.sizes.pb)
+    cs0[tr] = (cs0_table if index is None else cs0_table[index]).detach()
+    pbv[tr] = pb_train.detach()
+    # phase 3: recognition, every weight fixed. Held-out sequences of the trained tools
+    # share Cs(0) by motion among themselves (shared); an unseen tool's sequence takes its
+    # motion's Cs(0) from the trained tools where they have one
+    motion_cs0 = {int(k): c for k, c in zip(seq[tr], cs0[tr])}
+    held = role == "heldout"
+    groups = [(held, _rows(plan, held))]
+    if "motions" in plan:  # unseen: their motion's Cs(0) from the trained tools, else their own
+        known = (role == "unseen") & np.isin(seq, list(motion_cs0) + list(seq[held]))
+        groups += [(known, None), ((role == "unseen") & ~known, {})]
+    else:
+        groups += [(role == "unseen", _rows(plan, role == "unseen"))]
+    for sel, kw in groups:
+        if not sel.any():
+            continue
+        if kw is None:
+            kw = {"cs0": torch.stack([motion_cs0[int(k)] for k in seq[sel]])}
+        r = recognition.recognise(model, x[sel], m.recognition_epochs, m.pb_lr, m.feedback,
+                                  label="tools: recognition", **kw)
+        cs0[sel], pbv[sel] = r.cs0, r.pb
+        if sel is held:
+            motion_cs0.update({int(k): c for k, c in zip(seq[sel], r.cs0)})
     for k, v in before.items():
         if not torch.equal(v, getattr(model, k)):
             raise RuntimeError(f"the tools phase changed body weight {k}: it must stay frozen")
-    metrics = analyse(pbv.numpy(), tool, role)
+    metrics = {**analyse(pbv.numpy(), tool, role, seq), **selection_shares(cfg, data)}
     metrics["pb.train_mse"] = fit.mse(model, x[tr], cs0[tr], pbv[tr], 0.0)
     for r_name in ("heldout", "unseen"):
         sel = torch.from_numpy(role == r_name)
         if sel.any():
             metrics[f"pb.recognition_mse.{r_name}"] = fit.mse(model, x[sel], cs0[sel], pbv[sel], 0.0)
-    held = torch.from_numpy(role == "heldout")
-    if held.any():  # honest: PB (and Cs(0)) from a prefix, the rest closed loop
+    if held.any():
+        # honest: PB (and Cs(0)) from a prefix, the rest closed loop
         metrics["pb.heldout_mse"], _ = recognition.prefix_scores(
-            model, x[held], m.recognition_epochs, m.pb_lr, m.feedback, m.prefix_steps,
-            cs0=twin_cs0[held] if reuse else None)
+            model, x[held], m.recognition_epochs, m.pb_lr, m.feedback, m.prefix_steps, **_rows(plan, held))
+        metrics.update(pb_ablation(cfg, model, x, plan, pbv, cs0, tool, role))
     st.save_metrics(metrics)
     _figures(st, cfg, model, ex, x, cs0, pbv, tool, role)
     return {"V": model.V.detach().numpy(), "pb": pbv.numpy(), "cs0": cs0.numpy(), "tool": tool, "seq": seq,
             "role": role, "curve_step": np.array([r["step"] for r in curve]),
             "curve_loss": np.array([r["loss"] for r in curve])}
+
+
+def pb_ablation(cfg, model: MTRNN, x: torch.Tensor, plan: dict, pbv: torch.Tensor, cs0: torch.Tensor,
+                tool: np.ndarray, role: np.ndarray) -> dict[str, float]:
+    """Closed-loop error on the trained tools' held-out sequences with each sequence's own
+    recognised PB, with its tool's mean training PB, and with no PB (Cs(0) recognised anew
+    for each, PB fixed): PB that carries the tool makes these rise in that order."""
+    m = cfg.mtrnn
+    held = role == "heldout"
+    out = {"pb.heldout_mse.per_sequence_pb": fit.mse(model, x[held], cs0[held], pbv[held], 1.0)}
+    centroid = {t: pbv[(tool == t) & (role == "train")].mean(0) for t in dict.fromkeys(tool[held])}
+    for name, fixed in (("per_tool_pb", torch.stack([centroid[t] for t in tool[held]])),
+                        ("no_pb", torch.zeros(int(held.sum()), model.sizes.pb))):
+        r = recognition.recognise(model, x[held], m.recognition_epochs, m.pb_lr, m.feedback, pb=fixed,
+                                  label=f"tools: Cs(0) with {name}", **_rows(plan, held))
+        out[f"pb.heldout_mse.{name}"] = fit.mse(model, x[held], r.cs0, fixed, 1.0)
+    return out
+
+
+def selection_shares(cfg, data: dict) -> dict[str, float]:
+    """The share of each tool's sequences babble.select keeps."""
+    return {f"pb.selected_fraction.{t}": len(dataset.selected(r.arrays, cfg.babble)) / r.arrays["joints"].shape[0]
+            for t, r in data.items()}
 
 
 def _check_stored(path: Path, meta: dict, cfg, model: MTRNN) -> None:
@@ -187,15 +259,26 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
     return result
 
 
-def analyse(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray) -> dict:
-    """Silhouette of PB by tool over all sequences and per role; per-tool variance."""
+def analyse(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray, seq: np.ndarray) -> dict:
+    """Silhouette of PB by tool over all sequences and per role; the same-motion PB distance
+    between tools against the distance between motions; per-tool variance; the unseen
+    tools' centroids' distances to the trained tools'."""
     m = {"pb.silhouette": pb_analysis.silhouette(pb_values, tool)}
     for r in ("train", "heldout"):
         sel = role == r
+        name = "trained" if r == "train" else r
         if len(set(tool[sel])) > 1:
-            m[f"pb.silhouette.{'trained' if r == 'train' else r}"] = pb_analysis.silhouette(pb_values[sel], tool[sel])
-    for t, s in pb_analysis.per_tool(pb_values, tool).items():
+            m[f"pb.silhouette.{name}"] = pb_analysis.silhouette(pb_values[sel], tool[sel])
+            same, between = pb_analysis.motion_distances(pb_values[sel], tool[sel], seq[sel])
+            m[f"pb.same_motion_distance.{name}"], m[f"pb.between_motion_distance.{name}"] = same, between
+            m[f"pb.same_motion_ratio.{name}"] = same / between
+    stats = pb_analysis.per_tool(pb_values, tool)
+    for t, s in stats.items():
         m[f"pb.variance.{t}"] = s["variance"]
+    trained = [t for t in stats if (role[tool == t] != "unseen").all()]
+    for u in (t for t in stats if t not in trained):
+        for t in trained:
+            m[f"pb.centroid_distance.{u}.{t}"] = float(np.linalg.norm(stats[u]["centroid"] - stats[t]["centroid"]))
     return {k: v for k, v in m.items() if np.isfinite(v)}
 
 
