@@ -101,6 +101,15 @@ def test_pb_training_separates_two_synthetic_tools_and_leaves_the_body_bit_ident
     random = pb_analysis.silhouette(np.random.default_rng(0).normal(size=(n, 2)), labels)
     assert score > 0.4, score
     assert random < 0.2
+    # what a silhouette hides: PB of one motion under the two tools lies far apart against
+    # the spread over motions, and the error rises from per-sequence to per-tool to no PB
+    pb_np = pbv.detach().numpy()
+    motions = np.tile(np.arange(n // 2), 2)
+    same, between = pb_analysis.motion_distances(pb_np, labels, motions)
+    assert same > 0.5 * between, (same, between)
+    per_tool = torch.stack([pbv[torch.from_numpy(labels == t)].mean(0) for t in labels]).detach()
+    errors = [fit.mse(model, seqs, cs0.detach(), p, 0.3) for p in (pbv.detach(), per_tool, torch.zeros(n, 2))]
+    assert errors[0] <= errors[1] * 1.05 and errors[1] < 0.5 * errors[2], errors
 
 
 def test_checkpoints_round_trip_without_pickle_and_refuse_other_sizes(tmp_path):
