@@ -1,0 +1,83 @@
+"""The goal-image planner (tba/model/plan.py) on a small random MTRNN with planted goals."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from tba.model import plan as planner
+from tba.model.mtrnn import MTRNN, Sizes
+
+SIZES = Sizes(io=6, fast=10, slow=4, pb=2, tau_io=2.0, tau_fast=5.0, tau_slow=10.0)
+STEPS = 12
+
+
+def _model_and_goals(b: int = 16):
+    """A random model with active PB weights, start frames, and goals that a planted
+    (cs0, pb) reaches: the final predicted features (the first 4 IO units) of its rollout."""
+    gen = torch.Generator().manual_seed(0)
+    model = MTRNN(SIZES, gen)
+    with torch.no_grad():
+        model.V.normal_(0.0, 1.0, generator=gen)
+    start = torch.rand(b, SIZES.io, generator=gen)
+    cs0 = 2 * torch.randn(b, SIZES.slow, generator=gen)
+    pb = torch.randn(b, SIZES.pb, generator=gen)
+    with torch.no_grad():
+        goal = model(start[:, None], cs0, pb, 1.0, STEPS)[:, -1, :4]
+    return model, start, goal
+
+
+def test_planning_lowers_the_goal_loss_and_leaves_every_weight_unchanged():
+    model, start, goal = _model_and_goals()
+    before = {k: v.detach().clone() for k, v in model.named_parameters()}
+    zeros = (torch.zeros(1, len(start), SIZES.slow), torch.zeros(1, len(start), SIZES.pb))
+    unplanned = planner.plan(model, start, goal, STEPS, 0, 0.05, *zeros)
+    planned = planner.plan(model, start, goal, STEPS, 300, 0.05, *zeros)
+    assert planned.loss.mean() < 0.2 * unplanned.loss.mean(), (planned.loss.mean(), unplanned.loss.mean())
+    for k, v in model.named_parameters():
+        assert torch.equal(v, before[k]) and not v.grad_fn, k
+    # the planned rollout is the model's own closed loop from the start frame
+    with torch.no_grad():
+        again = model(start[:, None], planned.cs0, planned.pb, 1.0, STEPS)
+    assert torch.allclose(again, planned.prediction)
+    assert planned.rollout_steps == 1 * STEPS * (2 * 300 + 1)
+
+
+def test_restarts_keep_the_best_restart_of_each_goal():
+    model, start, goal = _model_and_goals(8)
+    gen = torch.Generator().manual_seed(5)
+    inits = (2 * torch.randn(3, 8, SIZES.slow, generator=gen), torch.randn(3, 8, SIZES.pb, generator=gen))
+    together = planner.plan(model, start, goal, STEPS, 40, 0.05, *inits)
+    alone = [planner.plan(model, start, goal, STEPS, 40, 0.05, inits[0][k:k + 1], inits[1][k:k + 1]).loss
+             for k in range(3)]
+    alone = torch.stack(alone)  # (K, B)
+    assert torch.allclose(together.loss, alone.min(0).values, rtol=1e-4, atol=1e-7)
+    assert torch.equal(together.restart, alone.argmin(0))
+
+
+def test_only_what_is_named_is_optimised():
+    model, start, goal = _model_and_goals(4)
+    zeros = (torch.zeros(1, 4, SIZES.slow), torch.zeros(1, 4, SIZES.pb))
+    pb_only = planner.plan(model, start, goal, STEPS, 20, 0.05, *zeros, optimise=("pb",))
+    assert torch.equal(pb_only.cs0, zeros[0][0]) and not torch.equal(pb_only.pb, zeros[1][0])
+
+
+BAD = {  # one wrong input each, and what its error must say
+    "goal": ({"goal": torch.zeros(4, 7)}, "goal features have shape"),
+    "start": ({"start": torch.zeros(4, SIZES.io - 1)}, "start frames have shape"),
+    "restarts": ({"pb_init": torch.zeros(2, 4, SIZES.pb)}, "restarts"),
+    "loss_steps": ({"loss_steps": 13}, "loss_steps=13"),
+    "optimise": ({"optimise": ("W",)}, "not \\['W'\\]"),
+}
+
+
+@pytest.mark.parametrize("what", list(BAD))
+def test_mismatched_inputs_are_refused_naming_what_is_wrong(what):
+    model, start, goal = _model_and_goals(4)
+    args = dict(start=start, goal=goal, cs0_init=torch.zeros(1, 4, SIZES.slow), pb_init=torch.zeros(1, 4, SIZES.pb),
+                loss_steps=1, optimise=("cs0", "pb"))
+    overrides, message = BAD[what]
+    args.update(overrides)
+    with pytest.raises(ValueError, match=message):
+        planner.plan(model, args["start"], args["goal"], STEPS, 1, 0.05, args["cs0_init"], args["pb_init"],
+                     args["loss_steps"], args["optimise"])
