@@ -159,3 +159,25 @@ def test_a_touch_of_the_crossbar_is_recorded_as_the_crossbar(make_cfg):
     assert parts & physics.part_bit("tool_1"), "the crossbar should have hit the object"
     assert not parts & (physics.part_bit("tool_0") | physics.part_bit("hand"))
     assert np.linalg.norm(out["object_pos"][-1, :2] - object_xy) > 0.01  # and pushed it
+
+
+def test_replaying_a_motion_from_its_samples_reaches_the_same_outcome(make_cfg):
+    # the execution path of generated motions: only the T joint samples, interpolated to
+    # servo set-points, drive the arm; a babbled motion replayed so must push the object
+    # where the original did. At the paper's 30 samples (the tiny scale's 10 squeeze each
+    # motion into 2 s, whose fast pushes a replay reproduces only to about 1 px)
+    cfg = make_cfg("tool=T", "babble.sequences_per_pose=4", "babble.samples=30")
+    data = babble.simulate(cfg)
+    sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
+    _, controls = physics.timing(cfg.babble, cfg.scene)
+    moved = 0
+    for i in range(len(data["joints"])):
+        samples = data["joints"][i].astype(np.float64)
+        setpoints = physics.sample_setpoints(samples, cfg.babble, cfg.scene)
+        assert np.allclose(setpoints[controls - 1::controls], samples[1:])  # through every sample
+        out = physics.run_setpoints(sim, samples[0], setpoints, cfg.babble, cfg.scene, data["object_pos"][i, 0, :2])
+        assert np.linalg.norm(out["object_px"][-1] - data["object_px"][i, -1]) < 0.5, i
+        moved += np.linalg.norm(data["object_px"][i, -1] - data["object_px"][i, 0]) >= 1
+    assert moved > 0  # the check covered pushes, not only an object left alone
+    with pytest.raises(ValueError, match="joint samples of shape"):
+        physics.sample_setpoints(samples[:-1], cfg.babble, cfg.scene)

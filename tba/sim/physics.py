@@ -142,6 +142,22 @@ def waypoint_setpoints(points: np.ndarray, babble, scene) -> np.ndarray:
     return reference(points, t_ctrl, (T - 1) * babble.sample_period_s)
 
 
+def sample_setpoints(samples: np.ndarray, babble, scene) -> np.ndarray:
+    """Servo set-points (controls * (T - 1), J) through T joint samples (T, J) taken every
+    babble.sample_period_s, e.g. a planned motion: a shape-preserving cubic (PCHIP), which
+    never overshoots between samples, so a set-point stays inside the joints' range whenever
+    the samples do."""
+    from scipy.interpolate import PchipInterpolator
+
+    _, controls = timing(babble, scene)
+    T = babble.samples
+    if samples.ndim != 2 or samples.shape[0] != T:
+        raise ValueError(f"joint samples of shape {list(samples.shape)}; expected [{T}, joints]")
+    t_samples = np.arange(T) * babble.sample_period_s
+    t_ctrl = (np.arange((T - 1) * controls) + 1) * babble.control_period_s
+    return PchipInterpolator(t_samples, samples, axis=0)(t_ctrl)
+
+
 def run_sequence(sim: Sim, points: np.ndarray, babble, scene, object_xy=None) -> dict[str, np.ndarray]:
     """Babbling: drive the arm through `points` (poses of the moving joints) along quintic legs."""
     return run_setpoints(sim, points[0], waypoint_setpoints(points, babble, scene), babble, scene, object_xy)
