@@ -9,6 +9,8 @@ defaults:
   - babble: default
   - features: dnn
   - mtrnn: default
+  - plan: default
+  - eval: default
   - scale: quick
   - _self_
 

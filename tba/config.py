@@ -303,6 +303,33 @@ class PathsConfig:
     cache: str = "cache"  # stage results, one folder per stage and cache key ($TBA_CACHE_DIR wins)
 
 
+# --------------------------------------------------------------------------- planning and evaluation
+@dataclass
+class PlanConfig:
+    """The goal-image planner (tba/model/plan.py): BPTT on Cs(0) and PB, every weight fixed."""
+
+    iterations: int = 300  # Adam steps per goal (assumed)
+    lr: float = 0.05  # Adam learning rate on Cs(0) and PB (assumed)
+    restarts: int = 4  # starting points per goal, the best kept (assumed; GLean-style)
+    optimise: list[str] = field(default_factory=lambda: ["cs0", "pb"])  # what BPTT changes: cs0 and/or pb
+    loss_steps: int = 1  # the last this many predicted frames must match the goal (1: the final one)
+
+
+@dataclass
+class EvalConfig:
+    """Goal sets: episodes babbled with their own seed, kept when the object moved."""
+
+    goal_seed: int = 1_000_003  # babbling seed of the goal episodes; must differ from `seed`
+    goals_per_tool: int = 20  # goals per evaluated tool (paper scale: 100)
+    min_displacement_px: float = 2.0  # an episode is a goal when its object moved at least this far
+    # metres added to every goal's object start: the paper's Fig. 22 tests untrained positions,
+    # at least 3 cm outside the trained region (babble.object_spread around scene.object.pos)
+    object_offset: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    # initial poses of the goal episodes (rows of moving-joint angles, rad); empty: babble.initial_poses
+    initial_poses: list[list[float]] = field(default_factory=list)
+    tools: list[str] = field(default_factory=lambda: ["bare", "I", "T", "L", "J", "Y", "C"])  # evaluated tools
+
+
 @dataclass
 class Config:
     stage: str = "babble"  # which stage to run; it runs or reuses what it needs upstream
@@ -313,6 +340,8 @@ class Config:
     split: SplitConfig = field(default_factory=SplitConfig)
     features: FeaturesConfig = field(default_factory=FeaturesConfig)
     mtrnn: MTRNNConfig = field(default_factory=MTRNNConfig)
+    plan: PlanConfig = field(default_factory=PlanConfig)
+    eval: EvalConfig = field(default_factory=EvalConfig)
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
     paths: PathsConfig = field(default_factory=PathsConfig)
 

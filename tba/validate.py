@@ -95,6 +95,10 @@ RANGES: dict[str, Range] = {
     "mtrnn.feedback": Range(0.0, 1.0, hi_open=True), "mtrnn.lr": POSITIVE, "mtrnn.pb_lr": POSITIVE,
     "mtrnn.body_epochs": AT_LEAST_1, "mtrnn.pb_epochs": AT_LEAST_1, "mtrnn.recognition_epochs": AT_LEAST_1,
     "mtrnn.prefix_steps": AT_LEAST_1, "mtrnn.seed": NON_NEGATIVE, "mtrnn.record_sequences": NON_NEGATIVE,
+    # planning and evaluation
+    "plan.iterations": NON_NEGATIVE, "plan.lr": POSITIVE, "plan.restarts": AT_LEAST_1, "plan.loss_steps": AT_LEAST_1,
+    "eval.goal_seed": NON_NEGATIVE, "eval.goals_per_tool": AT_LEAST_1, "eval.min_displacement_px": NON_NEGATIVE,
+    "eval.object_offset.*": Range(-1.0, 1.0), "eval.initial_poses.*.*": Range(-math.pi, math.pi),
     # tracking
     "tracking.contact_sheet_sequences": AT_LEAST_1, "tracking.record_sequences": NON_NEGATIVE,
 }
@@ -132,7 +136,8 @@ def check_ranges(cfg: DictConfig, context: str = "") -> None:
 
 def _tool_lists(cfg) -> list[tuple[str, list[str]]]:
     return [("features.tools", list(cfg.features.tools)), ("features.eval_tools", list(cfg.features.eval_tools)),
-            ("mtrnn.pb_tools", list(cfg.mtrnn.pb_tools)), ("mtrnn.recognize_tools", list(cfg.mtrnn.recognize_tools))]
+            ("mtrnn.pb_tools", list(cfg.mtrnn.pb_tools)), ("mtrnn.recognize_tools", list(cfg.mtrnn.recognize_tools)),
+            ("eval.tools", list(cfg.eval.tools))]
 
 
 def check_tools(cfg) -> None:
@@ -147,12 +152,14 @@ def check_tools(cfg) -> None:
         check_tool_fits(cfg.scene, tool, cfg.babble, key)
 
     check(cfg.tool, "tool")
+    checked = {cfg.tool.name}
     for key, names in _tool_lists(cfg):
         if len(set(names)) != len(names):
             raise ConfigError(f"{key} names a tool twice: {names}")
         for name in names:
-            if name != cfg.tool.name:
+            if name not in checked:  # each tool once, named by the first list that has it
                 check(load_tool(name, key), key)
+                checked.add(name)
 
 
 def check_features(cfg) -> None:
@@ -187,6 +194,25 @@ def check_mtrnn(cfg) -> None:
         raise ConfigError("mtrnn.pb_tools is empty: name the tools whose sequences train the PB weights")
 
 
+def check_eval(cfg) -> None:
+    e, joints = cfg.eval, sum(j.moving for j in cfg.scene.arm.joints)
+    if e.goal_seed == cfg.seed:
+        raise ConfigError(f"eval.goal_seed={e.goal_seed} equals seed={cfg.seed}, the training babbling's seed: "
+                          f"goals must be episodes no stage trained on; choose another eval.goal_seed")
+    if len(e.object_offset) != 2:
+        raise ConfigError(f"eval.object_offset={list(e.object_offset)} must be [dx, dy] in metres")
+    for i, pose in enumerate(e.initial_poses):
+        if len(pose) != joints:
+            raise ConfigError(f"eval.initial_poses[{i}]={list(pose)} must give {joints} angles, one per moving joint")
+    if not e.tools:
+        raise ConfigError("eval.tools is empty: name the tools to evaluate")
+    if not cfg.plan.optimise or set(cfg.plan.optimise) - {"cs0", "pb"}:
+        raise ConfigError(f"plan.optimise={list(cfg.plan.optimise)} must name cs0 and/or pb")
+    if cfg.plan.loss_steps > cfg.babble.samples - 1:
+        raise ConfigError(f"plan.loss_steps={cfg.plan.loss_steps} exceeds the babble.samples - 1 = "
+                          f"{cfg.babble.samples - 1} predicted frames")
+
+
 def check_stage(cfg) -> None:
     from tba.stages import STAGES
 
@@ -208,6 +234,7 @@ def _validate_text(text: str) -> None:
     check_split(cfg)
     check_features(cfg)
     check_mtrnn(cfg)
+    check_eval(cfg)
     check_tools(cfg)
     check_store(cfg.tracking)
 
