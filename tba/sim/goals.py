@@ -37,7 +37,9 @@ def kept(arrays: dict, min_px: float, n: int) -> np.ndarray:
     """Indices of `n` episodes whose object moved at least `min_px` pixels, taken from the
     initial poses in turn (episode 0 of each pose, then episode 1, ...)."""
     pose = arrays["pose_index"]
-    rank = np.array([np.sum(pose[:i] == pose[i]) for i in range(len(pose))])  # index within its pose
+    rank = np.empty(len(pose), np.int64)  # each episode's index within its pose
+    for p in np.unique(pose):
+        rank[pose == p] = np.arange(np.sum(pose == p))
     order = np.lexsort((pose, rank))
     return order[dataset.displacement_px(arrays)[order] >= min_px][:n]
 

@@ -133,15 +133,21 @@ def load(cfg) -> Optional[BodyResult]:
                       True, None, {}, feat, bare)
 
 
+def _bare_data(cfg, feat, hit: bool, parent: str):
+    """The bare-hand babbling the body learns from: the tools' set (shared), or its own."""
+    if cfg.mtrnn.body_motions == BodyMotions.shared:
+        return feat.data["bare"]
+    return (babble_stage.load(data_cfg(cfg)) if hit else None) or babble_stage.run(data_cfg(cfg), quiet=True,
+                                                                                   parent=parent)
+
+
 def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
     validate(cfg)
     key = cache_key(cfg)
     with runner.begin(cfg, STAGE, key, "body.npz", tool="bare", run_name="body", parent=parent) as st:
         pid = st.run.run_id
         feat = (features_stage.load(cfg) if st.hit else None) or features_stage.run(cfg, quiet=True, parent=pid)
-        shared = cfg.mtrnn.body_motions == BodyMotions.shared
-        bare = feat.data["bare"] if shared else (babble_stage.load(data_cfg(cfg)) if st.hit else None) or \
-            babble_stage.run(data_cfg(cfg), quiet=True, parent=pid)
+        bare = _bare_data(cfg, feat, st.hit, pid)
         model = MTRNN(Sizes.from_config(cfg))
         if st.hit:
             arrays, meta = checkpoint.load(st.main, model)
