@@ -17,10 +17,8 @@ import argparse
 import time
 
 import tba  # noqa: F401
-import mujoco
 from tba.bench.babble import ALL, compose
-from tba.sim import babble, dataset, physics, signal
-from tba.sim.scene import compile_scene
+from tba.sim import babble, dataset, signal
 from tba.stages import babble as babble_stage
 
 
@@ -36,12 +34,7 @@ def measure(tools: list[str], overrides: list[str], workers: int) -> tuple[dict,
             data[t] = arrays
             m = babble_stage.summarize(arrays)
             m["purposeful"] = float(dataset.purposeful(arrays, cfg.babble.select_min_px).mean())
-            sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
-            mujoco.mj_forward(sim.model, sim.data)
-            m["cm_per_px"] = physics.cm_per_px(sim, [*cfg.scene.object.pos, 0.0])
-            widths = [s.width for s in cfg.tool.segments]
-            m["tool_width_px"] = 100 * min(widths) / m["cm_per_px"] if widths else float("nan")
-            per_tool[t] = m
+            per_tool[t] = {**m, **babble_stage.view(cfg)}
     finally:
         if pool is not None:
             pool.shutdown()
@@ -66,7 +59,8 @@ def main() -> None:
     for t, m in per_tool.items():
         print(f"| {t} | {100 * m['babble.contact_fraction']:.0f} % | {100 * m['babble.distinctive_contact_fraction']:.0f} % "
               f"| {100 * m['babble.moved_fraction']:.0f} % | {100 * m['purposeful']:.0f} % "
-              f"| {m['babble.median_displacement_px']:.1f} | {m['cm_per_px']:.2f} | {m['tool_width_px']:.1f} |")
+              f"| {m['babble.median_displacement_px']:.1f} | {m['babble.cm_per_px']:.2f} "
+              f"| {m.get('babble.tool_width_px', float('nan')):.1f} |")
     print()
     print(signal.table(pairs, tools))
     msd = {k.removeprefix("data.image_msd."): v for k, v in pairs.items() if k.startswith("data.image_msd.")}

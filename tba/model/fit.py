@@ -8,12 +8,33 @@ recognition:  each sequence's PB and/or Cs(0); every weight frozen (tba.model.re
 from __future__ import annotations
 
 import time
-from typing import Callable, Optional
+from contextlib import closing, contextmanager
+from typing import Callable, Iterator, Optional
 
 import torch
 
 from tba import progress
 from tba.model.mtrnn import MTRNN, prediction_loss
+
+
+@contextmanager
+def only_training(model: MTRNN, train: list[torch.Tensor]) -> Iterator[None]:
+    """Within: gradients reach the tensors in `train` and no other model parameter; after,
+    every flag is as it was (a plain tensor in `train` stops requiring gradients)."""
+    frozen = [p for p in model.parameters() if not any(p is t for t in train)]
+    saved = [p.requires_grad for p in frozen]
+    for p in frozen:
+        p.requires_grad_(False)
+    for t in train:
+        t.requires_grad_(True)
+    try:
+        yield
+    finally:
+        for p, flag in zip(frozen, saved):
+            p.requires_grad_(flag)
+        for t in train:
+            if not isinstance(t, torch.nn.Parameter):
+                t.requires_grad_(False)
 
 
 def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, train: list[torch.Tensor],
@@ -27,16 +48,10 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
     shared by the rows that index the same entry, are updated in place when listed.
     Returns the learning curve [{step, seconds, loss}].
     """
-    frozen = [p for p in model.parameters() if not any(p is t for t in train)]
-    saved = [p.requires_grad for p in frozen]
-    for p in frozen:
-        p.requires_grad_(False)
-    for t in train:
-        t.requires_grad_(True)
     opt = torch.optim.Adam(train, lr=lr)
     curve, start = [], time.perf_counter()
     bar = progress.bar(epochs, label, unit="epoch")
-    try:
+    with only_training(model, train), closing(bar):
         for epoch in range(1, epochs + 1):
             opt.zero_grad(set_to_none=True)
             rows_cs0 = cs0 if cs0_index is None else cs0[cs0_index]  # (B, slow)
@@ -50,13 +65,6 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
                 bar.set_postfix(loss=f"{row['loss']:.5f}")
                 if report:
                     report(row)
-    finally:
-        bar.close()
-        for p, flag in zip(frozen, saved):
-            p.requires_grad_(flag)
-        for t in train:
-            if not isinstance(t, torch.nn.Parameter):
-                t.requires_grad_(False)
     return curve
 
 

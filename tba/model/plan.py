@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import torch
 
+from tba.model.fit import only_training
 from tba.model.mtrnn import MTRNN
 
 
@@ -64,26 +65,18 @@ def plan(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, steps: int, iter
     first = start.repeat(K, 1)[:, None, :]  # (K B, 1, io): closed loop reads only frame 0
     goals = goal.to(**like).repeat(K, 1)  # (K B, F)
     train = [t for name, t in (("cs0", cs0), ("pb", pb)) if name in optimise]
-    frozen = [(p, p.requires_grad) for p in model.parameters()]
-    for p, _ in frozen:
-        p.requires_grad_(False)
-    try:
-        if train and iterations > 0:
-            for t in train:
-                t.requires_grad_(True)
-            opt = torch.optim.Adam(train, lr=lr)
+    if train and iterations > 0:
+        opt = torch.optim.Adam(train, lr=lr)
+        with only_training(model, train):
             for _ in range(iterations):
                 opt.zero_grad(set_to_none=True)
                 # rows are independent: the sum's gradient is each row's own
                 goal_loss(model(first, cs0, pb, 1.0, steps), goals, loss_steps).sum().backward()
                 opt.step()
-        with torch.no_grad():
-            cs0, pb = cs0.detach(), pb.detach()
-            prediction = model(first, cs0, pb, 1.0, steps)  # (K B, steps, io)
-            loss = goal_loss(prediction, goals, loss_steps).reshape(K, B)
-    finally:
-        for p, flag in frozen:
-            p.requires_grad_(flag)
+    with torch.no_grad():
+        cs0, pb = cs0.detach(), pb.detach()
+        prediction = model(first, cs0, pb, 1.0, steps)  # (K B, steps, io)
+        loss = goal_loss(prediction, goals, loss_steps).reshape(K, B)
     best = loss.argmin(0)  # (B,)
     rows = best * B + torch.arange(B, device=best.device)
     per_goal = K * steps * (2 * iterations * bool(train) + 1)  # BPTT: forward + backward, then one forward
