@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 .PHONY: run test test-slow bench compare-features setup clean-cache
 
 run: $(STAMP)
-	$(BIN)/tba stage=tools scale=quick
+	$(BIN)/tba stage=evaluate scale=quick
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

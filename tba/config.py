@@ -313,6 +313,7 @@ class PlanConfig:
     restarts: int = 4  # starting points per goal, the best kept (assumed; GLean-style)
     optimise: list[str] = field(default_factory=lambda: ["cs0", "pb"])  # what BPTT changes: cs0 and/or pb
     loss_steps: int = 1  # the last this many predicted frames must match the goal (1: the final one)
+    batch: int = 100  # goals planned at once (one batch of batch x restarts rollouts)
 
 
 @dataclass
@@ -325,14 +326,26 @@ class EvalConfig:
     # metres added to every goal's object start: the paper's Fig. 22 tests untrained positions,
     # at least 3 cm outside the trained region (babble.object_spread around scene.object.pos)
     object_offset: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    # half-widths (m) of the goals' object starts around scene.object.pos + object_offset;
+    # null: the training babbling's (babble.object_spread). [0, 0] with an offset: one untrained place
+    object_spread: Optional[list[float]] = None
     # initial poses of the goal episodes (rows of moving-joint angles, rad); empty: babble.initial_poses
     initial_poses: list[list[float]] = field(default_factory=list)
     tools: list[str] = field(default_factory=lambda: ["bare", "I", "T", "L", "J", "Y", "C"])  # evaluated tools
+    # success radii (px) of the success-vs-radius curves; metrics spell them r0.5, r1, r1.5, ...
+    radii: list[float] = field(default_factory=lambda: [0.5 * k for k in range(1, 17)])
+    headline_radii: list[float] = field(default_factory=lambda: [2.0, 4.0])  # the table's and the paired tests'
+    # random shooting with the learned model at these multiples of the planner's rollout-steps
+    shoot_budgets: list[int] = field(default_factory=lambda: [1, 10])
+    oracle_candidates: int = 16  # simulator oracle: babbling-style motions tried in the simulator per goal
+    oracle_goals_per_tool: int = 5  # ... on this many goals of each tool (the first ones)
+    example_goals: int = 3  # goals per tool in the filmstrips, the trajectory figure and the recording
 
 
 @dataclass
 class Config:
     stage: str = "babble"  # which stage to run; it runs or reuses what it needs upstream
+    goal_image: Optional[str] = None  # stage=generate: plan for this image file instead of the goal sets
     seed: int = 0  # drives babbling, the split, the features and the MTRNN
     tool: ToolConfig = field(default_factory=ToolConfig)
     scene: SceneConfig = field(default_factory=SceneConfig)

@@ -97,6 +97,9 @@ RANGES: dict[str, Range] = {
     "mtrnn.prefix_steps": AT_LEAST_1, "mtrnn.seed": NON_NEGATIVE, "mtrnn.record_sequences": NON_NEGATIVE,
     # planning and evaluation
     "plan.iterations": NON_NEGATIVE, "plan.lr": POSITIVE, "plan.restarts": AT_LEAST_1, "plan.loss_steps": AT_LEAST_1,
+    "plan.batch": AT_LEAST_1, "eval.object_spread.*": NON_NEGATIVE, "eval.radii.*": POSITIVE,
+    "eval.headline_radii.*": POSITIVE, "eval.shoot_budgets.*": AT_LEAST_1, "eval.oracle_candidates": NON_NEGATIVE,
+    "eval.oracle_goals_per_tool": NON_NEGATIVE, "eval.example_goals": NON_NEGATIVE,
     "eval.goal_seed": NON_NEGATIVE, "eval.goals_per_tool": AT_LEAST_1, "eval.min_displacement_px": NON_NEGATIVE,
     "eval.object_offset.*": Range(-1.0, 1.0), "eval.initial_poses.*.*": Range(-math.pi, math.pi),
     # tracking
@@ -204,8 +207,14 @@ def check_eval(cfg) -> None:
     for i, pose in enumerate(e.initial_poses):
         if len(pose) != joints:
             raise ConfigError(f"eval.initial_poses[{i}]={list(pose)} must give {joints} angles, one per moving joint")
+    if e.object_spread is not None and len(e.object_spread) != 2:
+        raise ConfigError(f"eval.object_spread={list(e.object_spread)} must be [dx, dy] half-widths in metres (or null)")
     if not e.tools:
         raise ConfigError("eval.tools is empty: name the tools to evaluate")
+    if not e.radii:
+        raise ConfigError("eval.radii is empty: give the success radii in pixels")
+    if len(set(e.shoot_budgets)) != len(e.shoot_budgets):
+        raise ConfigError(f"eval.shoot_budgets={list(e.shoot_budgets)} names a budget twice")
     if not cfg.plan.optimise or set(cfg.plan.optimise) - {"cs0", "pb"}:
         raise ConfigError(f"plan.optimise={list(cfg.plan.optimise)} must name cs0 and/or pb")
     if cfg.plan.loss_steps > cfg.babble.samples - 1:

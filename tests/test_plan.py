@@ -81,3 +81,28 @@ def test_mismatched_inputs_are_refused_naming_what_is_wrong(what):
     with pytest.raises(ValueError, match=message):
         planner.plan(model, args["start"], args["goal"], STEPS, 1, 0.05, args["cs0_init"], args["pb_init"],
                      args["loss_steps"], args["optimise"])
+
+
+def test_following_the_models_own_joints_reproduces_its_closed_loop():
+    model, start, goal = _model_and_goals(6)
+    gen = torch.Generator().manual_seed(3)
+    cs0, pb = torch.randn(6, SIZES.slow, generator=gen), torch.randn(6, SIZES.pb, generator=gen)
+    with torch.no_grad():
+        closed = model(start[:, None], cs0, pb, 1.0, STEPS)  # (6, STEPS, io)
+        joints = torch.cat([start[:, None, 4:], closed[:, :, 4:]], dim=1)  # (6, STEPS + 1, 2): the rollout's joints
+        followed = planner.follow(model, start, joints, cs0, pb)
+    assert torch.allclose(followed, closed, atol=1e-6)
+
+
+def test_random_shooting_keeps_the_candidate_that_reaches_the_goal():
+    model, start, goal = _model_and_goals(3)
+    gen = torch.Generator().manual_seed(4)
+    cs0, pb = torch.zeros(3, SIZES.slow), torch.zeros(3, SIZES.pb)
+    candidates = torch.rand(3, 20, STEPS + 1, 2, generator=gen)
+    candidates[:, :, 0] = start[:, None, 4:]
+    with torch.no_grad():  # each goal: the final features candidate 7 (goal 0), 12, 3 leads to
+        planted = [7, 12, 3]
+        goal = torch.stack([planner.follow(model, start[g:g + 1], candidates[g, k:k + 1], cs0[:1], pb[:1])[0, -1, :4]
+                            for g, k in enumerate(planted)])
+    best, loss = planner.shoot(model, start, goal, candidates, cs0, pb, chunk=16)
+    assert best.tolist() == planted and (loss < 1e-10).all()

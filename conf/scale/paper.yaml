@@ -13,3 +13,7 @@ mtrnn:
   body_epochs: 20000
   pb_epochs: 2000
   recognition_epochs: 1000
+eval:
+  goals_per_tool: 100  # the issue's paper-scale goal count (the paper's is lost)
+  oracle_candidates: 32
+  oracle_goals_per_tool: 20

@@ -20,3 +20,11 @@ mtrnn:
   pb_epochs: 60
   recognition_epochs: 30
   prefix_steps: 3
+plan:
+  iterations: 20
+  restarts: 2
+eval:
+  goals_per_tool: 3
+  oracle_candidates: 4
+  oracle_goals_per_tool: 2
+  example_goals: 1

@@ -81,3 +81,52 @@ def plan(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, steps: int, iter
     rows = best * B + torch.arange(B, device=best.device)
     per_goal = K * steps * (2 * iterations * bool(train) + 1)  # BPTT: forward + backward, then one forward
     return Planned(cs0[rows], pb[rows], prediction[rows], loss[best, torch.arange(B)], best, per_goal)
+
+
+def follow(model: MTRNN, start: torch.Tensor, joints: torch.Tensor, cs0: torch.Tensor,
+           pb: torch.Tensor) -> torch.Tensor:
+    """What the model predicts a given motion does: the features run closed loop while the
+    joints are read from the motion (random shooting's predictor).
+
+    start (C, io) the first frame; joints (C, T, J) the motion's normalised joint samples,
+    joints[:, 0] the start's; cs0 (C, slow), pb (C, pb). Returns (C, T - 1, io), the MTRNN
+    step of tba/model/mtrnn.py with feedback 1 on the F feature units and 0 on the joints:
+        x_io(t) = [y_feat(t-1), q(t)]
+    """
+    s = model.sizes
+    C, T, J = joints.shape
+    F = s.io - J
+    W = model.W * model.mask  # (n, n)
+    drive = pb @ model.V.T + model.b  # (C, n)
+    u = torch.cat([start.new_zeros(C, s.io + s.fast), cs0], dim=1)  # (C, n) u(0)
+    y = torch.sigmoid(u)
+    feat = start[:, :F]  # y_feat(-1): the start frame's features
+    keep, inv_tau = 1.0 - model.inv_tau, model.inv_tau
+    outputs = []
+    for t in range(T - 1):
+        x = torch.cat([feat, joints[:, t], y[:, s.io:]], dim=1)  # (C, n)
+        u = keep * u + inv_tau * (x @ W.T + drive)  # u(t) = (1 - 1/tau) u(t-1) + (1/tau)(W x + V pb + b)
+        y = torch.sigmoid(u)
+        feat = y[:, :F]
+        outputs.append(y[:, : s.io])
+    return torch.stack(outputs, dim=1)  # (C, T - 1, io)
+
+
+def shoot(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, candidates: torch.Tensor, cs0: torch.Tensor,
+          pb: torch.Tensor, loss_steps: int = 1, chunk: int = 8192) -> tuple[torch.Tensor, torch.Tensor]:
+    """Random shooting with the learned model: of N candidate motions per goal, the one whose
+    predicted final features (`follow`) come closest to the goal's.
+
+    start (B, io), goal (B, F), candidates (B, N, T, J) normalised joints, cs0 (B, slow), pb
+    (B, pb). Returns (index (B,) of the best candidate, its loss (B,)); B N (T - 1) rollout steps."""
+    B, N, T, J = candidates.shape
+    rows = torch.arange(B, device=start.device).repeat_interleave(N)  # (B N,) goal of each candidate
+    flat = candidates.reshape(B * N, T, J)
+    losses = []
+    with torch.no_grad():
+        for s in range(0, B * N, chunk):
+            r = rows[s:s + chunk]
+            losses.append(goal_loss(follow(model, start[r], flat[s:s + chunk], cs0[r], pb[r]), goal[r], loss_steps))
+    loss = torch.cat(losses).reshape(B, N)
+    best = loss.argmin(1)  # (B,)
+    return best, loss[torch.arange(B), best]

@@ -28,6 +28,8 @@ def goal_config(cfg, sequences_per_pose: int):
     c.babble.sequences_per_pose = sequences_per_pose
     if len(cfg.eval.initial_poses):
         c.babble.initial_poses = [list(p) for p in cfg.eval.initial_poses]
+    if cfg.eval.object_spread is not None:
+        c.babble.object_spread = list(cfg.eval.object_spread)
     c.scene.object.pos = [cfg.scene.object.pos[0] + cfg.eval.object_offset[0],
                           cfg.scene.object.pos[1] + cfg.eval.object_offset[1], *cfg.scene.object.pos[2:]]
     return c

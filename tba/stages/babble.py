@@ -27,7 +27,7 @@ STAGE = "babble"
 # what determines the data: the seed, the scene, the tool and the protocol; never worker
 # counts, chunk sizes or the selection later stages apply
 KEY = ["seed", "scene", "tool", "babble.sequences_per_pose", "babble.initial_poses", "babble.pose_low",
-       "babble.pose_high", "babble.random_poses", "babble.samples", "babble.sample_period_s",
+       "babble.pose_high", "babble.random_poses", "babble.object_spread", "babble.samples", "babble.sample_period_s",
        "babble.control_period_s", "babble.motions"]
 CODE = ["tba.sim.babble", "tba.sim.physics", "tba.sim.scene", "tba.sim.tools", "tba.sim.trajectory",
         "tba.sim.dataset"]
@@ -112,23 +112,17 @@ def contact_sheet(arrays: dict[str, np.ndarray], rows: int, cols: int = 6, zoom:
 def record(path: Path, cfg, arrays: dict[str, np.ndarray], meta: dict, run_id: str) -> Path:
     """Rerun recording of a few sequences: camera frames with the object's pixel, joint
     angles against their set-points, contact, and the arm, tool and object in 3-D."""
-    import mujoco
     import rerun as rr
 
-    from tba.recording import close_recording, log_geoms, open_recording
+    from tba.recording import close_recording, log_geoms, open_recording, scene_poser
 
-    model = mujoco.MjModel.from_xml_string(compile_scene(cfg.scene, cfg.tool))
-    data = mujoco.MjData(model)
-    sim_fixed = [(int(model.joint(j.name).qposadr[0]), j.fixed) for j in cfg.scene.arm.joints if not j.moving]
-    moving = [int(model.joint(j.name).qposadr[0]) for j in cfg.scene.arm.joints if j.moving]
-    obj = int(model.joint("object").qposadr[0])
+    model, data, pose = scene_poser(cfg)
     names = meta["joint_names"]
     n, t = arrays["joints"].shape[:2]
     seqs = np.unique(np.linspace(0, n - 1, min(cfg.tracking.record_sequences, n)).round().astype(int))
 
     rec = open_recording(path, run_id, f"babble {cfg.tool.name}")
     try:
-        mujoco.mj_forward(model, data)
         log_geoms(rec, model, data, static=True)
         for i in seqs:
             for k in range(t):
@@ -142,12 +136,7 @@ def record(path: Path, cfg, arrays: dict[str, np.ndarray], meta: dict, run_id: s
                     rec.log(f"joints/{name}", rr.Scalars(float(arrays["joints"][i, k, j])))
                     rec.log(f"targets/{name}", rr.Scalars(float(arrays["targets"][i, k, j])))
                 rec.log("contact", rr.Scalars(float(arrays["contact"][i, k])))
-                data.qpos[moving] = arrays["joints"][i, k]
-                for adr, value in sim_fixed:
-                    data.qpos[adr] = value
-                data.qpos[obj:obj + 3] = arrays["object_pos"][i, k]
-                data.qpos[obj + 3:obj + 7] = arrays["object_quat"][i, k]
-                mujoco.mj_kinematics(model, data)
+                pose(arrays["joints"][i, k], arrays["object_pos"][i, k], arrays["object_quat"][i, k])
                 log_geoms(rec, model, data)
                 rec.log("scene/object_path", rr.LineStrips3D([arrays["object_pos"][i, :k + 1]], radii=0.003))
     finally:

@@ -1,0 +1,1 @@
+"""Goal-image evaluation: the methods compared, their statistics, figures and recording."""

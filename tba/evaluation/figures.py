@@ -1,0 +1,86 @@
+"""The evaluation's figures: success against radius (the paper's Fig. 17), filmstrips of
+goal, planned prediction and execution (Figs 18-22), and generated against training joint
+trajectories (Fig. 23)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from tba import figures
+
+
+def success_vs_radius(path: Path, curves: pd.DataFrame, tools: list[str], title: str) -> Path:
+    """curves: rows (method, tool, radius, rate, low, high). One panel per tool and one for all
+    goals; the planner solid with its Wilson band, every baseline dashed."""
+    plt = figures.pyplot()
+    import seaborn as sns
+
+    panels = tools + ["all"]
+    cols = min(4, len(panels))
+    rows = -(-len(panels) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.4 * cols, 2.8 * rows), squeeze=False, sharex=True, sharey=True)
+    methods = list(dict.fromkeys(curves["method"]))
+    palette = dict(zip(methods, sns.color_palette("tab10", len(methods))))
+    for ax, tool in zip(axes.flat, panels):
+        for m in methods:
+            c = curves[(curves.method == m) & (curves.tool == tool)]
+            if c.empty:
+                continue
+            style = "-" if m == "plan" else "--"
+            ax.plot(c.radius, c.rate, style, color=palette[m], label=m, lw=2 if m == "plan" else 1)
+            if m == "plan":
+                ax.fill_between(c.radius, c.low, c.high, color=palette[m], alpha=0.2)
+        ax.set_title(tool)
+        ax.set_ylim(0, 1)
+        ax.grid(alpha=0.3)
+    for ax in axes.flat[len(panels):]:
+        ax.axis("off")
+    for ax in axes[-1]:
+        ax.set_xlabel("radius R (px)")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("success (error <= R)")
+    axes.flat[0].legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return figures.save_figure(path, fig)
+
+
+def filmstrip(path: Path, goal: np.ndarray, predicted: np.ndarray, executed: np.ndarray, frames: int = 6) -> Path:
+    """Per example goal, two rows: [goal image | planned prediction at `frames` steps] and
+    [start frame | executed frames at the same steps]. goal (G, H, W) uint8, predicted
+    (G, T - 1, H, W) in [0, 1] (prediction t is of frame t + 1), executed (G, T, H, W) uint8."""
+    G, T = executed.shape[:2]
+    steps = np.unique(np.linspace(1, T - 1, frames).round().astype(int))
+    tiles = []
+    for g in range(G):
+        tiles.append([goal[g]] + [figures.to_uint8(predicted[g, s - 1]) for s in steps])
+        tiles.append([executed[g, 0]] + [executed[g, s] for s in steps])
+    return figures.save_png(path, figures.grid(np.array(tiles), zoom=4))
+
+
+def trajectories(path: Path, examples: list[dict], distances: np.ndarray, joint_names: list[str],
+                 period: float) -> Path:
+    """Left: example generated joint trajectories (solid) against the nearest training
+    trajectory (dashed); right: that distance (RMS over samples and joints, rad) over all goals."""
+    plt = figures.pyplot()
+    J = len(joint_names)
+    fig, axes = plt.subplots(1, J + 1, figsize=(3.3 * (J + 1), 3.0))
+    colors = plt.get_cmap("tab10")
+    for i, ex in enumerate(examples):
+        t = np.arange(len(ex["planned"])) * period
+        for j in range(J):
+            axes[j].plot(t, ex["planned"][:, j], "-", color=colors(i % 10), label=ex["label"] if j == 0 else None)
+            axes[j].plot(t, ex["nearest"][:, j], "--", color=colors(i % 10))
+    for j, name in enumerate(joint_names):
+        axes[j].set_title(name)
+        axes[j].set_xlabel("time (s)")
+    axes[0].set_ylabel("angle (rad): generated -, nearest training --")
+    axes[0].legend(fontsize=6)
+    axes[J].hist(distances, bins=30, color="gray")
+    axes[J].set_xlabel("RMS distance to the nearest training trajectory (rad)")
+    axes[J].set_ylabel("goals")
+    fig.tight_layout()
+    return figures.save_figure(path, fig)

@@ -1,0 +1,41 @@
+"""The motions compared on a goal, besides the planner: babbling-style candidates (random
+shooting and the simulator oracle), the nearest training motion, no motion, and the goal's
+own motion replayed."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tba.sim.trajectory import quintic
+
+METHODS = ("plan", "none", "nearest", "replay")  # + shoot / shootNx per budget, oracle
+
+
+def shoot_name(multiple: int) -> str:
+    """Random shooting at `multiple` times the planner's rollout-steps: shoot, shoot10x, ..."""
+    return "shoot" if multiple == 1 else f"shoot{multiple}x"
+
+
+def babbling_motions(babble, initial: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:
+    """(n, T, J) joint samples (rad) of n motions drawn as babbling draws them: from `initial`
+    along quintic legs through babble.random_poses poses uniform in [pose_low, pose_high],
+    sampled every babble.sample_period_s (the servo's set-points at the sample times)."""
+    low, high = np.array(babble.pose_low, float), np.array(babble.pose_high, float)
+    P, T = babble.random_poses, babble.samples
+    points = np.concatenate([np.broadcast_to(np.asarray(initial, float), (n, 1, len(low))),
+                             rng.uniform(low, high, size=(n, P, len(low)))], axis=1)  # (n, P + 1, J)
+    t = np.arange(T) * babble.sample_period_s
+    phase = np.clip(t / ((T - 1) * babble.sample_period_s / P), 0.0, P)  # (T,) legs done
+    leg = np.minimum(phase.astype(int), P - 1)
+    blend = quintic(phase - leg)[None, :, None]  # (1, T, 1)
+    return (points[:, leg] + blend * (points[:, leg + 1] - points[:, leg])).astype(np.float32)  # q_a + b(s)(q_b - q_a)
+
+
+def nearest(candidates: np.ndarray, goals: np.ndarray, k: int = 1, among: np.ndarray | None = None) -> np.ndarray:
+    """(B, k) indices of the k candidate rows (M, F) nearest each goal row (B, F) in Euclidean
+    distance; `among` (B, M) bool restricts each goal's choice (a row with none allowed uses all)."""
+    d = ((goals[:, None, :] - candidates[None, :, :]) ** 2).sum(-1)  # (B, M)
+    if among is not None:
+        ok = among.any(1, keepdims=True)
+        d = np.where(among | ~ok, d, np.inf)
+    return np.argsort(d, axis=1, kind="stable")[:, :k]

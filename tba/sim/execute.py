@@ -1,0 +1,73 @@
+"""Executing motions in the simulator: joint samples -> servo set-points -> the outcome.
+
+A motion is T joint samples (radians) every babble.sample_period_s from a start pose, as the
+planner outputs them; `physics.sample_setpoints` interpolates them (PCHIP) to one set-point
+per control update and `physics.run_setpoints` steps them, the loop babbling uses too. The
+outcome is read from the simulator: the object's true final position, projected into the
+image. Jobs run in babbling's spawned worker processes, one simulator per scene and worker.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from tba.sim import babble as sim_babble
+from tba.sim import physics
+from tba.sim.scene import compile_scene
+
+
+@dataclass
+class Job:
+    initial: np.ndarray  # (J,) start pose (rad)
+    samples: np.ndarray  # (T, J) joint samples (rad); samples[0] is replaced by `initial`
+    object_xy: np.ndarray  # (2,) object start on the desk (m)
+    keep: bool = False  # return every sample's arrays (images, joints, object), not only the outcome
+
+
+_WORKER_SIMS: dict[str, physics.Sim] = {}
+
+
+def _run(xml: str, scene, babble, jobs: list[Job]) -> list[dict]:
+    key = physics.sim_key(xml)
+    if key not in _WORKER_SIMS:
+        _WORKER_SIMS[key] = physics.make_sim(xml, scene)
+    sim = _WORKER_SIMS[key]
+    out = []
+    for j in jobs:
+        samples = np.array(j.samples, float)
+        samples[0] = j.initial  # the arm starts at rest there: no jump to a first set-point
+        r = physics.run_setpoints(sim, np.asarray(j.initial, float), physics.sample_setpoints(samples, babble, scene),
+                                  babble, scene, j.object_xy)
+        summary = {"final_px": r["object_px"][-1], "start_px": r["object_px"][0], "final_pos": r["object_pos"][-1],
+                   "final_image": r["images"][-1], "joints": r["joints"]}
+        out.append({**r, **summary} if j.keep else summary)
+    return out
+
+
+def execute(cfg, jobs: list[Job], pool=None) -> list[dict]:
+    """Run `jobs` with cfg.tool in cfg.scene; per job {final_px (2,), start_px, final_pos (3,),
+    final_image (H, W), joints (T, J)} and, for kept jobs, physics.run_setpoints' arrays."""
+    from omegaconf import OmegaConf
+
+    if not jobs:
+        return []
+    xml = compile_scene(cfg.scene, cfg.tool)
+    scene = OmegaConf.create(OmegaConf.to_container(cfg.scene, resolve=True))
+    babble = OmegaConf.create(OmegaConf.to_container(cfg.babble, resolve=True))
+    chunk = max(1, cfg.babble.chunk)
+    chunks = [jobs[s:s + chunk] for s in range(0, len(jobs), chunk)]
+    if pool is None:
+        return [r for c in chunks for r in _run(xml, scene, babble, c)]
+    futures = [pool.submit(_run, xml, scene, babble, c) for c in chunks]
+    return [r for f in futures for r in f.result()]
+
+
+def worker_pool(cfg, jobs: int) -> Optional[object]:
+    """babble.workers processes for `jobs` jobs, or None to run in this process."""
+    workers = sim_babble.worker_count(cfg.babble)
+    if workers <= 1 or jobs < 2 * max(1, cfg.babble.chunk):
+        return None
+    return sim_babble.make_pool(workers)

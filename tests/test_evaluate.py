@@ -1,0 +1,235 @@
+"""Generation and evaluation end to end at tiny scale: babble, features, body, tools,
+generate, evaluate through the real stages, scored in the simulator."""
+
+from __future__ import annotations
+
+
+import mlflow
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from tba.config import ConfigError
+from tba.evaluation import goal_image, methods, stats
+from tba.recording import entity_rows
+from tba.sim import execute, goals
+from tba.stages import babble as babble_stage
+from tba.stages import evaluate as evaluate_stage
+from tba.stages import generate as generate_stage
+
+TOOLS = ["bare", "T", "L", "J"]  # trained, trained, recognised by the tools stage, recognised here
+
+
+@pytest.fixture(scope="module")
+def evaluated(tiny_pipeline):
+    cfg, _ = tiny_pipeline
+    cfg = cfg.copy()
+    cfg.stage = "evaluate"
+    cfg.eval.tools = TOOLS
+    st = evaluate_stage.run(cfg, quiet=True)
+    return cfg, st
+
+
+def _table(cfg, st) -> pd.DataFrame:
+    client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
+    return pd.read_csv(client.download_artifacts(st.run.run_id, "tables/goals.csv"))
+
+
+def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluated):
+    cfg, st = evaluated
+    client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
+    run = client.get_run(st.run.run_id)
+    assert run.info.status == "FINISHED"
+    m = run.data.metrics
+    names = ["plan", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"]
+    for tool in TOOLS + ["all"]:
+        for method in names:
+            p = evaluate_stage.metric_prefix(method)
+            for r in ("r0.5", "r2", "r2.5", "r8"):
+                rate = m[f"{p}.success.{tool}.{r}"]
+                assert 0.0 <= m[f"{p}.success.{tool}.{r}.lo"] <= rate <= m[f"{p}.success.{tool}.{r}.hi"] <= 1.0
+            assert f"{p}.final_error_px.{tool}" in m
+        assert {f"eval.attr.{k}.{tool}" for k in ("goal_recon_mse", "own_motion_final_mse", "plan_loss",
+                                                  "predicted_vs_executed_mse")} <= set(m)
+        assert f"eval.compare.shoot.{tool}.r2.p" in m
+    assert m["eval.cost.plan.rollout_steps_per_goal"] > 0 and m["eval.cost.none.rollout_steps_per_goal"] == 0
+    # shooting at 1x spends the planner's rollout-steps, at 10x ten times as many (to a candidate)
+    steps = cfg.babble.samples - 1
+    assert abs(m["eval.cost.shoot.rollout_steps_per_goal"] - m["eval.cost.plan.rollout_steps_per_goal"]) < steps
+    assert abs(m["eval.cost.shoot10x.rollout_steps_per_goal"] - 10 * m["eval.cost.plan.rollout_steps_per_goal"]) < steps
+    figures = {a.path for a in client.list_artifacts(st.run.run_id, "figures")}
+    assert {"figures/fig17_success_vs_radius.png", "figures/fig23_trajectories.png",
+            "figures/fig18_21_filmstrip_L.png"} <= figures
+    rows = entity_rows(client.download_artifacts(st.run.run_id, "recordings/evaluate.rrd"))
+    assert rows["/T/executed"] == rows["/T/goal"] > 0 and rows["/J/predicted"] > 0
+    # generate ran nested in evaluate, tools in generate
+    child = client.search_runs([run.info.experiment_id], filter_string=f"tags.mlflow.parentRunId = '{st.run.run_id}'")
+    assert [r.data.tags["tba.stage"] for r in child] == ["generate"]
+
+
+def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
+    cfg, st = evaluated
+    table, m = _table(cfg, st), st.metrics
+    assert set(table.method) == {"plan", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"}
+    for (method, tool), g in table.groupby(["method", "tool"]):
+        k = f"{evaluate_stage.metric_prefix(method)}.success.{tool}.r2"
+        assert m[k] == pytest.approx((g.error_px <= 2).mean())
+        assert (m[k + ".lo"], m[k + ".hi"]) == pytest.approx(stats.wilson(int((g.error_px <= 2).sum()), len(g)))
+    assert (table[table.method == "oracle"].groupby("tool").size() == cfg.eval.oracle_goals_per_tool).all()
+    plan = table[table.method == "plan"]
+    assert np.allclose(plan.error_cm, plan.error_px * m["eval.cm_per_px"])
+
+
+def test_doing_nothing_succeeds_exactly_on_goals_whose_object_moved_less_than_r(evaluated):
+    cfg, st = evaluated
+    table = _table(cfg, st)
+    none = table[table.method == "none"]
+    for r in cfg.eval.radii:
+        assert st.metrics[f"eval.none.success.all.{stats.radius_name(r)}"] == pytest.approx(
+            (none.goal_shift_px <= r).mean())
+    # every goal moved its object at least eval.min_displacement_px: doing nothing misses all within it
+    assert st.metrics["eval.none.success.all.r1.5"] == 0.0
+
+
+def test_the_outcome_is_read_from_the_simulator_not_from_the_model(evaluated):
+    cfg, _ = evaluated
+    gen = generate_stage.run(cfg, quiet=True)
+    final, _, _ = evaluate_stage._execute_all(cfg, gen)
+    # a wrecked model and nonsense predictions: the same joints must give the same outcome
+    with torch.no_grad():
+        gen.tools.model.W.add_(torch.randn_like(gen.tools.model.W))
+    gen.arrays["plan.prediction"] = np.random.default_rng(0).random(gen.arrays["plan.prediction"].shape)
+    again, _, _ = evaluate_stage._execute_all(cfg, gen)
+    for m in gen.methods:
+        assert np.array_equal(final[m], again[m]), m
+    assert not np.array_equal(final["plan"], final["none"])  # the planned motions did move something
+
+
+def test_planning_lowers_the_planning_loss_on_real_goals(evaluated):
+    cfg, _ = evaluated
+    gen = generate_stage.run(cfg, quiet=True)
+    a = gen.arrays
+    kn = generate_stage.known(cfg, gen.tools, None, TOOLS)
+    sel = a["tool"] == "T"
+    args = (gen.tools.model, kn, "T", a["start_frame"][sel], a["goal_features"][sel], a["goal_joints"][sel, 0])
+    cfg0 = cfg.copy()
+    cfg0.plan.iterations = 0
+    before, _, _ = generate_stage.plan_goals(cfg0, *args)
+    after, _, _ = generate_stage.plan_goals(cfg, *args)
+    assert after["loss"].mean() < before["loss"].mean()
+    assert np.allclose(after["loss"], a["plan.loss"][sel], rtol=1e-4, atol=1e-7)  # the stored plan is this one
+
+
+def test_replaying_a_goal_episode_from_its_samples_reaches_its_goal(make_cfg):
+    # the paper's 30 samples: the tiny scale's 10 squeeze a motion into 2 s (see test_babble)
+    cfg = make_cfg("tool=T", "babble.samples=30", "eval.goals_per_tool=8")
+    arrays, idx = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
+    gc = generate_stage.goal_cfg(cfg, arrays)
+    from tba.sim import babble as sim_babble
+
+    starts = sim_babble.plan(gc)[2]
+    jobs = [execute.Job(arrays["joints"][i, 0], arrays["joints"][i], starts[i]) for i in idx]
+    reached = np.array([o["final_px"] for o in execute.execute(gc, jobs)])
+    err = np.linalg.norm(reached - arrays["object_px"][idx, -1], axis=1)
+    # contact is chaotic: a push replayed through interpolated set-points can land a little
+    # elsewhere (97.5 % of 40 such goals within 0.5 px here, the worst 0.8 px)
+    assert np.mean(err < 0.5) >= 7 / 8 and np.median(err) < 0.2, err
+
+
+def test_babbling_style_candidates_start_at_rest_at_the_start_pose_within_the_pose_range(make_cfg):
+    cfg = make_cfg()
+    start = np.array(cfg.babble.initial_poses[1])
+    c = methods.babbling_motions(cfg.babble, start, 50, np.random.default_rng(0))
+    assert c.shape == (50, cfg.babble.samples, 3)
+    assert np.allclose(c[:, 0], start)
+    assert (c >= np.minimum(start, cfg.babble.pose_low) - 1e-6).all()
+    assert (c <= np.maximum(start, cfg.babble.pose_high) + 1e-6).all()
+    # the first n of a larger draw are the n-draw (the oracle tries shooting's first candidates)
+    assert np.array_equal(c[:5], methods.babbling_motions(cfg.babble, start, 5, np.random.default_rng(0)))
+
+
+def test_a_goal_image_file_is_planned_for_and_the_motion_written(evaluated, tmp_path):
+    from PIL import Image
+
+    cfg, _ = evaluated
+    gen = generate_stage.run(cfg, quiet=True)
+    big = np.kron(gen.arrays["goal_image"][0], np.ones((2, 2), np.uint8))  # 64x48: resized to 32x24
+    Image.fromarray(big).save(tmp_path / "goal.png")
+    c = cfg.copy()
+    c.stage, c.goal_image = "generate", str(tmp_path / "goal.png")
+    r = generate_stage.run(c, quiet=True)
+    assert np.array_equal(r.arrays["goal_image"], gen.arrays["goal_image"][0])
+    motion = pd.read_csv(r.path.parent / "outputs" / "tables" / "planned_motion.csv")
+    assert list(motion.columns) == ["time_s", "shoulder_yaw", "elbow", "wrist_yaw"] and len(motion) == cfg.babble.samples
+
+
+@pytest.mark.parametrize("image,message", [
+    (np.zeros((24, 30), np.uint8), "30x24 pixels"),
+    (np.zeros((12, 16), np.uint8), "16x12 pixels"),
+    (np.full((24, 32), np.nan), "NaN"),
+    (np.zeros((24, 32, 2)), "shape \\[24, 32, 2\\]"),
+])
+def test_a_bad_goal_image_is_refused_naming_what_is_wrong(tmp_path, image, message):
+    np.save(tmp_path / "goal.npy", image)
+    with pytest.raises(ConfigError, match=message):
+        goal_image.load(tmp_path / "goal.npy", (24, 32))
+
+
+def test_a_missing_goal_image_file_is_refused(tmp_path):
+    with pytest.raises(ConfigError, match="no such file"):
+        goal_image.load(tmp_path / "none.png", (24, 32))
+    (tmp_path / "bad.png").write_bytes(b"not an image")
+    with pytest.raises(ConfigError, match="not an image"):
+        goal_image.load(tmp_path / "bad.png", (24, 32))
+
+
+def test_an_unknown_evaluated_tool_is_refused_listing_the_known_ones(make_cfg):
+    from tba.validate import validate
+
+    with pytest.raises(ConfigError, match="unknown tool 'spoon'.*bare"):
+        validate(make_cfg("stage=evaluate", "eval.tools=[T,spoon]"))
+
+
+def test_the_object_spread_of_babbling_is_part_of_its_cache_key(make_cfg):
+    assert babble_stage.cache_key(make_cfg()) != babble_stage.cache_key(make_cfg("babble.object_spread=[0.0,0.0]"))
+
+
+def test_success_statistics_match_their_definitions():
+    lo, hi = stats.wilson(7, 20)
+    p, z = 0.35, 1.959963984540054
+    centre, half = (p + z * z / 40) / (1 + z * z / 20), z / (1 + z * z / 20) * np.sqrt(p * (1 - p) / 20 + z * z / 1600)
+    assert (lo, hi) == pytest.approx((centre - half, centre + half))
+    a = np.array([1, 1, 1, 1, 1, 1, 0, 0], bool)
+    b = np.array([0, 0, 0, 0, 0, 1, 0, 1], bool)
+    pval, only_a, only_b = stats.mcnemar(a, b)
+    assert (only_a, only_b) == (5, 1) and pval == pytest.approx(2 * (1 + 6) / 64)  # exact binomial, two-sided
+    assert stats.radius_name(2.0) == "r2" and stats.radius_name(2.5) == "r2.5"
+
+
+def test_untrained_starts_lie_outside_the_trained_region_by_the_offset(make_cfg):
+    from tba.sim import babble as sim_babble
+
+    far = make_cfg("eval.object_offset=[0.0,0.18]", "eval.object_spread=[0.0,0.0]")
+    starts = sim_babble.plan(goals.goal_config(far, 2))[2]
+    # the trained starts reach y = -0.12 + 0.14: a start at y = 0.06 is 4 cm beyond
+    assert evaluate_stage.distance_to_trained_cm(far, starts) == pytest.approx(4.0)
+    near = make_cfg()
+    assert (evaluate_stage.distance_to_trained_cm(near, sim_babble.plan(goals.goal_config(near, 4))[2]) == 0).all()
+
+
+def test_evaluation_works_from_an_untrained_object_start_and_a_pose_between_the_trained_ones(evaluated):
+    cfg, _ = evaluated
+    c = cfg.copy()
+    c.eval.tools = ["T"]
+    c.eval.goals_per_tool = 2
+    c.eval.object_offset, c.eval.object_spread = [0.0, 0.18], [0.0, 0.0]
+    c.eval.initial_poses = [[-0.5, 1.1, 0.0]]
+    st = evaluate_stage.run(c, quiet=True)
+    m = st.metrics
+    assert m["eval.goals.T"] == 2 and m["eval.start_outside_trained_cm.min"] == pytest.approx(4.0)
+    assert (st.outputs / "figures" / "fig22_untrained_start_T.png").exists()
+    table = pd.read_csv(st.outputs / "tables" / "goals.csv")
+    assert table.goal_set.str.startswith("untrained").all()
+    # the replayed goal motion starts from the new pose and still reaches its goal
+    assert (table[table.method == "replay"].error_px < 2.0).all()
