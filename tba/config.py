@@ -308,7 +308,10 @@ class PathsConfig:
 class PlanConfig:
     """The goal-image planner (tba/model/plan.py): BPTT on Cs(0) and PB, every weight fixed."""
 
-    iterations: int = 300  # Adam steps per goal (assumed)
+    # Adam steps per goal: few on purpose. Tuned on goals of another seed (2000003): more
+    # steps fit the model's prediction ever better and the executed outcome worse (300: success
+    # within 4 px 0.35 for T, L, bare together, 25: 0.42), the model being the weak link
+    iterations: int = 25
     lr: float = 0.05  # Adam learning rate on Cs(0) and PB (assumed)
     restarts: int = 4  # starting points per goal, the best kept (assumed; GLean-style)
     optimise: list[str] = field(default_factory=lambda: ["cs0", "pb"])  # what BPTT changes: cs0 and/or pb

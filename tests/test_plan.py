@@ -106,3 +106,10 @@ def test_random_shooting_keeps_the_candidate_that_reaches_the_goal():
                             for g, k in enumerate(planted)])
     best, loss = planner.shoot(model, start, goal, candidates, cs0, pb, chunk=16)
     assert best.tolist() == planted and (loss < 1e-10).all()
+
+
+def test_a_nan_in_a_goal_is_refused():
+    model, start, goal = _model_and_goals(2)
+    goal[1, 0] = float("nan")
+    with pytest.raises(ValueError, match="NaN"):
+        planner.plan(model, start, goal, STEPS, 2, 0.05, torch.zeros(1, 2, SIZES.slow), torch.zeros(1, 2, SIZES.pb))

@@ -54,6 +54,8 @@ def plan(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, steps: int, iter
     if cs0_init.shape != (K, B, s.slow) or pb_init.shape != (K, B, s.pb):
         raise ValueError(f"restarts: cs0 {tuple(cs0_init.shape)} and pb {tuple(pb_init.shape)}, expected "
                          f"({K}, {B}, {s.slow}) and ({K}, {B}, {s.pb})")
+    if not (torch.isfinite(start).all() and torch.isfinite(goal).all()):
+        raise ValueError("a start frame or goal holds NaN or infinite values: check the goal image and the extractor")
     if not 1 <= loss_steps <= steps:
         raise ValueError(f"loss_steps={loss_steps} must lie in 1 .. steps={steps}")
     unknown = set(optimise) - {"cs0", "pb"}

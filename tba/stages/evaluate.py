@@ -202,7 +202,8 @@ def attribution(cfg, gen, final_images: dict) -> tuple[dict, dict]:
     """Where the planner's error comes from, on the same goals, per tool: the extractor's
     reconstruction of the goal image (beside the mean goal image's), the model's closed-loop
     prediction of the goal episode's own motion (Cs(0) and PB recognised on it), the planning
-    loss reached, and the predicted final features against the executed final frame's."""
+    loss reached, and the predicted final features against the executed final frame's; the
+    feature errors beside the mean goal's features (what a model that knows nothing reaches)."""
     a, tr = gen.arrays, gen.tools
     ex, model, m = tr.body.features.extractor, tr.model, cfg.mtrnn
     F = ex.n_features
@@ -217,7 +218,10 @@ def attribution(cfg, gen, final_images: dict) -> tuple[dict, dict]:
     executed = fx.extract(ex, np.stack([final_images[i] for i in range(len(a["tool"]))]))
     pred_vs_exec = ((a["plan.prediction"][:, -1, :F] - executed) ** 2).mean(1)
     goal_vs_exec = ((a["goal_features"] - executed) ** 2).mean(1)
+    # the feature-space answer that knows nothing of the motion: the mean goal's features
+    mean_features = ((a["goal_features"] - a["goal_features"].mean(0)) ** 2).mean(1)
     per_goal = {"goal_recon_mse": recon, "goal_mean_image_mse": mean_img, "own_motion_final_mse": own_final,
+                "goal_mean_features_mse": mean_features,
                 "plan_loss": a["plan.loss"], "predicted_vs_executed_mse": pred_vs_exec,
                 "goal_vs_executed_mse": goal_vs_exec}
     out = {"eval.attr.own_motion_fit_mse": fit.mse(model, x, r.cs0, r.pb, m.feedback)}

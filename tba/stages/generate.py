@@ -264,6 +264,8 @@ def _generate(cfg, tr: "tools_stage.ToolsResult", kn: Known, parent: Optional[st
                         f"{name}.seconds": np.zeros(B)})
         for k, v in row.items():
             rows.setdefault(k, []).append(np.asarray(v))
+        print(f"  generate {t}: {B} goals planned ({planned['loss'].mean():.5f} mean planning loss) and "
+              f"shot", flush=True)
         metrics[f"generate.goals.{t}"] = float(B)
         metrics[f"generate.plan_loss.{t}"] = float(np.median(planned["loss"]))
         metrics[f"generate.nearest_loss.{t}"] = float(np.median(row["nearest.loss"]))
