@@ -25,7 +25,6 @@ import pandas as pd
 import torch
 
 from tba import artifacts, cache, recording, tracking
-from tba.artifacts import load_arrays
 from tba.config import select
 from tba.evaluation import figures as eval_figures
 from tba.evaluation import methods, stats
@@ -250,7 +249,7 @@ def summary_table(cfg, metrics: dict, methods_shown: list[str]) -> str:
 
 
 # --------------------------------------------------------------------------- figures and recording
-def _figures(st: runner.Stage, cfg, gen, curves: pd.DataFrame, outcomes: dict, table: pd.DataFrame) -> None:
+def _figures(st: runner.Stage, cfg, gen, curves: pd.DataFrame, outcomes: dict) -> None:
     a, ex = gen.arrays, gen.tools.body.features.extractor
     F = ex.n_features
     untrained = goal_set(cfg) != "trained"
@@ -286,7 +285,6 @@ def record(path: Path, cfg, gen, outcomes: dict, run_id: str) -> Path:
     import rerun as rr
 
     from tba import figures
-    from tba.features import extractor as fx_
 
     a, ex = gen.arrays, gen.tools.body.features.extractor
     F = ex.n_features
@@ -299,7 +297,7 @@ def record(path: Path, cfg, gen, outcomes: dict, run_id: str) -> Path:
             recording.log_geoms(rec, model, data, root=f"{t}/scene", static=True)
             for r in (r for r in sorted(outcomes["kept"]) if a["tool"][r] == t):
                 out = outcomes["kept"][r]
-                predicted = fx_.decode(ex, a["plan.prediction"][r, :, :F])
+                predicted = fx.decode(ex, a["plan.prediction"][r, :, :F])
                 T = out["images"].shape[0]
                 for k in range(T):
                     rec.set_time("frame", sequence=frame)
@@ -338,7 +336,7 @@ def _evaluate(cfg, st: runner.Stage, gen) -> None:
     for k, v in per_goal.items():  # the per-goal attribution beside the planner's rows
         table.loc[table.method == "plan", k] = v
     st.metrics = metrics
-    _figures(st, cfg, gen, curves, outcomes, table)
+    _figures(st, cfg, gen, curves, outcomes)
     shown = [m for m in ("plan", "none", *(methods.shoot_name(b) for b in cfg.eval.shoot_budgets), "nearest",
                          "oracle", "replay")]
     artifacts.write_text(st.output("tables", "success.md"), summary_table(cfg, st.metrics, shown))

@@ -27,7 +27,7 @@ from typing import Optional
 import numpy as np
 import torch
 
-from tba import artifacts, cache, tracking
+from tba import artifacts, cache, figures, tracking
 from tba.artifacts import load_arrays
 from tba.config import ConfigError, select
 from tba.evaluation import goal_image as goal_image_io
@@ -148,9 +148,11 @@ def recognise_tools(cfg, tr: "tools_stage.ToolsResult", names: list[str], parent
 
 
 # --------------------------------------------------------------------------- planning
-def same_pose(first_joints: np.ndarray, starts: np.ndarray, tol: float = 1e-2) -> np.ndarray:
-    """(B, M) whether training row m starts where goal b does."""
-    return np.abs(starts[:, None, :] - first_joints[None, :, :]).max(-1) < tol
+def nearest_training(kn: Known, goal_f: np.ndarray, start_joints: np.ndarray, k: int = 1) -> np.ndarray:
+    """(B, k) the training rows whose final features are nearest each goal's, among those that
+    start where the goal does (within 0.01 rad) when any do."""
+    same_pose = np.abs(start_joints[:, None, :] - kn.first_joints[None, :, :]).max(-1) < 1e-2  # (B, M)
+    return methods.nearest(kn.final_features, goal_f, k, same_pose)
 
 
 def plan_goals(cfg, model, kn: Known, tool: str, x0: np.ndarray, goal_f: np.ndarray, start_joints: np.ndarray):
@@ -160,8 +162,7 @@ def plan_goals(cfg, model, kn: Known, tool: str, x0: np.ndarray, goal_f: np.ndar
     T, J = cfg.babble.samples, start_joints.shape[1]
     K = p.restarts
     model = model.to(dev)
-    among = same_pose(kn.first_joints, start_joints)
-    near = methods.nearest(kn.final_features, goal_f, K, among)  # (B, K)
+    near = nearest_training(kn, goal_f, start_joints, K)  # (B, K)
     near = np.concatenate([near, np.repeat(near[:, :1], max(0, K - near.shape[1]), 1)], 1)  # fewer rows than K
     out = {k: [] for k in ("samples", "loss", "restart", "prediction", "cs0", "pb")}
     seconds, steps = [], 0
@@ -197,7 +198,7 @@ def shoot_goals(cfg, model, kn: Known, tool: str, x0: np.ndarray, goal_f: np.nda
     Returns (samples (B, T, J), loss (B,), seconds per goal (B,))."""
     dev, jr = device(), joint_range(cfg)
     model = model.to(dev)
-    near = methods.nearest(kn.final_features, goal_f, 1, same_pose(kn.first_joints, start_joints))[:, 0]
+    near = nearest_training(kn, goal_f, start_joints)[:, 0]
     samples, losses, seconds = [], [], []
     for g in range(len(x0)):
         t0 = time.perf_counter()
@@ -254,7 +255,7 @@ def _generate(cfg, tr: "tools_stage.ToolsResult", kn: Known, parent: Optional[st
             row.update({f"{name}.samples": s, f"{name}.loss": loss, f"{name}.steps": np.full(B, n * (cfg.babble.samples - 1)),
                         f"{name}.seconds": sec})
         t0 = time.perf_counter()
-        near = methods.nearest(kn.final_features, goal_f, 1, same_pose(kn.first_joints, start_joints))[:, 0]
+        near = nearest_training(kn, goal_f, start_joints)[:, 0]
         row.update({"nearest.samples": kn.joints[near], "nearest.row": near,
                     "nearest.loss": ((kn.final_features[near] - goal_f) ** 2).mean(1),
                     "nearest.steps": np.zeros(B, np.int64), "nearest.seconds": np.full(B, (time.perf_counter() - t0) / B)})
@@ -353,7 +354,6 @@ def run_goal_image(cfg, quiet: bool = False, parent: Optional[str] = None) -> Ge
             csv = "time_s," + ",".join(names) + "\n" + "".join(
                 f"{t:.2f}," + ",".join(f"{q:.5f}" for q in row) + "\n" for t, row in zip(t_s, arrays["samples"]))
             artifacts.write_text(st.output("tables", "planned_motion.csv"), csv)
-            from tba import figures
             figures.save_png(st.output("figures", "goal_image_plan.png"), figures.grid(
                 figures.to_uint8(np.stack([arrays["start_image"] / 255.0, image / 255.0,
                                            fx.decode(tr.body.features.extractor, planned["prediction"][0, -1, :goal_f.shape[1]]),
