@@ -12,6 +12,8 @@ defaults:
   - plan: default
   - eval: default
   - scale: quick
+  # an experiment (conf/experiment/, `# @package _global_`) sets a figure's condition
+  - experiment: null
   - _self_
 
 tracking:

@@ -121,3 +121,29 @@ def test_the_schema_keeps_no_default_that_a_scene_file_sets():
     schema = OmegaConf.structured(Config)
     assert OmegaConf.is_missing(schema.scene.camera, "fovy") and OmegaConf.is_missing(schema.scene.object, "gray")
     assert OmegaConf.is_missing(schema.tool, "segments")
+
+
+EXPERIMENTS = {  # experiment -> what it must set
+    "fig10_12": {"stage": "features"},
+    "fig13": {"stage": "tools", "babble.select": "all"},
+    "fig14": {"stage": "tools", "babble.select": "contact"},
+    "fig15_16": {"stage": "tools", "babble.select": "contact"},
+    "fig17": {"stage": "evaluate"},
+    "fig22": {"stage": "evaluate", "eval.object_offset": [0.0, 0.18]},
+}
+
+
+@pytest.mark.parametrize("name", sorted(EXPERIMENTS))
+def test_every_experiment_composes_validates_and_sets_its_condition(make_cfg, name):
+    assert sorted(p.stem for p in (Path(CONF_DIR) / "experiment").glob("*.yaml")) == sorted(EXPERIMENTS)
+    cfg = make_cfg(f"experiment={name}", "scale=paper")
+    validate(cfg)
+    for key, value in EXPERIMENTS[name].items():
+        got = OmegaConf.select(cfg, key)
+        assert (OmegaConf.to_container(got) if OmegaConf.is_config(got) else getattr(got, "value", got)) == value
+    assert cfg.babble.sequences_per_pose == 75  # the scale still applies under an experiment
+
+
+def test_an_unknown_experiment_lists_the_known_ones(make_cfg):
+    with pytest.raises(ConfigCompositionException, match="fig17"):
+        make_cfg("experiment=fig99")

@@ -1,0 +1,5 @@
+# @package _global_
+# Paper Fig. 14: the PB space learnt from the purposeful (contact) babbling sequences only.
+stage: tools
+babble:
+  select: contact
