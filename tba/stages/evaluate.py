@@ -337,8 +337,7 @@ def _evaluate(cfg, st: runner.Stage, gen) -> None:
         table.loc[table.method == "plan", k] = v
     st.metrics = metrics
     _figures(st, cfg, gen, curves, outcomes)
-    shown = [m for m in ("plan", "none", *(methods.shoot_name(b) for b in cfg.eval.shoot_budgets), "nearest",
-                         "oracle", "replay")]
+    shown = ["plan", "none", *(methods.shoot_name(b) for b in cfg.eval.shoot_budgets), "nearest", "oracle", "replay"]
     artifacts.write_text(st.output("tables", "success.md"), summary_table(cfg, st.metrics, shown))
     artifacts.write_text(st.output("tables", "goals.csv"), table.to_csv(index=False))
     artifacts.write_text(st.output("tables", "curves.csv"), curves.to_csv(index=False))

@@ -219,7 +219,7 @@ def candidate_seeds(cfg, tool_index: int, episodes: np.ndarray) -> np.ndarray:
     return np.array([[cfg.eval.goal_seed, 7, tool_index, int(e)] for e in episodes])
 
 
-def _tool_goals(cfg, tc, parent: Optional[str]) -> tuple[dict, np.ndarray, object]:
+def _tool_goals(tc, parent: Optional[str]) -> tuple[dict, np.ndarray, object]:
     arrays, idx = goals.goal_episodes(tc, lambda c: babble_stage.run(c, quiet=True, parent=parent).arrays)
     return arrays, idx, goal_cfg(tc, arrays)
 
@@ -230,7 +230,7 @@ def _generate(cfg, tr: "tools_stage.ToolsResult", kn: Known, parent: Optional[st
     rows: dict[str, list] = {}
     metrics, gcfgs = {}, {}
     for ti, (t, tc) in enumerate(tool_cfgs(cfg).items()):
-        arrays, idx, gc = _tool_goals(cfg, tc, parent)
+        arrays, idx, gc = _tool_goals(tc, parent)
         gcfgs[t] = gc
         x = teacher.make(ex, arrays, idx).numpy()  # (B, T, io)
         x0, goal_f = x[:, 0], x[:, -1, :F]
@@ -319,8 +319,7 @@ def run_goal_image(cfg, quiet: bool = False, parent: Optional[str] = None) -> Ge
     object at its usual place (plus eval.object_offset), and write it."""
     from tba.sim import execute
 
-    tc = cfg.copy()
-    gc = goals.goal_config(tc, 1)
+    gc = goals.goal_config(cfg, 1)
     image = goal_image_io.load(cfg.goal_image, (cfg.scene.camera.height, cfg.scene.camera.width))
     key = cache.key(STAGE + "-image", VERSION, {**select(cfg, KEY), "image": goal_image_io.digest(image)},
                     [("tools", tools_stage.cache_key(cfg))], CODE)
