@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-slow bench compare-features setup clean-cache
+.PHONY: run test test-slow bench compare-features reproduce setup clean-cache
 
 run: $(STAMP)
 	$(BIN)/tba stage=evaluate scale=quick
@@ -21,6 +21,10 @@ bench: $(STAMP)
 # DNN vs SOM and HF vs Adam at paper scale (about 15 minutes)
 compare-features: $(STAMP)
 	$(BIN)/python -m tba.bench.features
+
+# every paper experiment at paper scale for seeds 0, 1, 2, then reports/paper/ (hours on 2 cores)
+reproduce: $(STAMP)
+	$(BIN)/python -m tba.reproduce --seeds 0,1,2 --name paper
 
 setup: $(STAMP)
 

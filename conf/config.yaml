@@ -32,3 +32,5 @@ hydra:
   callbacks:
     mlflow_parent:
       _target_: tba.tracking.MultirunParent
+    progress:
+      _target_: tba.sweep.Progress

@@ -348,6 +348,9 @@ class EvalConfig:
 @dataclass
 class Config:
     stage: str = "babble"  # which stage to run; it runs or reuses what it needs upstream
+    # set by an experiment file (conf/experiment/): runs are tagged tba.experiment with it, so a
+    # report selects a figure's runs by name
+    experiment_name: Optional[str] = None
     goal_image: Optional[str] = None  # stage=generate: plan for this image file instead of the goal sets
     seed: int = 0  # drives babbling, the split, the features and the MTRNN
     tool: ToolConfig = field(default_factory=ToolConfig)

@@ -159,6 +159,30 @@ def git_commit() -> str:
     return out.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
 
 
+def hydra_context() -> dict[str, str]:
+    """The command line behind a run: Hydra's task overrides and group choices (absent when
+    a config was composed outside a Hydra app, as in the tests)."""
+    import json
+
+    from hydra.core.hydra_config import HydraConfig
+
+    if not HydraConfig.initialized():
+        return {}
+    hc = HydraConfig.get()
+    choices = {k: v for k, v in hc.runtime.choices.items() if not k.startswith("hydra") and v is not None}
+    return {"tba.overrides": " ".join(hc.overrides.task)[:5000], "tba.choices": json.dumps(choices, sort_keys=True),
+            **({"tba.scale": str(choices["scale"])} if "scale" in choices else {})}
+
+
+def run_tags(cfg: DictConfig) -> dict[str, str]:
+    """What a report selects runs by: seed, feature extractor, experiment, command line."""
+    kind = cfg.features.kind
+    tags = {"tba.seed": str(cfg.seed), "tba.features": str(getattr(kind, "value", kind))}
+    if cfg.get("experiment_name"):
+        tags["tba.experiment"] = str(cfg.experiment_name)
+    return {**tags, **hydra_context()}
+
+
 @contextmanager
 def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] = None,
               run_name: Optional[str] = None, parent: Optional[str] = None) -> Iterator[StageRun]:
@@ -170,7 +194,7 @@ def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] =
 
     client = client_for(cfg.tracking)
     exp_id = experiment_id(client, cfg.tracking)
-    tags = {"tba.stage": stage, "tba.cache_key": cache_key, "tba.git_commit": git_commit()}
+    tags = {"tba.stage": stage, "tba.cache_key": cache_key, "tba.git_commit": git_commit(), **run_tags(cfg)}
     if tool is not None:
         tags["tba.tool"] = tool
     parent = parent or os.environ.get(PARENT_ENV)

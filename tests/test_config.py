@@ -129,7 +129,8 @@ EXPERIMENTS = {  # experiment -> what it must set
     "fig14": {"stage": "tools", "babble.select": "contact"},
     "fig15_16": {"stage": "tools", "babble.select": "contact"},
     "fig17": {"stage": "evaluate"},
-    "fig22": {"stage": "evaluate", "eval.object_offset": [0.0, 0.18]},
+    "fig18_22": {"stage": "evaluate", "eval.object_offset": [0.0, 0.18]},
+    "fig23": {"stage": "evaluate"},
 }
 
 
@@ -142,6 +143,7 @@ def test_every_experiment_composes_validates_and_sets_its_condition(make_cfg, na
         got = OmegaConf.select(cfg, key)
         assert (OmegaConf.to_container(got) if OmegaConf.is_config(got) else getattr(got, "value", got)) == value
     assert cfg.babble.sequences_per_pose == 75  # the scale still applies under an experiment
+    assert cfg.experiment_name == name  # what its runs are tagged with
 
 
 def test_an_unknown_experiment_lists_the_known_ones(make_cfg):

@@ -351,7 +351,6 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None):
     key = cache_key(cfg)
     with runner.begin(cfg, STAGE, key, "evaluated.txt", run_name="evaluate", parent=parent) as st:
         tracking.set_tag(st.run, "tba.goal_set", goal_set(cfg))
-        tracking.set_tag(st.run, "tba.features", cfg.features.kind.value)
         gen = generate_stage.run(cfg, quiet=True, parent=st.run.run_id)
         if not st.hit:
             _evaluate(cfg, st, gen)

@@ -243,6 +243,8 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
             artifacts.save_arrays(st.main, arrays, meta)
         with torch.no_grad():
             body.model.V.copy_(torch.from_numpy(arrays["V"]))
+        if not (st.outputs / "tables" / "pb.csv").exists():  # entries made before the table existed lack it
+            artifacts.write_text(st.output("tables", "pb.csv"), pb_table(arrays).to_csv(index=False))
         st.publish()
         tracking.log_curve(st.run, [{"step": s, "loss": v} for s, v in zip(arrays["curve_step"], arrays["curve_loss"])],
                            "pb.curve", ("loss",))
@@ -314,6 +316,20 @@ def scatter_figure(path: Path, coords: np.ndarray, tools: np.ndarray, role: np.n
     ax.legend(fontsize=7)
     fig.tight_layout()
     return figures.save_figure(path, fig)
+
+
+def pb_table(arrays: dict) -> "pd.DataFrame":
+    """Every sequence's PB with its tool, role and motion, and the PB space's two principal
+    components: what a report draws Figs 13-16 from."""
+    import pandas as pd
+
+    coords, _, _ = pb_analysis.pca(arrays["pb"])
+    table = pd.DataFrame({"tool": arrays["tool"], "role": arrays["role"], "motion": arrays["seq"]})
+    for i in range(arrays["pb"].shape[1]):
+        table[f"pb{i + 1}"] = arrays["pb"][:, i]
+    for i in range(coords.shape[1]):
+        table[f"pc{i + 1}"] = coords[:, i]
+    return table
 
 
 def variance_table(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray) -> str:
