@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-slow bench compare-features reproduce setup clean-cache
+.PHONY: run test test-slow bench compare-features reproduce report server setup clean-cache
 
 run: $(STAMP)
 	$(BIN)/tba stage=evaluate scale=quick
@@ -25,6 +25,14 @@ compare-features: $(STAMP)
 # every paper experiment at paper scale for seeds 0, 1, 2, then reports/paper/ (hours on 2 cores)
 reproduce: $(STAMP)
 	$(BIN)/python -m tba.reproduce --seeds 0,1,2 --name paper
+
+# the report of what the store holds (reports/generated/ unless REPORT=NAME)
+report: $(STAMP)
+	$(BIN)/tba stage=report report.name=$(or $(REPORT),generated)
+
+# an MLflow tracking server on 127.0.0.1:5000 for sweeps to log to (README, "A SLURM cluster")
+server: $(STAMP)
+	$(BIN)/python -m tba.server --root $(or $(ROOT),mlflow-server) --port $(or $(PORT),5000)
 
 setup: $(STAMP)
 

@@ -299,6 +299,22 @@ class TrackingConfig:
 
 
 @dataclass
+class ReportConfig:
+    """`tba stage=report`: a report of the paper's figures built from the MLflow store alone."""
+
+    name: str = "generated"  # written to ROOT/NAME/ (reports/generated/ is not in git)
+    root: str = "reports"  # the folder reports go to (relative to the working directory)
+    # the experiments (conf/experiment/) reported; each needs its runs for every seed
+    experiments: list[str] = field(default_factory=lambda: ["fig10_12", "fig13", "fig14", "fig15_16", "fig17",
+                                                            "fig18_22", "fig23"])
+    seeds: Optional[list[int]] = None  # null: every seed the store holds runs of
+    commit: Optional[str] = None  # take runs of this git commit (a prefix will do); null: the one commit found
+    allow_mixed_commits: bool = False  # report over runs of several commits (the report says so)
+    scale: Optional[str] = None  # take runs of this scale (tba.scale tag); null: the one scale found
+    note: Optional[str] = None  # a remark printed at the top of the report (how the runs were made, say)
+
+
+@dataclass
 class PathsConfig:
     cache: str = "cache"  # stage results, one folder per stage and cache key ($TBA_CACHE_DIR wins)
 
@@ -362,6 +378,7 @@ class Config:
     plan: PlanConfig = field(default_factory=PlanConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
+    report: ReportConfig = field(default_factory=ReportConfig)
     paths: PathsConfig = field(default_factory=PathsConfig)
 
 

@@ -1,3 +1,3 @@
 """Pipeline stages, one module each (tba.stages.NAME.run(cfg)), in pipeline order."""
 
-STAGES = ("babble", "features", "body", "tools", "generate", "evaluate")
+STAGES = ("babble", "features", "body", "tools", "generate", "evaluate", "report")

@@ -1,0 +1,1 @@
+"""Reports of the paper's figures built from MLflow (tba stage=report)."""

@@ -1,0 +1,142 @@
+"""Which MLflow runs a report is built from: one finished run per (experiment, extractor,
+seed), read with `mlflow.search_runs` into pandas and nothing else.
+
+A job of a sweep (`tba experiment=fig17 features=som seed=1`) leaves one *primary* run,
+whose `tba.stage` tag is the stage the job asked for, and nested runs for every upstream
+stage it ran or reused. The primary run carries the figure's metrics and artifacts; the
+nested ones carry the time each stage took.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import pandas as pd
+
+from tba.config import ConfigError
+
+# the extractors each experiment is reported with (the SOM as the paper's baseline)
+REQUIRED = {"fig10_12": ("dnn", "som"), "fig13": ("dnn",), "fig14": ("dnn",), "fig15_16": ("dnn",),
+            "fig17": ("dnn", "som"), "fig18_22": ("dnn",), "fig23": ("dnn",)}
+
+
+@dataclass
+class Selection:
+    primary: pd.DataFrame  # one row per (experiment, features, seed): the newest FINISHED primary run
+    runs: pd.DataFrame  # every run of the store's experiment (for nesting and stage times)
+    seeds: list[int]
+    commits: list[str]
+    scale: str
+    missing: list[str] = field(default_factory=list)  # "fig17 features=som seed=2: ..." per absent run
+    notes: list[str] = field(default_factory=list)  # older duplicates ignored, mixed commits allowed, ...
+
+    def run(self, experiment: str, features: str, seed: int) -> pd.Series | None:
+        sel = self.primary[(self.primary.experiment == experiment) & (self.primary.features == features)
+                           & (self.primary.seed == seed)]
+        return None if sel.empty else sel.iloc[0]
+
+
+def search(client, experiment: str) -> pd.DataFrame:
+    """Every run of the MLflow experiment, with the columns a report keys on."""
+    import mlflow
+
+    exp = client.get_experiment_by_name(experiment)
+    if exp is None:
+        raise ConfigError(f"the MLflow store {client.tracking_uri} has no experiment {experiment!r}: run the "
+                          f"experiments first (make reproduce), or set tracking.experiment / MLFLOW_TRACKING_URI")
+    df = mlflow.search_runs([exp.experiment_id], max_results=100_000, output_format="pandas")
+    if df.empty:
+        return df
+    for col in ("tags.tba.experiment", "tags.tba.stage", "tags.tba.features", "tags.tba.seed", "tags.tba.scale",
+                "tags.tba.git_commit", "tags.tba.cache_hit", "tags.mlflow.parentRunId", "tags.tba.overrides",
+                "params.stage"):
+        if col not in df:
+            df[col] = None
+    df["experiment"] = df["tags.tba.experiment"]
+    df["features"] = df["tags.tba.features"]
+    df["seed"] = pd.to_numeric(df["tags.tba.seed"], errors="coerce")
+    df["scale"] = df["tags.tba.scale"].fillna("unknown")
+    df["commit"] = df["tags.tba.git_commit"].fillna("unknown")
+    df["seconds"] = (df.end_time - df.start_time).dt.total_seconds()
+    df["primary"] = df["tags.tba.stage"].notna() & (df["tags.tba.stage"] == df["params.stage"])
+    return df
+
+
+def select(df: pd.DataFrame, report) -> Selection:
+    """The report's runs; refuses (ConfigError, naming the fix) runs of several commits or
+    scales unless told which, and names every (experiment, features, seed) without a run."""
+    known = sorted(REQUIRED)
+    unknown = [e for e in report.experiments if e not in REQUIRED]
+    if unknown:
+        raise ConfigError(f"report.experiments: {', '.join(unknown)} not reportable; known: {', '.join(known)}")
+    if df.empty:
+        raise ConfigError("the MLflow experiment holds no runs: run the experiments first (make reproduce)")
+    cand = df[df.primary & df.experiment.isin(report.experiments)]
+    if report.commit:
+        cand = cand[cand.commit.str.startswith(report.commit)]
+        if cand.empty:
+            raise ConfigError(f"report.commit={report.commit}: no run of that commit; the store has "
+                              f"{', '.join(sorted(df.commit.dropna().unique()))}")
+    if report.scale:
+        cand = cand[cand.scale == report.scale]
+    if cand.empty:
+        raise ConfigError(f"no run of the experiments {', '.join(report.experiments)}"
+                          f"{' at scale ' + report.scale if report.scale else ''} in the store: run them first")
+    scales = sorted(cand.scale.unique())
+    if len(scales) > 1:
+        raise ConfigError(f"the runs are of several scales ({', '.join(scales)}): choose one with report.scale=...")
+    notes = []
+    finished = cand[cand.status == "FINISHED"]
+    commits = sorted(finished.commit.unique())
+    if len(commits) > 1:
+        counts = ", ".join(f"{c} ({(finished.commit == c).sum()} runs)" for c in commits)
+        if not report.allow_mixed_commits:
+            raise ConfigError(f"the runs are of several commits: {counts}; choose one with report.commit=COMMIT "
+                              f"or report over all with report.allow_mixed_commits=true")
+        notes.append(f"runs of several commits, mixed on request (report.allow_mixed_commits): {counts}")
+    seeds = sorted(int(s) for s in (report.seeds if report.seeds is not None else cand.seed.dropna().unique()))
+    rows, missing = [], []
+    for exp in report.experiments:
+        for feat in REQUIRED[exp]:
+            for seed in seeds:
+                match = cand[(cand.experiment == exp) & (cand.features == feat) & (cand.seed == seed)]
+                done = match[match.status == "FINISHED"].sort_values("start_time", ascending=False)
+                if done.empty:
+                    why = (f"only {', '.join(f'{s} {i}' for s, i in zip(match.status, match.run_id))}"
+                           if len(match) else "no run")
+                    missing.append(f"{exp} features={feat} seed={seed}: {why} "
+                                   f"(tba experiment={exp} features={feat} seed={seed} scale={scales[0]})")
+                    continue
+                if len(done) > 1:
+                    notes.append(f"{exp} features={feat} seed={seed}: the newest of {len(done)} finished runs "
+                                 f"({done.run_id.iloc[0]}) is used")
+                rows.append(done.iloc[0])
+    primary = pd.DataFrame(rows).reset_index(drop=True) if rows else cand.iloc[:0]
+    return Selection(primary, df, seeds, sorted(primary.commit.unique()), scales[0], missing, notes)
+
+
+def descendants(runs: pd.DataFrame, run_id: str) -> pd.DataFrame:
+    """The runs nested (at any depth) under `run_id`."""
+    children = runs.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
+    out, todo = [], list(children.get(run_id, []))
+    while todo:
+        r = todo.pop()
+        out.append(r)
+        todo.extend(children.get(r, []))
+    return runs[runs.run_id.isin(out)]
+
+
+def stage_times(sel: Selection) -> pd.DataFrame:
+    """Seconds each stage computed (cache misses: its own run's time less its nested runs'),
+    per seed; and each seed's whole time (the sum of its jobs' runs)."""
+    runs = sel.runs
+    child_time = runs.groupby("tags.mlflow.parentRunId").seconds.sum()
+    rows = []
+    for _, p in sel.primary.iterrows():
+        job = pd.concat([runs[runs.run_id == p.run_id], descendants(runs, p.run_id)])
+        for _, r in job.iterrows():
+            own = r.seconds - child_time.get(r.run_id, 0.0)
+            rows.append({"seed": int(p.seed), "job": f"{p.experiment} {p.features}", "stage": r["tags.tba.stage"],
+                         "features": r.features, "cache_hit": r["tags.tba.cache_hit"] == "true",
+                         "seconds": max(own, 0.0), "job_seconds": p.seconds if r.run_id == p.run_id else 0.0})
+    return pd.DataFrame(rows)

@@ -1,0 +1,166 @@
+"""`make reproduce` at tiny scale (every experiment, two seeds) and the report built from
+its MLflow store: the same commands a user runs, as subprocesses with no standard input."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import mlflow
+import pandas as pd
+import pytest
+
+from tba.report.runs import REQUIRED
+
+SEEDS = (1, 2)
+# tiny scale babbles 4 sequences per tool: too few for contact-only babbling (Fig. 14) to keep
+# a training and a held-out bare-hand sequence for the body, so these runs babble a little more
+TINY = ("scale=tiny", "babble.workers=1", "babble.sequences_per_pose=5", "split.heldout_fraction=0.3")
+
+
+def run(cwd: Path, env: dict, *args: str, timeout: int = 900) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, *args], cwd=cwd, env={**os.environ, **env}, capture_output=True, text=True,
+                          stdin=subprocess.DEVNULL, timeout=timeout)
+
+
+def tba(cwd: Path, env: dict, *args: str) -> subprocess.CompletedProcess:
+    return run(cwd, env, "-m", "tba.cli", *args, f"hydra.run.dir={cwd / 'outputs'}",
+               f"hydra.sweep.dir={cwd / 'multirun'}")
+
+
+@pytest.fixture(scope="module")
+def store(tmp_path_factory):
+    """Every experiment of the paper for two seeds at tiny scale, as `make reproduce` runs them."""
+    tmp = tmp_path_factory.mktemp("reproduce")
+    env = {"MLFLOW_TRACKING_URI": f"sqlite:///{tmp / 'mlflow.db'}", "TBA_CACHE_DIR": str(tmp / "cache")}
+    out = run(tmp, env, "-m", "tba.reproduce", "--seeds", ",".join(map(str, SEEDS)), "--no-report", *TINY,
+              f"hydra.sweep.dir={tmp / 'multirun'}")
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    return tmp, env, out.stdout
+
+
+def _runs(env: dict) -> list:
+    client = mlflow.MlflowClient(tracking_uri=env["MLFLOW_TRACKING_URI"])
+    return client.search_runs([client.get_experiment_by_name("tba").experiment_id], max_results=50_000)
+
+
+@pytest.mark.parametrize("experiment", sorted(REQUIRED))
+def test_every_experiment_runs_at_tiny_scale_for_every_seed_and_extractor(store, experiment):
+    _, env, _ = store
+    primary = [r for r in _runs(env) if r.data.tags.get("tba.experiment") == experiment
+               and r.data.tags.get("tba.stage") == r.data.params.get("stage")]
+    got = sorted((r.data.tags["tba.features"], int(r.data.tags["tba.seed"])) for r in primary)
+    assert got == sorted((f, s) for f in REQUIRED[experiment] for s in SEEDS)
+    assert all(r.info.status == "FINISHED" and r.data.tags["tba.scale"] == "tiny" and r.data.metrics
+               for r in primary)
+
+
+def test_reproduce_prints_a_line_as_each_job_starts_and_ends_and_one_per_seed(store):
+    stdout = store[2]
+    # per seed: dnn_vs_som (4 jobs) and paper_dnn (5)
+    assert stdout.count("[sweep] job ") == 2 * 9 * len(SEEDS)
+    assert re.search(r"\[sweep\] job 4/4 completed in \d+m\d\ds: .*experiment=fig17.*features=som", stdout)
+    assert all(re.search(rf"\[reproduce\] seed {s} done in \d+m\d\ds", stdout) for s in SEEDS)
+
+
+def report(store, *overrides: str, name: str = "t") -> tuple[subprocess.CompletedProcess, Path]:
+    tmp, env, _ = store
+    out = tba(tmp, env, "stage=report", f"report.name={name}", f"report.root={tmp / 'reports'}", *overrides)
+    return out, tmp / "reports" / name
+
+
+def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(store):
+    out, folder = report(store)
+    assert out.returncode == 0, out.stderr[-3000:]
+    readme = (folder / "README.md").read_text()
+    shown = re.findall(r"!\[[^]]*\]\((figures/[^)]+)\)", readme)
+    expected = {"fig12_features.png", "fig13_14_pb_pca.png", "fig15_pb_all_tools.png", "fig16_pb_variance.png",
+                "fig17_success_vs_radius.png", "fig22_methods.png", "fig10_som_reference_vectors.png",
+                "fig23_trajectories.png", *(f"fig18_21_filmstrip_{t}.png" for t in ("bare", "I", "T", "L", "J", "Y", "C")),
+                *(f"fig22_untrained_start_{t}.png" for t in ("T", "L", "Y"))}
+    assert expected <= {Path(s).name for s in shown}
+    assert all((folder / s).stat().st_size > 1000 for s in shown)
+    nums = pd.read_csv(folder / "numbers.csv")
+    client = mlflow.MlflowClient(store[1]["MLFLOW_TRACKING_URI"])
+    from_metrics = nums[nums.source != "tables/pb.csv"]
+    assert len(from_metrics) > 100 and set(nums.seed) == set(SEEDS)
+    for row in from_metrics.itertuples():
+        assert client.get_run(row.run_id).data.metrics[row.source] == pytest.approx(row.value, rel=1e-12)
+    # the summary is the mean over seeds of those numbers, and the claims table names every figure
+    summary = pd.read_csv(folder / "summary.csv")
+    r = summary[(summary.figure == "fig17") & (summary.quantity == "plan.success.all.r4") & (summary.features == "dnn")]
+    assert r["mean"].iloc[0] == pytest.approx(nums[(nums.figure == "fig17") & (nums.quantity == "plan.success.all.r4")
+                                                   & (nums.features == "dnn")].value.mean())
+    assert r.lo.iloc[0] <= r["mean"].iloc[0] <= r.hi.iloc[0]
+    claims = pd.read_csv(folder / "claims.csv")
+    assert set(claims.figure) == set(REQUIRED) and set(claims.holds) <= {"yes", "no", "n/a"}
+    for fig in REQUIRED:  # every figure's runs are listed with their ids
+        ids = nums[nums.figure == fig].run_id.unique()
+        assert len(ids) == len(SEEDS) * len(REQUIRED[fig]) and all(i in readme for i in ids)
+    assert "## Wall-clock time per stage" in readme and "| features | dnn |" in readme
+    assert "Missing runs" not in readme
+
+
+def test_the_report_names_missing_runs(store):
+    out, folder = report(store, f"report.seeds=[{SEEDS[0]},7]", name="missing")
+    assert out.returncode == 0, out.stderr[-3000:]
+    readme = (folder / "README.md").read_text()
+    assert "## Missing runs" in readme
+    for e, feats in REQUIRED.items():
+        for f in feats:
+            assert f"{e} features={f} seed=7: no run" in readme
+    assert "missing: fig17 features=som seed=7" in out.stdout
+
+
+def test_a_report_over_two_commits_is_refused_unless_one_is_chosen_or_mixing_is_asked(store, tmp_path):
+    tmp, env, _ = store
+    db = tmp_path / "mlflow.db"
+    shutil.copyfile(tmp / "mlflow.db", db)  # the artifacts stay where the copied store says they are
+    env2 = {**env, "MLFLOW_TRACKING_URI": f"sqlite:///{db}"}
+    client = mlflow.MlflowClient(env2["MLFLOW_TRACKING_URI"])
+    exp = client.get_experiment_by_name("tba")
+    target = [r for r in client.search_runs([exp.experiment_id]) if r.data.tags.get("tba.experiment") == "fig17"
+              and r.data.tags.get("tba.stage") == "evaluate" and r.data.tags.get("tba.seed") == str(SEEDS[0])]
+    for r in target:
+        client.set_tag(r.info.run_id, "tba.git_commit", "0123456789abcdef")
+    common = (f"report.root={tmp_path / 'reports'}",)
+    refused = tba(tmp_path, env2, "stage=report", "report.name=mixed", *common)
+    assert refused.returncode == 2 and "several commits" in refused.stderr and "report.commit=" in refused.stderr
+    assert "Traceback" not in refused.stderr and not (tmp_path / "reports" / "mixed").exists()
+    mixed = tba(tmp_path, env2, "stage=report", "report.name=mixed", "report.allow_mixed_commits=true", *common)
+    assert mixed.returncode == 0, mixed.stderr[-3000:]
+    assert "runs are of several commits" in (tmp_path / "reports" / "mixed" / "README.md").read_text()
+    one = tba(tmp_path, env2, "stage=report", "report.name=one", "report.commit=0123456", *common)
+    assert one.returncode == 0, one.stderr[-3000:]
+    text = (tmp_path / "reports" / "one" / "README.md").read_text()
+    assert "commit 0123456789abcdef" in text and f"fig10_12 features=dnn seed={SEEDS[0]}: no run" in text
+
+
+def test_a_planning_sweep_reruns_only_planning_and_evaluation(store):
+    tmp, env, _ = store
+    sweeps = Path(__file__).resolve().parent.parent / "sweeps"
+    out = tba(tmp, env, "-m", "--config-dir", str(sweeps), "--config-name", "planning", "plan.iterations=0,3",
+              "plan.restarts=1", *TINY, f"seed={SEEDS[0]}")
+    assert out.returncode == 0, out.stderr[-3000:]
+    client = mlflow.MlflowClient(env["MLFLOW_TRACKING_URI"])
+    exp = client.get_experiment_by_name("tba")
+    parent = [r for r in client.search_runs([exp.experiment_id], order_by=["attributes.start_time DESC"])
+              if r.data.tags.get("tba.multirun") == "parent"][0]
+    mine = [r for r in client.search_runs([exp.experiment_id])
+            if r.info.start_time >= parent.info.start_time and "tba.cache_hit" in r.data.tags]
+    hits = pd.DataFrame([{"stage": r.data.tags["tba.stage"], "hit": r.data.tags["tba.cache_hit"] == "true"}
+                         for r in mine])
+    upstream = hits[hits.stage.isin(["babble", "features", "body", "tools"])]
+    assert len(upstream) >= 2 and upstream.hit.all()  # nothing re-babbled or retrained
+    for stage in ("generate", "evaluate"):
+        assert (~hits[hits.stage == stage].hit).sum() == 2  # one new plan and evaluation per setting
+
+
+def test_a_report_of_an_empty_store_says_what_to_run(tmp_path):
+    env = {"MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'mlflow.db'}"}
+    out = tba(tmp_path, env, "stage=report", f"report.root={tmp_path / 'reports'}")
+    assert out.returncode == 2 and "make reproduce" in out.stderr and "Traceback" not in out.stderr
