@@ -13,6 +13,7 @@ from pathlib import Path
 import mlflow
 import pandas as pd
 import pytest
+import yaml
 
 from tba.report.runs import REQUIRED
 
@@ -102,6 +103,10 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
         ids = nums[nums.figure == fig].run_id.unique()
         assert len(ids) == len(SEEDS) * len(REQUIRED[fig]) and all(i in readme for i in ids)
     assert "## Wall-clock time per stage" in readme and "| features | dnn |" in readme
+    configs = yaml.safe_load((folder / "configs.yaml").read_text())  # the configs behind the figures
+    assert configs["common"]["babble.sequences_per_pose"] == "5"
+    assert len(configs["per_run"]) == nums.run_id.nunique()
+    assert {c["experiment_name"] for c in configs["per_run"].values()} == set(REQUIRED)
     assert "Missing runs" not in readme
 
 

@@ -79,6 +79,8 @@ def select(df: pd.DataFrame, report) -> Selection:
                               f"{', '.join(sorted(df.commit.dropna().unique()))}")
     if report.scale:
         cand = cand[cand.scale == report.scale]
+    if report.seeds is not None:
+        cand = cand[cand.seed.isin(list(report.seeds))]
     if cand.empty:
         raise ConfigError(f"no run of the experiments {', '.join(report.experiments)}"
                           f"{' at scale ' + report.scale if report.scale else ''} in the store: run them first")

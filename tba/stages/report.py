@@ -209,6 +209,7 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
         drawn[e].append(name)
         copied.append(name)
     times = rr.stage_times(sel)
+    artifacts.write_text(out / "configs.yaml", configs_yaml(sel))
     artifacts.write_text(out / "numbers.csv", nums.to_csv(index=False))
     artifacts.write_text(out / "summary.csv", summ.to_csv(index=False))
     artifacts.write_text(out / "claims.csv", claims.to_csv(index=False))
@@ -227,7 +228,8 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
              f"commit {commits}, scale `{sel.scale}`, seeds {sel.seeds} (independent replicates of the whole "
              f"pipeline, babbling included). Every number is the mean over seeds with its Student-t 95 % interval "
              f"in brackets; success rates also carry, per seed, their Wilson 95 % interval over goals. "
-             f"`numbers.csv` holds every number with the run id and the metric it came from.\n"]
+             f"`numbers.csv` holds every number with the run id and the metric it came from, "
+             f"`configs.yaml` the configs of the runs (the values they share, then each run's own).\n"]
     if len(sel.commits) > 1:
         parts.append(f"**These runs are of several commits ({commits}), mixed on request.**\n")
     if r.note:
@@ -266,6 +268,20 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
     if sel.notes:
         parts += ["## Notes\n", *[f"- {n}" for n in sel.notes], ""]
     return "\n".join(parts)
+
+
+def configs_yaml(sel: rr.Selection) -> str:
+    """The configs behind the report, from the runs' params (the flattened config): the
+    values every run shares once, then each run's own."""
+    import yaml
+
+    p = sel.primary
+    cols = sorted(c for c in p.columns if c.startswith("params.") and p[c].notna().any())
+    common = {c[len("params."):]: p[c].iloc[0] for c in cols if p[c].nunique(dropna=False) == 1}
+    own = {f"{r.experiment} {r.features} seed {int(r.seed)} ({r.run_id})":
+           {c[len("params."):]: r[c] for c in cols if c[len("params."):] not in common and pd.notna(r[c])}
+           for _, r in p.sort_values(["experiment", "features", "seed"]).iterrows()}
+    return yaml.safe_dump({"common": common, "per_run": own}, sort_keys=False, width=120)
 
 
 def variance_table(nums: pd.DataFrame) -> str:
