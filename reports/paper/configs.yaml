@@ -1,0 +1,466 @@
+common:
+  babble.chunk: '5'
+  babble.control_period_s: '0.01'
+  babble.initial_poses: '[[0.0, 1.35, 0.0], [-1.0, 0.9, 0.0]]'
+  babble.motions: tools
+  babble.object_spread: '[0.08, 0.14]'
+  babble.pose_high: '[0.2, 1.9, 1.0]'
+  babble.pose_low: '[-1.2, 0.4, -1.0]'
+  babble.random_poses: '2'
+  babble.sample_period_s: '0.2'
+  babble.samples: '30'
+  babble.select_min_px: '4.0'
+  babble.sequences_per_pose: '75'
+  babble.workers: '0'
+  eval.example_goals: '3'
+  eval.goal_seed: '1000003'
+  eval.goals_per_tool: '100'
+  eval.headline_radii: '[2.0, 4.0]'
+  eval.initial_poses: '[]'
+  eval.min_displacement_px: '2.0'
+  eval.oracle_candidates: '32'
+  eval.oracle_goals_per_tool: '20'
+  eval.radii: '[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0]'
+  eval.shoot_budgets: '[1, 10]'
+  features.adam.batch: '128'
+  features.adam.epochs: '130'
+  features.adam.lr: '0.001'
+  features.adam.weight_decay: '0.0'
+  features.eval_every: '1'
+  features.eval_tools: '[''L'', ''J'', ''Y'', ''C'']'
+  features.hf.armijo: '0.01'
+  features.hf.backtrack: '1.3'
+  features.hf.boost: '1.5'
+  features.hf.cg_eps: '0.0005'
+  features.hf.curv_batch: '100'
+  features.hf.damping: '10.0'
+  features.hf.drop: '0.6666666666666666'
+  features.hf.grad_batch: '1000'
+  features.hf.iterations: '220'
+  features.hf.line_search_shrink: '0.8'
+  features.hf.line_search_steps: '20'
+  features.hf.max_cg: '30'
+  features.hf.precond_cases: '256'
+  features.hf.precond_exponent: '0.75'
+  features.hf.warm_decay: '0.95'
+  features.hf.weight_decay: 2e-05
+  features.hidden: '[1000, 500, 250]'
+  features.init: sparse
+  features.linear_code: 'True'
+  features.n_features: '25'
+  features.optimizer: adam
+  features.record_sequences: '2'
+  features.som.cols: '5'
+  features.som.iterations: '30'
+  features.som.rows: '5'
+  features.som.sigma_end: '0.5'
+  features.som.sigma_start: '0.0'
+  features.time_budget_s: '0.0'
+  features.tools: '[''bare'', ''I'', ''T'']'
+  goal_image: None
+  mtrnn.body_epochs: '20000'
+  mtrnn.body_motions: own
+  mtrnn.fast: '60'
+  mtrnn.feedback: '0.5'
+  mtrnn.lr: '0.001'
+  mtrnn.pb: '5'
+  mtrnn.pb_epochs: '2000'
+  mtrnn.pb_lr: '0.01'
+  mtrnn.pb_tools: '[''bare'', ''I'', ''T'']'
+  mtrnn.prefix_steps: '5'
+  mtrnn.recognition_epochs: '1000'
+  mtrnn.recognize_tools: '[''L'', ''J'', ''Y'', ''C'']'
+  mtrnn.record_sequences: '2'
+  mtrnn.slow: '10'
+  mtrnn.tau_fast: '5.0'
+  mtrnn.tau_io: '2.0'
+  mtrnn.tau_slow: '70.0'
+  mtrnn.tools_cs0: shared
+  paths.cache: /work/repro-runs/cache
+  plan.batch: '100'
+  plan.iterations: '25'
+  plan.loss_steps: '1'
+  plan.lr: '0.05'
+  plan.optimise: '[''cs0'', ''pb'']'
+  plan.restarts: '4'
+  scene.arm.armature: '0.02'
+  scene.arm.damping: '0.5'
+  scene.arm.forearm_length: '0.24'
+  scene.arm.forearm_radius: '0.03'
+  scene.arm.gray: '0.8'
+  scene.arm.hand_drop: '0.1'
+  scene.arm.hand_gray: '0.85'
+  scene.arm.hand_length: '0.08'
+  scene.arm.hand_width: '0.07'
+  scene.arm.joints: '[{''name'': ''shoulder_yaw'', ''body'': ''upper_arm'', ''axis'': [0.0, 0.0, 1.0], ''range'': [-1.57,
+    0.7], ''moving'': True, ''fixed'': 0.0, ''kp'': 400.0, ''kv'': 20.0}, {''name'': ''shoulder_pitch'', ''body'': ''upper_arm'',
+    ''axis'': [0.0, -1.0, 0.0], ''range'': [-1.0, 1.5], ''moving'': False, ''fixed'': 0.0, ''kp'': 400.0, ''kv'': 20.0}, {''name'':
+    ''shoulder_roll'', ''body'': ''upper_arm'', ''axis'': [1.0, 0.0, 0.0], ''range'': [-1.2, 1.2], ''moving'': False, ''fixed'':
+    0.0, ''kp'': 400.0, ''kv'': 20.0}, {''name'': ''elbow'', ''body'': ''forearm'', ''axis'': [0.0, 0.0, 1.0], ''range'':
+    [0.0, 2.4], ''moving'': True, ''fixed'': 0.0, ''kp'': 400.0, ''kv'': 20.0}, {''name'': ''forearm_roll'', ''body'': ''forearm'',
+    ''axis'': [1.0, 0.0, 0.0], ''range'': [-1.4, 1.4], ''moving'': False, ''fixed'': 0.0, ''kp'': 400.0, ''kv'': 20.0}, {''name'':
+    ''wrist_yaw'', ''body'': ''hand'', ''axis'': [0.0, 0.0, 1.0], ''range'': [-1.2, 1.2], ''moving'': True, ''fixed'': 0.0,
+    ''kp'': 200.0, ''kv'': 10.0}, {''name'': ''wrist_pitch'', ''body'': ''hand'', ''axis'': [0.0, -1.0, 0.0], ''range'': [-0.4,
+    0.6], ''moving'': False, ''fixed'': 0.0, ''kp'': 400.0, ''kv'': 20.0}]'
+  scene.arm.link_mass: '[2.0, 1.2, 0.4]'
+  scene.arm.shoulder: '[0.0, -0.2, 0.13]'
+  scene.arm.upper_arm_length: '0.28'
+  scene.arm.upper_arm_radius: '0.035'
+  scene.camera.fovy: '36.0'
+  scene.camera.height: '24'
+  scene.camera.pos: '[0.42, -0.145, 1.0]'
+  scene.camera.supersample: '4'
+  scene.camera.target: '[0.5, -0.145, 0.0]'
+  scene.camera.width: '32'
+  scene.desk.center: '[0.45, -0.1]'
+  scene.desk.floor_z: '-0.75'
+  scene.desk.gray: '0.4'
+  scene.desk.half_size: '[0.6, 0.85]'
+  scene.desk.thickness: '0.04'
+  scene.object.friction: '0.5'
+  scene.object.gray: '1.0'
+  scene.object.height: '0.08'
+  scene.object.mass: '0.15'
+  scene.object.pos: '[0.54, -0.12]'
+  scene.object.radius: '0.04'
+  scene.physics.cone: elliptic
+  scene.physics.integrator: implicitfast
+  scene.physics.timestep: '0.002'
+  split.heldout_fraction: '0.1'
+  tool.gray: '0.0'
+  tool.height: '0.04'
+  tool.mass: '0.1'
+  tool.name: T
+  tool.segments: '[{''length'': 0.14, ''width'': 0.042, ''x'': 0.0, ''y'': 0.0, ''angle'': 0.0}, {''length'': 0.16, ''width'':
+    0.042, ''x'': 0.14, ''y'': -0.08, ''angle'': 90.0}]'
+  tool.thickness: '0.03'
+  tracking.artifact_location: None
+  tracking.contact_sheet_sequences: '8'
+  tracking.experiment: tba
+  tracking.record_sequences: '4'
+  tracking.uri: sqlite:////work/repro-runs/mlflow.db
+per_run:
+  fig10_12 dnn seed 0 (03b781f8c094462e9227f0649cbaae73):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: features
+  fig10_12 dnn seed 1 (13a255d2247149ee92e0da6d3ccf6e19):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: features
+  fig10_12 dnn seed 2 (c66e8190f1d24fb9abb7e08d4cdbbe3d):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
+    stage: features
+  fig10_12 som seed 0 (8023c854530d4bb490a30c1b6628371a):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: som
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: features
+  fig10_12 som seed 1 (4f4b0fb9b4194974a5994bfc087eb221):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: som
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: features
+  fig10_12 som seed 2 (f3a5ef995617437da08fa956a32a01fc):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: som
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
+    stage: features
+  fig13 dnn seed 0 (8953e0dfb4db49079840d4f75c2c3707):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig13
+    features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: tools
+  fig13 dnn seed 1 (ce18cb9758ca4de6b8227973fddb2377):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig13
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: tools
+  fig13 dnn seed 2 (6eb33bdcefd341529a25be6a05c464bf):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig13
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
+    stage: tools
+  fig14 dnn seed 0 (14a280a52b794e49a00188278da8cbb3):
+    babble.select: contact
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig14
+    features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: tools
+  fig14 dnn seed 1 (86ce7b7c9e284675a4ab025b92077a33):
+    babble.select: contact
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig14
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: tools
+  fig14 dnn seed 2 (aa6909c0f35a4cb9bb63af86e95a200c):
+    babble.select: contact
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig14
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
+    stage: tools
+  fig15_16 dnn seed 0 (896c4f6f21dd46ab8d64e4e7e7ca8014):
+    babble.select: contact
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig15_16
+    features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: tools
+  fig15_16 dnn seed 1 (3e7874a318314fe4920317342505c423):
+    babble.select: contact
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig15_16
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: tools
+  fig15_16 dnn seed 2 (7ec641d72f844013b709cf411c5be940):
+    babble.select: contact
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig15_16
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
+    stage: tools
+  fig17 dnn seed 0 (88041904cb1e4192b4f463f07d56a2ce):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: evaluate
+  fig17 dnn seed 1 (0ec944d931924391b1c353254fb204f9):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: evaluate
+  fig17 dnn seed 2 (d8d909f89bd1478cad835bf269b30949):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
+    stage: evaluate
+  fig17 som seed 0 (6c5ebc5b8cd2498799e478e5a70c6940):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: som
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: evaluate
+  fig17 som seed 1 (47eb741d9b3e4da2ad37d4d633631154):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: som
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: evaluate
+  fig17 som seed 2 (b6dddb6ddad74120b315dac616b839d9):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: som
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
+    stage: evaluate
+  fig18_22 dnn seed 0 (eb0a97b43a4a415597bcc7bd1935426c):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.18]'
+    eval.object_spread: '[0.0, 0.0]'
+    eval.tools: '[''T'', ''L'', ''Y'']'
+    experiment_name: fig18_22
+    features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: evaluate
+  fig18_22 dnn seed 1 (ec544f767cf64ae0b34da44d99d11d0d):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.18]'
+    eval.object_spread: '[0.0, 0.0]'
+    eval.tools: '[''T'', ''L'', ''Y'']'
+    experiment_name: fig18_22
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: evaluate
+  fig18_22 dnn seed 2 (28d4d81cc5cf4f75acbd74be05185170):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.18]'
+    eval.object_spread: '[0.0, 0.0]'
+    eval.tools: '[''T'', ''L'', ''Y'']'
+    experiment_name: fig18_22
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
+    stage: evaluate
+  fig23 dnn seed 0 (e1999c63dccf4cd1a60d16a2d779bbad):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig23
+    features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: evaluate
+  fig23 dnn seed 1 (4940af4f4f1e49249a9f459720ce2f98):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig23
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: evaluate
+  fig23 dnn seed 2 (959b16eb492d4615b27fa21cbaa81a3d):
+    babble.select: all
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig23
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
+    stage: evaluate
