@@ -18,14 +18,11 @@ import sys
 import time
 from pathlib import Path
 
+from tba.sweep import clock
+
 SWEEPS_DIR = Path(__file__).resolve().parent.parent / "sweeps"
 # dnn_vs_som first: it computes every upstream stage that paper_dnn then reuses
 SWEEPS = ("dnn_vs_som", "paper_dnn")
-
-
-def _clock(seconds: float) -> str:
-    m, s = divmod(int(round(seconds)), 60)
-    return f"{m}m{s:02d}s"
 
 
 def tba(*args: str) -> None:
@@ -49,12 +46,12 @@ def main(argv: list[str] | None = None) -> None:
         for sweep in SWEEPS:
             print(f"[reproduce] seed {seed} ({i + 1}/{len(seeds)}): sweep {sweep}", flush=True)
             tba("-m", "--config-dir", str(SWEEPS_DIR), "--config-name", sweep, f"seed={seed}", *args.overrides)
-        print(f"[reproduce] seed {seed} done in {_clock(time.monotonic() - t_seed)} "
-              f"(total {_clock(time.monotonic() - t0)})", flush=True)
+        print(f"[reproduce] seed {seed} done in {clock(time.monotonic() - t_seed)} "
+              f"(total {clock(time.monotonic() - t0)})", flush=True)
     if not args.no_report:
         seed_list = "[" + ",".join(map(str, seeds)) + "]"
         tba("stage=report", f"report.name={args.name}", f"report.seeds={seed_list}", *args.overrides)
-    print(f"[reproduce] done in {_clock(time.monotonic() - t0)}", flush=True)
+    print(f"[reproduce] done in {clock(time.monotonic() - t0)}", flush=True)
 
 
 if __name__ == "__main__":

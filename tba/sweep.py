@@ -27,7 +27,8 @@ def job_count(config: DictConfig) -> int:
     return math.prod(lengths.values())
 
 
-def _clock(seconds: float) -> str:
+def clock(seconds: float) -> str:
+    """6m30s, or 1h02m05s past an hour."""
     m, s = divmod(int(round(seconds)), 60)
     return f"{m // 60}h{m % 60:02d}m{s:02d}s" if m >= 60 else f"{m}m{s:02d}s"
 
@@ -56,8 +57,8 @@ class Progress(Callback):
             return
         num = int(config.hydra.job.num)
         took = time.monotonic() - self.started.get(num, time.monotonic())
-        print(f"[sweep] job {num + 1}/{self.total or '?'} {job_return.status.name.lower()} in {_clock(took)}: "
+        print(f"[sweep] job {num + 1}/{self.total or '?'} {job_return.status.name.lower()} in {clock(took)}: "
               f"{config.hydra.job.override_dirname}", flush=True)
 
     def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
-        print(f"[sweep] all {self.total} jobs done in {_clock(time.monotonic() - self.t0)}", flush=True)
+        print(f"[sweep] all {self.total} jobs done in {clock(time.monotonic() - self.t0)}", flush=True)

@@ -19,6 +19,7 @@ import pandas as pd
 from scipy import stats as sps
 
 from tba.model import pb as pb_analysis
+from tba.stages.evaluate import metric_prefix  # how evaluate names a method's metrics
 
 TOOLS = ("bare", "I", "T", "L", "J", "Y", "C")
 TRAINED, UNSEEN = ("bare", "I", "T"), ("L", "J", "Y", "C")
@@ -44,10 +45,6 @@ def over_seeds(values) -> tuple[float, float, float]:
         return m, float("nan"), float("nan")
     half = float(sps.t.ppf(0.975, len(v) - 1) * v.std(ddof=1) / np.sqrt(len(v)))
     return m, m - half, m + half
-
-
-def metric_prefix(method: str) -> str:
-    return "eval" if method == "plan" else f"eval.{method}"
 
 
 # --------------------------------------------------------------------------- numbers per seed

@@ -117,9 +117,8 @@ def select(df: pd.DataFrame, report) -> Selection:
     return Selection(primary, df, seeds, sorted(primary.commit.unique()), scales[0], missing, notes)
 
 
-def descendants(runs: pd.DataFrame, run_id: str) -> pd.DataFrame:
-    """The runs nested (at any depth) under `run_id`."""
-    children = runs.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
+def descendants(runs: pd.DataFrame, run_id: str, children: dict[str, list[str]]) -> pd.DataFrame:
+    """The runs nested (at any depth) under `run_id`; `children` maps a run to its own."""
     out, todo = [], list(children.get(run_id, []))
     while todo:
         r = todo.pop()
@@ -133,9 +132,10 @@ def stage_times(sel: Selection) -> pd.DataFrame:
     per seed; and each seed's whole time (the sum of its jobs' runs)."""
     runs = sel.runs
     child_time = runs.groupby("tags.mlflow.parentRunId").seconds.sum()
+    children = runs.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
     rows = []
     for _, p in sel.primary.iterrows():
-        job = pd.concat([runs[runs.run_id == p.run_id], descendants(runs, p.run_id)])
+        job = pd.concat([runs[runs.run_id == p.run_id], descendants(runs, p.run_id, children)])
         for _, r in job.iterrows():
             own = r.seconds - child_time.get(r.run_id, 0.0)
             rows.append({"seed": int(p.seed), "job": f"{p.experiment} {p.features}", "stage": r["tags.tba.stage"],
