@@ -38,6 +38,9 @@ def _main(cfg: DictConfig) -> None:
 
 
 def main() -> None:
+    # a line as it happens, to a terminal or a log file alike (block buffering holds a long
+    # stage's lines until it exits)
+    sys.stdout.reconfigure(line_buffering=True)
     register_configs()
     _main()
 

@@ -55,6 +55,13 @@ class ToolsCs0(str, Enum):
     learn = "learn"  # each sequence's own Cs(0), fitted next to its PB
 
 
+class PlanSpace(str, Enum):
+    """What the goal-image planner searches."""
+
+    motion = "motion"  # the motion itself: CEM over babbling's via-poses, outcomes from the forward model
+    cs0 = "cs0"  # the paper's: BPTT on Cs(0) and PB through the closed loop, the motion generated from them
+
+
 class BodyMotions(str, Enum):
     own = "own"  # its own bare-hand babbling (babble.motions=body), disjoint from the tools' motions
     shared = "shared"  # the tools' bare-hand data set
@@ -267,13 +274,36 @@ class MTRNNConfig:
     fast: int = 60  # fast-context neurons Cf (assumed: 28 + 60 + 10 = the paper's 98)
     slow: int = 10  # slow-context neurons Cs (assumed)
     pb: int = 5  # parametric-bias nodes (paper)
-    tau_io: float = 2.0  # time constants in steps (assumed)
-    tau_fast: float = 5.0  # (assumed)
+    # time constants in steps (assumed: the paper's are lost). IO and Cf at 1 follow the input
+    # within a step: at 2 and 5 (`mtrnn=paper`) the forward model's held-out feature error was
+    # 0.0115 against 0.0077 (mean training sequence 0.0134; 5,000 epochs, docs/method.md)
+    tau_io: float = 1.0
+    tau_fast: float = 1.0  # (assumed, as above)
     tau_slow: float = 70.0  # (assumed)
-    feedback: float = 0.5  # training feedback rate a, 0 <= a < 1 (assumed); generation is closed loop, a = 1
-    lr: float = 1e-3  # Adam, body weights and Cs(0)
+    # training feedback rate a of the joint units (0 <= a < 1, assumed), and of every IO unit
+    # when feedback_features is null (the paper's training, `mtrnn=paper`); generation is closed loop
+    feedback: float = 0.5
+    # training feedback rate of the feature units: 1 trains them closed loop, as the model is
+    # used (planning predicts images it never sees); null: mtrnn.feedback (the paper)
+    feedback_features: Optional[float] = 1.0
+    # loss weight of each joint unit against a feature unit's 1: the 3 joints, which are what
+    # gets executed, count as much as the 25 features together (paper: 1)
+    joint_weight: float = 8.0
+    # L2 prior on the trained Cs(0) potentials (loss + cs0_penalty * mean Cs(0)^2): keeps Cs(0)
+    # from storing each sequence's outcome, so the features must follow the joints (paper: 0)
+    cs0_penalty: float = 0.0
+    # body model selection: this share of the body's training sequences is set aside, never
+    # trained on, and the weights kept are those whose forward-model error on it is lowest,
+    # scored every select_every epochs (0: no selection, the last epoch's weights; paper)
+    validation_fraction: float = 0.1
+    select_every: int = 500  # epochs between the selection scores (0: no selection)
+    select_recognition_epochs: int = 200  # recognition of the set-aside motions' Cs(0) at each selection score
+    lr: float = 3e-3  # Adam, body weights and Cs(0) (paper training, `mtrnn=paper`: 1e-3, assumed)
     pb_lr: float = 1e-2  # Adam, PB values and weights, and recognition
-    body_epochs: int = 3000  # full-batch BPTT epochs, body phase
+    body_epochs: int = 3000  # BPTT updates, body phase: full-batch epochs, or mini-batches of body_batch
+    # sequences per body update; 0: every training sequence (full batch, the paper's). A fixed
+    # batch makes an update cost the same however much babbling there is (mtrnn.body_sequences)
+    body_batch: int = 0
     pb_epochs: int = 2000  # tools phase
     recognition_epochs: int = 1000  # recognition of Cs(0) / PB with every weight fixed
     prefix_steps: int = 5  # held-out scores: recognise from this many steps, predict the rest closed loop
@@ -281,6 +311,9 @@ class MTRNNConfig:
     # the body learns from its own bare-hand babbling (own), so that PB is fitted on motions it
     # never trained on for every tool, the bare hand included; or from the tools' bare-hand set (shared)
     body_motions: BodyMotions = BodyMotions.own
+    # how many bare-hand sequences the body babbles and learns from (body_motions=own), shared
+    # evenly among the initial poses; null: babble.sequences_per_pose per pose (paper: 150)
+    body_sequences: Optional[int] = None
     pb_tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])  # trained PB (paper)
     recognize_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # PB by recognition
     seed: int = II("seed")  # initial weights; follows the top-level seed unless set
@@ -322,9 +355,16 @@ class PathsConfig:
 # --------------------------------------------------------------------------- planning and evaluation
 @dataclass
 class PlanConfig:
-    """The goal-image planner (tba/model/plan.py): BPTT on Cs(0) and PB, every weight fixed."""
+    """The goal-image planner (tba/model/plan.py), every weight fixed."""
 
-    # Adam steps per goal: few on purpose. Tuned on goals of another seed (2000003): more
+    # motion: CEM over the babbling family's via-poses through the forward model (evaluated
+    # beside the paper's planner, method `paper`); cs0: the paper's planner alone, as `plan`
+    space: PlanSpace = PlanSpace.motion
+    candidates: int = 64  # motion: candidate motions per CEM iteration, per goal
+    cem_iterations: int = 4  # motion: CEM iterations (the first is random shooting)
+    elite: int = 8  # motion: the best candidates the next iteration's Gaussian is fitted to
+
+    # cs0 planner: Adam steps per goal, few on purpose. Tuned on goals of another seed (2000003): more
     # steps fit the model's prediction ever better and the executed outcome worse (300: success
     # within 4 px 0.35 for T, L, bare together, 25: 0.42), the model being the weak link
     iterations: int = 25
@@ -332,6 +372,9 @@ class PlanConfig:
     restarts: int = 4  # starting points per goal, the best kept (assumed; GLean-style)
     optimise: list[str] = field(default_factory=lambda: ["cs0", "pb"])  # what BPTT changes: cs0 and/or pb
     loss_steps: int = 1  # the last this many predicted frames must match the goal (1: the final one)
+    # weight of the prior that keeps Cs(0) and PB near the values training produced (a squared
+    # z-score per dimension, tba/model/plan.py); 0: free search (the paper)
+    prior: float = 0.0
     batch: int = 100  # goals planned at once (one batch of batch x restarts rollouts)
 
 

@@ -92,12 +92,18 @@ RANGES: dict[str, Range] = {
     # MTRNN
     "mtrnn.fast": AT_LEAST_1, "mtrnn.slow": AT_LEAST_1, "mtrnn.pb": AT_LEAST_1,
     "mtrnn.tau_io": Range(1.0), "mtrnn.tau_fast": Range(1.0), "mtrnn.tau_slow": Range(1.0),
-    "mtrnn.feedback": Range(0.0, 1.0, hi_open=True), "mtrnn.lr": POSITIVE, "mtrnn.pb_lr": POSITIVE,
+    "mtrnn.feedback": Range(0.0, 1.0, hi_open=True), "mtrnn.feedback_features": UNIT,
+    "mtrnn.joint_weight": POSITIVE, "mtrnn.cs0_penalty": NON_NEGATIVE,
+    "mtrnn.validation_fraction": Range(0.0, 1.0, hi_open=True), "mtrnn.select_every": NON_NEGATIVE,
+    "mtrnn.select_recognition_epochs": AT_LEAST_1, "mtrnn.body_sequences": AT_LEAST_1,
+    "mtrnn.body_batch": NON_NEGATIVE,
+    "mtrnn.lr": POSITIVE, "mtrnn.pb_lr": POSITIVE,
     "mtrnn.body_epochs": AT_LEAST_1, "mtrnn.pb_epochs": AT_LEAST_1, "mtrnn.recognition_epochs": AT_LEAST_1,
     "mtrnn.prefix_steps": AT_LEAST_1, "mtrnn.seed": NON_NEGATIVE, "mtrnn.record_sequences": NON_NEGATIVE,
     # planning and evaluation
     "plan.iterations": NON_NEGATIVE, "plan.lr": POSITIVE, "plan.restarts": AT_LEAST_1, "plan.loss_steps": AT_LEAST_1,
-    "plan.batch": AT_LEAST_1, "eval.object_spread.*": NON_NEGATIVE, "eval.radii.*": POSITIVE,
+    "plan.batch": AT_LEAST_1, "plan.prior": NON_NEGATIVE, "plan.candidates": AT_LEAST_1,
+    "plan.cem_iterations": AT_LEAST_1, "plan.elite": AT_LEAST_1, "eval.object_spread.*": NON_NEGATIVE, "eval.radii.*": POSITIVE,
     "eval.headline_radii.*": POSITIVE, "eval.shoot_budgets.*": AT_LEAST_1, "eval.oracle_candidates": NON_NEGATIVE,
     "eval.oracle_goals_per_tool": NON_NEGATIVE, "eval.example_goals": NON_NEGATIVE,
     "eval.goal_seed": NON_NEGATIVE, "eval.goals_per_tool": AT_LEAST_1, "eval.min_displacement_px": NON_NEGATIVE,
@@ -193,6 +199,15 @@ def check_mtrnn(cfg) -> None:
     if m.prefix_steps > cfg.babble.samples - 2:
         raise ConfigError(f"mtrnn.prefix_steps={m.prefix_steps} leaves nothing to predict in sequences of "
                           f"babble.samples={cfg.babble.samples}: it must be at most babble.samples - 2")
+    if m.body_sequences is not None:
+        poses = len(cfg.babble.initial_poses)
+        if m.body_motions != "own":
+            raise ConfigError(f"mtrnn.body_sequences={m.body_sequences} sets the body's own babbling, but "
+                              f"mtrnn.body_motions={getattr(m.body_motions, 'value', m.body_motions)} learns from the tools' set: use "
+                              f"mtrnn.body_motions=own or leave mtrnn.body_sequences null")
+        if m.body_sequences % poses:
+            raise ConfigError(f"mtrnn.body_sequences={m.body_sequences} does not divide among the {poses} initial "
+                              f"poses (babble.initial_poses): use a multiple of {poses}")
     if not m.pb_tools:
         raise ConfigError("mtrnn.pb_tools is empty: name the tools whose sequences train the PB weights")
 

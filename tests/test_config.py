@@ -13,8 +13,9 @@ from omegaconf import OmegaConf
 from tba.config import CONF_DIR, Config, ConfigError
 from tba.validate import numeric_leaves, rule_for, validate
 
-# groups whose option files describe one choice each; scale (and experiment) files override
-DESCRIBING = ("scene", "tool", "babble", "features", "mtrnn")
+# groups whose option files describe one choice each; scale (and experiment) files override,
+# and so do mtrnn's variants (`mtrnn=paper`: the paper's training over the schema's defaults)
+DESCRIBING = ("scene", "tool", "babble", "features")
 
 
 def _leaves(d, prefix=""):
@@ -92,6 +93,10 @@ BAD = [
     (["mtrnn.prefix_steps=9"], r"mtrnn\.prefix_steps=9 leaves nothing to predict"),
     (["mtrnn.feedback=1.0"], r"mtrnn\.feedback must be >= 0 and < 1"),
     (["mtrnn.fast=0"], r"mtrnn\.fast must be >= 1"),
+    (["mtrnn.body_sequences=7"], r"mtrnn\.body_sequences=7 does not divide among the 2 initial poses"),
+    (["mtrnn.body_sequences=8", "mtrnn.body_motions=shared"], r"mtrnn\.body_sequences=8 sets the body's own babbling"),
+    (["mtrnn.joint_weight=0"], r"mtrnn\.joint_weight must be > 0"),
+    (["plan.elite=0"], r"plan\.elite must be >= 1"),
     (["babble.pose_low=[-2.0,0.4,-1.0]"], r"babble pose range \[-2.0, 0.2\] of shoulder_yaw leaves its joint range"),
     (["babble.initial_poses=[[0.0,1.0]]"], r"babble\.initial_poses\[0\] has 2 values"),
     (["babble.sample_period_s=0.015"], r"babble\.sample_period_s=0\.015 must be a whole number"),
@@ -131,6 +136,7 @@ EXPERIMENTS = {  # experiment -> what it must set
     "fig17": {"stage": "evaluate"},
     "fig18_22": {"stage": "evaluate", "eval.object_offset": [0.0, 0.18]},
     "fig23": {"stage": "evaluate"},
+    "babble_amount": {"stage": "evaluate"},
 }
 
 

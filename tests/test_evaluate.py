@@ -42,7 +42,7 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     run = client.get_run(st.run.run_id)
     assert run.info.status == "FINISHED"
     m = run.data.metrics
-    names = ["plan", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"]
+    names = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"]
     for tool in TOOLS + ["all"]:
         for method in names:
             p = evaluate_stage.metric_prefix(method)
@@ -71,7 +71,7 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
 def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
     cfg, st = evaluated
     table, m = _table(cfg, st), st.metrics
-    assert set(table.method) == {"plan", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"}
+    assert set(table.method) == {"plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"}
     for (method, tool), g in table.groupby(["method", "tool"]):
         k = f"{evaluate_stage.metric_prefix(method)}.success.{tool}.r2"
         assert m[k] == pytest.approx((g.error_px <= 2).mean())
@@ -106,19 +106,58 @@ def test_the_outcome_is_read_from_the_simulator_not_from_the_model(evaluated):
     assert not np.array_equal(final["plan"], final["none"])  # the planned motions did move something
 
 
-def test_planning_lowers_the_planning_loss_on_real_goals(evaluated):
-    cfg, _ = evaluated
+def _tool_goals(cfg, tool: str):
+    """(generated arrays, rows of `tool`, the planners' arguments for its goals)."""
     gen = generate_stage.run(cfg, quiet=True)
     a = gen.arrays
     kn = generate_stage.known(cfg, gen.tools, None, TOOLS)
-    sel = a["tool"] == "T"
-    args = (gen.tools.model, kn, "T", a["start_frame"][sel], a["goal_features"][sel], a["goal_joints"][sel, 0])
+    sel = a["tool"] == tool
+    return a, sel, (gen.tools.model, kn, tool, a["start_frame"][sel], a["goal_features"][sel], a["goal_joints"][sel, 0])
+
+
+def test_planning_lowers_the_planning_loss_on_real_goals(evaluated):
+    cfg, _ = evaluated
+    a, sel, args = _tool_goals(cfg, "T")
     cfg0 = cfg.copy()
     cfg0.plan.iterations = 0
     before, _, _ = generate_stage.plan_goals(cfg0, *args)
     after, _, _ = generate_stage.plan_goals(cfg, *args)
     assert after["loss"].mean() < before["loss"].mean()
-    assert np.allclose(after["loss"], a["plan.loss"][sel], rtol=1e-4, atol=1e-7)  # the stored plan is this one
+    # the paper's planner, stored as method `paper` beside the motion planner
+    assert np.allclose(after["loss"], a["paper.loss"][sel], rtol=1e-4, atol=1e-7)
+
+
+def test_the_motion_planner_is_reproduced_and_beats_its_own_first_random_draw(evaluated):
+    cfg, _ = evaluated
+    a, sel, args = _tool_goals(cfg, "T")
+    args = (*args, generate_stage.candidate_seeds(cfg, TOOLS.index("T"), a["episode"][sel]))
+    again, steps, _ = generate_stage.plan_motions(cfg, *args)
+    assert np.allclose(again["loss"], a["plan.loss"][sel], rtol=1e-4, atol=1e-7)  # the stored plan is this one
+    assert np.allclose(again["samples"], a["plan.samples"][sel], atol=1e-5)
+    cfg1 = cfg.copy()
+    cfg1.plan.cem_iterations = 1  # random shooting: the first iteration alone
+    first, _, _ = generate_stage.plan_motions(cfg1, *args)
+    assert (again["loss"] <= first["loss"] + 1e-7).all() and again["loss"].mean() < first["loss"].mean()
+    assert steps == cfg.plan.cem_iterations * cfg.plan.candidates * (cfg.babble.samples - 1)
+
+
+def test_the_chain_metrics_are_the_medians_of_the_per_goal_table(evaluated):
+    cfg, st = evaluated
+    plan = _table(cfg, st).query("method == 'plan'")
+    m = st.metrics
+    d = lambda u, v, u2, v2: np.hypot(plan[u] - plan[u2], plan[v] - plan[v2])  # noqa: E731
+    # each link's distance from the positions in the table, computed here again
+    assert np.allclose(plan.chain_features_px, d("goal_read_u", "goal_read_v", "goal_u", "goal_v"), atol=1e-4)
+    assert np.allclose(plan.chain_fidelity_px, d("own_motion_pred_u", "own_motion_pred_v", "goal_u", "goal_v"), atol=1e-4)
+    assert np.allclose(plan.chain_fidelity_start_px, d("start_u", "start_v", "goal_u", "goal_v"), atol=1e-4)
+    assert np.allclose(plan.chain_consistency_px, d("plan_pred_u", "plan_pred_v", "achieved_u", "achieved_v"), atol=1e-4)
+    assert np.allclose(plan.chain_consistency_start_px, d("start_u", "start_v", "achieved_u", "achieved_v"), atol=1e-4)
+    for tool, g in [*plan.groupby("tool"), ("all", plan)]:
+        for link, base in (("features", "chain_features_usual_px"), ("fidelity", "chain_fidelity_start_px"),
+                           ("consistency", "chain_consistency_start_px")):
+            assert m[f"eval.chain.{link}_px.{tool}"] == pytest.approx(np.median(g[f"chain_{link}_px"]))
+            assert m[f"eval.chain.{link}_baseline_px.{tool}"] == pytest.approx(np.median(g[base]))
+        assert m[f"eval.chain.fidelity_feature_mse.{tool}"] == pytest.approx(g.chain_fidelity_feature_mse.mean())
 
 
 def test_replaying_a_goal_episode_from_its_samples_reaches_its_goal(make_cfg):

@@ -11,11 +11,11 @@ from tba.model import checkpoint, fit, recognition
 from tba.model import pb as pb_analysis
 from tba.model.mtrnn import MTRNN, Sizes, connectivity, prediction_loss
 
-TINY = Sizes(io=2, fast=1, slow=1, pb=1, tau_io=2.0, tau_fast=5.0, tau_slow=70.0)
+TINY = Sizes(io=2, joints=1, fast=1, slow=1, pb=1, tau_io=2.0, tau_fast=5.0, tau_slow=70.0)
 
 
 def sizes(io: int, fast: int, slow: int, pb: int, tau_slow: float = 70.0) -> Sizes:
-    return Sizes(io=io, fast=fast, slow=slow, pb=pb, tau_io=2.0, tau_fast=5.0, tau_slow=tau_slow)
+    return Sizes(io=io, joints=min(3, io - 1), fast=fast, slow=slow, pb=pb, tau_io=2.0, tau_fast=5.0, tau_slow=tau_slow)
 
 
 def sig(x):

@@ -178,7 +178,9 @@ def test_the_body_key_is_built_from_what_determines_the_body_only(make_cfg):
     for later in ("mtrnn.pb_epochs=7", "mtrnn.recognize_tools=[L]", "mtrnn.tools_cs0=learn", "tracking.record_sequences=1",
                   "features.eval_tools=[C]", "mtrnn.record_sequences=0", "babble.workers=2"):
         assert body_stage.cache_key(make_cfg("stage=tools", later)) == base, later
-    for own in ("mtrnn.fast=7", "split.seed=3", "babble.select=contact", "seed=1", "features.adam.epochs=4"):
+    for own in ("mtrnn.fast=7", "split.seed=3", "babble.select=contact", "seed=1", "features.adam.epochs=4",
+                "mtrnn.joint_weight=2", "mtrnn.feedback_features=0.5", "mtrnn.body_sequences=8", "mtrnn.body_batch=2",
+                "mtrnn.select_every=10"):
         assert body_stage.cache_key(make_cfg("stage=tools", own)) != base, own
 
 

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import torch
 
 from tba.model import plan as planner
 from tba.model.mtrnn import MTRNN, Sizes
 
-SIZES = Sizes(io=6, fast=10, slow=4, pb=2, tau_io=2.0, tau_fast=5.0, tau_slow=10.0)
+SIZES = Sizes(io=6, joints=2, fast=10, slow=4, pb=2, tau_io=2.0, tau_fast=5.0, tau_slow=10.0)
 STEPS = 12
 
 
@@ -113,3 +114,42 @@ def test_a_nan_in_a_goal_is_refused():
     goal[1, 0] = float("nan")
     with pytest.raises(ValueError, match="NaN"):
         planner.plan(model, start, goal, STEPS, 2, 0.05, torch.zeros(1, 2, SIZES.slow), torch.zeros(1, 2, SIZES.pb))
+
+
+def test_the_prior_keeps_a_planned_cs0_within_the_training_range():
+    """A goal reachable only from a Cs(0) far outside what training produced: free search goes
+    there, the prior holds the plan within the training values' range."""
+    model, start, _ = _model_and_goals(8)
+    gen = torch.Generator().manual_seed(9)
+    trained_cs0 = 0.3 * torch.randn(200, SIZES.slow, generator=gen)  # what training left
+    far = 4.0 + torch.rand(8, SIZES.slow, generator=gen)  # the goals' Cs(0), > 10 sd away
+    with torch.no_grad():
+        goal = model(start[:, None], far, torch.zeros(8, SIZES.pb), 1.0, STEPS)[:, -1, :4]
+    zeros = (torch.zeros(1, 8, SIZES.slow), torch.zeros(1, 8, SIZES.pb))
+    prior = planner.Prior.of(trained_cs0, torch.zeros(200, SIZES.pb), weight=1.0)
+    free = planner.plan(model, start, goal, STEPS, 300, 0.05, *zeros, optimise=("cs0",))
+    held = planner.plan(model, start, goal, STEPS, 300, 0.05, *zeros, optimise=("cs0",), prior=prior)
+    lo, hi = trained_cs0.min(0).values, trained_cs0.max(0).values
+    inside = lambda c: ((c >= lo) & (c <= hi)).float().mean().item()  # noqa: E731
+    assert inside(held.cs0) > 0.9, inside(held.cs0)
+    assert inside(free.cs0) < 0.5, inside(free.cs0)
+
+
+def test_cem_over_the_motion_finds_a_planted_motion_better_than_its_first_random_draw():
+    model, start, _ = _model_and_goals(6)
+    rng = np.random.default_rng(0)
+    low, high = np.zeros((2, 2)), np.ones((2, 2))  # two via-poses of the 2 joints
+
+    def motions(poses):  # (R, P, J) -> (R, STEPS + 1, J): hold each via-pose for half the steps
+        return np.repeat(poses, [STEPS // 2 + 1, STEPS // 2], axis=1).astype(np.float32)
+
+    planted = rng.uniform(low, high, size=(6, 2, 2))
+    cs0, pb = torch.zeros(6, SIZES.slow), torch.zeros(6, SIZES.pb)
+    start = start.clone()
+    start[:, 4:] = torch.from_numpy(planted[:, 0]).float()  # the motion's first sample is the start's joints
+    with torch.no_grad():
+        goal = planner.follow(model, start, torch.from_numpy(motions(planted)), cs0, pb)[:, -1, :4]
+    _, first, _ = planner.cem(model, start, goal, motions, low, high, cs0, pb, 32, 1, 4, np.random.default_rng(1))
+    _, loss, steps = planner.cem(model, start, goal, motions, low, high, cs0, pb, 32, 6, 4, np.random.default_rng(1))
+    assert (loss <= first).all() and np.median(loss) < 0.2 * np.median(first), (loss, first)
+    assert steps == 6 * 32 * STEPS

@@ -34,7 +34,8 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=50)
     args = ap.parse_args()
     B, T = args.batch, args.steps
-    sizes = Sizes()
+    # the default body's sizes (tba/config.py, MTRNNConfig): 25 features + 3 joints
+    sizes = Sizes(io=28, joints=3, fast=60, slow=10, pb=5, tau_io=1.0, tau_fast=1.0, tau_slow=70.0)
     gen = torch.Generator().manual_seed(0)
     teacher = torch.rand(B, T + 1, sizes.io, generator=gen)
     cs0 = torch.zeros(B, sizes.slow, requires_grad=True)

@@ -21,9 +21,16 @@ def babbling_motions(babble, initial: np.ndarray, n: int, rng: np.random.Generat
     along quintic legs through babble.random_poses poses uniform in [pose_low, pose_high],
     sampled every babble.sample_period_s (the servo's set-points at the sample times)."""
     low, high = np.array(babble.pose_low, float), np.array(babble.pose_high, float)
-    P, T = babble.random_poses, babble.samples
-    points = np.concatenate([np.broadcast_to(np.asarray(initial, float), (n, 1, len(low))),
-                             rng.uniform(low, high, size=(n, P, len(low)))], axis=1)  # (n, P + 1, J)
+    return through_poses(babble, initial, rng.uniform(low, high, size=(n, babble.random_poses, len(low))))
+
+
+def through_poses(babble, initial: np.ndarray, poses: np.ndarray) -> np.ndarray:
+    """(n, T, J) joint samples (rad) of the motions from `initial` ((J,), or (n, J): one per
+    motion) along quintic legs through poses (n, P, J), sampled as babbling samples them."""
+    n, P, J = poses.shape
+    T = babble.samples
+    start = np.broadcast_to(np.asarray(initial, float), (n, J))[:, None]  # (n, 1, J)
+    points = np.concatenate([start, poses], axis=1)  # (n, P + 1, J)
     t = np.arange(T) * babble.sample_period_s
     phase = np.clip(t / ((T - 1) * babble.sample_period_s / P), 0.0, P)  # (T,) legs done
     leg = np.minimum(phase.astype(int), P - 1)

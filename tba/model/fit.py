@@ -14,7 +14,19 @@ from typing import Callable, Iterator, Optional
 import torch
 
 from tba import progress
-from tba.model.mtrnn import MTRNN, prediction_loss
+from tba.model.mtrnn import MTRNN, Sizes, group_rates, prediction_loss
+
+
+def training_feedback(m, s: Sizes) -> torch.Tensor:
+    """(io,) the feedback rate of each IO unit in training and recognition: mtrnn.feedback on
+    the joints, mtrnn.feedback_features on the features (null: mtrnn.feedback, the paper)."""
+    features = m.feedback if m.feedback_features is None else m.feedback_features
+    return group_rates(s, features, m.feedback)
+
+
+def loss_weights(m, s: Sizes) -> torch.Tensor:
+    """(io,) the loss weight of each IO unit: 1 per feature, mtrnn.joint_weight per joint."""
+    return group_rates(s, 1.0, m.joint_weight)
 
 
 @contextmanager
@@ -38,37 +50,66 @@ def only_training(model: MTRNN, train: list[torch.Tensor]) -> Iterator[None]:
 
 
 def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, train: list[torch.Tensor],
-        feedback: float, epochs: int, lr: float, report: Optional[Callable[[dict], None]] = None,
+        feedback: float | torch.Tensor, epochs: int, lr: float, report: Optional[Callable[[dict], None]] = None,
         report_every: int = 50, steps: Optional[int] = None, label: str = "BPTT",
-        cs0_index: Optional[torch.Tensor] = None) -> list[dict]:
-    """Adam on the tensors in `train` (full batch), minimising the prediction error of the
-    first `steps` predictions (default: all T - 1).
+        cs0_index: Optional[torch.Tensor] = None, weights: Optional[torch.Tensor] = None,
+        cs0_penalty: float = 0.0, score: Optional[Callable[[], float]] = None, score_every: int = 0,
+        batch: int = 0, seed: int = 0) -> list[dict]:
+    """Adam on the tensors in `train` (full batch), minimising the (unit-`weights`ed) prediction
+    error of the first `steps` predictions (default: all T - 1), plus `cs0_penalty` times the
+    mean squared Cs(0) potential when Cs(0) is trained (a prior that keeps Cs(0) from storing
+    each sequence's answer).
 
     teacher (B, T, io); pb (B, pb) and cs0 (B, slow), or with `cs0_index` (B,) cs0 (M, slow)
     shared by the rows that index the same entry, are updated in place when listed.
-    Returns the learning curve [{step, seconds, loss}].
+    With `score` (lower is better, e.g. a validation error) every `score_every` epochs, the
+    tensors end at their best-scoring values (model selection / early stopping). With
+    0 < `batch` < B each epoch is one update on `batch` sequences drawn at random (seeded by
+    `seed`), so an epoch costs the same however much data there is.
+    Returns the learning curve [{step, seconds, loss[, score]}].
     """
     opt = torch.optim.Adam(train, lr=lr)
     curve, start = [], time.perf_counter()
+    penalise = cs0_penalty > 0 and any(cs0 is t for t in train)
+    best, best_score = None, float("inf")
     bar = progress.bar(epochs, label, unit="epoch")
+    B = len(teacher)
+    draw = torch.Generator().manual_seed(seed)
     with only_training(model, train), closing(bar):
         for epoch in range(1, epochs + 1):
             opt.zero_grad(set_to_none=True)
             rows_cs0 = cs0 if cs0_index is None else cs0[cs0_index]  # (B, slow)
-            loss = prediction_loss(model(teacher, rows_cs0, pb, feedback, steps), teacher)
-            loss.backward()
+            if 0 < batch < B:  # (batch,) the sequences of this update
+                pick = torch.randperm(B, generator=draw)[:batch].to(teacher.device)
+                x, rows_cs0, rows_pb = teacher[pick], rows_cs0[pick], pb[pick]
+            else:
+                x, rows_pb = teacher, pb
+            loss = prediction_loss(model(x, rows_cs0, rows_pb, feedback, steps), x, weights=weights)
+            total = loss + cs0_penalty * (cs0 ** 2).mean() if penalise else loss  # L + lambda |Cs(0)|^2
+            total.backward()
             opt.step()
             bar.update()
+            row = None
+            if score is not None and score_every and (epoch % score_every == 0 or epoch == epochs):
+                value = float(score())
+                row = {"step": epoch, "seconds": time.perf_counter() - start, "loss": loss.item(), "score": value}
+                if value < best_score:
+                    best_score, best = value, [t.detach().clone() for t in train]
             if epoch % report_every == 0 or epoch == epochs:
-                row = {"step": epoch, "seconds": time.perf_counter() - start, "loss": loss.item()}
+                row = row or {"step": epoch, "seconds": time.perf_counter() - start, "loss": loss.item()}
+            if row is not None:
                 curve.append(row)
                 bar.set_postfix(loss=f"{row['loss']:.5f}")
                 if report:
                     report(row)
+    if best is not None:
+        with torch.no_grad():
+            for t, b in zip(train, best):
+                t.copy_(b)
     return curve
 
 
-def mse(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float,
+def mse(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float | torch.Tensor,
         start: int = 0) -> float:
     """Prediction MSE of the whole sequence, counting predictions from step `start` on."""
     with torch.no_grad():

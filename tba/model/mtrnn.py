@@ -10,6 +10,8 @@ Forward step for neuron i (leaky integrator, logistic output):
 The inputs x(t) are the IO input and the context outputs of the previous step:
     x_io(t) = (1 - a) teacher(t) + a y_io(t-1)      (a: feedback rate; a = 1 is closed loop)
     x_c(t)  = y_c(t-1)
+The rate a is one number or one per IO unit: a = 1 on the features and 0 on the joints runs
+the model as a forward model, the motion given and the image predicted from it.
 and y_io(t) predicts teacher(t+1). Connectivity follows Yamashita & Tani (2008): IO <-> Cf,
 Cf <-> Cs, each group to itself; IO and Cs are not connected directly. Every sequence has
 its own initial slow-context potential Cs(0) (learned) and its own PB vector.
@@ -29,6 +31,7 @@ class Sizes:
     """Group sizes and time constants (their defaults: MTRNNConfig in tba/config.py)."""
 
     io: int  # image features + moving joints
+    joints: int  # the last `joints` IO units are joint angles
     fast: int
     slow: int
     pb: int
@@ -40,12 +43,27 @@ class Sizes:
     def from_config(cls, cfg) -> "Sizes":
         """IO from the feature count and the moving joints; the rest from mtrnn.* by name."""
         joints = sum(1 for j in cfg.scene.arm.joints if j.moving)
-        rest = {f.name: cfg.mtrnn[f.name] for f in dataclasses.fields(cls) if f.name != "io"}
-        return cls(io=cfg.features.n_features + joints, **rest)
+        rest = {f.name: cfg.mtrnn[f.name] for f in dataclasses.fields(cls) if f.name not in ("io", "joints")}
+        return cls(io=cfg.features.n_features + joints, joints=joints, **rest)
+
+    @property
+    def features(self) -> int:  # IO units that are image features (the first ones)
+        return self.io - self.joints
 
     @property
     def n(self) -> int:  # neurons with state (IO + Cf + Cs)
         return self.io + self.fast + self.slow
+
+
+def group_rates(s: Sizes, features: float, joints: float) -> torch.Tensor:
+    """(io,) one value per IO unit: `features` on the image features, `joints` on the joints
+    (feedback rates, or loss weights)."""
+    return torch.tensor([float(features)] * s.features + [float(joints)] * s.joints)
+
+
+def forward_model(s: Sizes) -> torch.Tensor:
+    """The feedback of a forward model: features closed loop (1), joints read from the motion (0)."""
+    return group_rates(s, 1.0, 0.0)
 
 
 def connectivity(s: Sizes) -> torch.Tensor:
@@ -74,12 +92,13 @@ class MTRNN(nn.Module):
     def body_parameters(self) -> list[nn.Parameter]:
         return [self.W, self.b]
 
-    def forward(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float,
+    def forward(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float | torch.Tensor,
                 steps: int | None = None) -> torch.Tensor:
-        """teacher (B, T, io), cs0 (B, slow), pb (B, pb) -> predictions y_io (B, steps, io).
+        """teacher (B, T, io), cs0 (B, slow), pb (B, pb), feedback a scalar or (io,) ->
+        predictions y_io (B, steps, io).
 
-        Prediction t is of teacher[:, t + 1]; steps defaults to T - 1. With feedback = 1 only
-        teacher[:, 0] is read (closed loop).
+        Prediction t is of teacher[:, t + 1]; steps defaults to T - 1. With feedback = 1 on
+        every unit only teacher[:, 0] is read (closed loop).
         """
         s = self.sizes
         B, T, io = teacher.shape
@@ -87,7 +106,11 @@ class MTRNN(nn.Module):
         if io != s.io or cs0.shape != (B, s.slow) or pb.shape != (B, s.pb):
             raise ValueError(f"MTRNN with io {s.io}, slow {s.slow}, pb {s.pb} got teacher {list(teacher.shape)}, "
                              f"cs0 {list(cs0.shape)}, pb {list(pb.shape)}")
-        if feedback != 1.0 and steps > T - 1:
+        a = torch.as_tensor(feedback, dtype=teacher.dtype, device=teacher.device)  # () or (io,)
+        closed = bool((a == 1.0).all())
+        if a.ndim > 1 or (a.ndim == 1 and a.shape[0] != io):
+            raise ValueError(f"feedback has shape {list(a.shape)}: one rate, or one per IO unit ({io})")
+        if not closed and steps > T - 1:
             raise ValueError(f"{steps} steps with feedback {feedback} read teacher frames up to {steps - 1}; "
                              f"the teacher has {T}: only closed loop (feedback 1) runs past the teacher")
         W = self.W * self.mask  # (n, n)
@@ -99,7 +122,7 @@ class MTRNN(nn.Module):
         outputs = []
         for t in range(steps):
             # x_io(t) = (1 - a) teacher(t) + a y_io(t-1); closed loop (a = 1) needs no teacher
-            x_io = y_io if feedback == 1.0 else (1.0 - feedback) * teacher[:, t] + feedback * y_io
+            x_io = y_io if closed else (1.0 - a) * teacher[:, t] + a * y_io
             x = torch.cat([x_io, y[:, s.io:]], dim=1)  # (B, n): IO input, context outputs
             u = keep * u + inv_tau * (x @ W.T + drive)  # u(t) = (1 - 1/tau) u(t-1) + (1/tau)(W x + V pb + b)
             y = torch.sigmoid(u)  # y(t) = sigma(u(t))
@@ -108,8 +131,11 @@ class MTRNN(nn.Module):
         return torch.stack(outputs, dim=1)  # (B, steps, io)
 
 
-def prediction_loss(pred: torch.Tensor, teacher: torch.Tensor, start: int = 0) -> torch.Tensor:
-    """Mean squared error of predictions (B, S, io) against teacher[:, 1:S+1], from step `start`.
+def prediction_loss(pred: torch.Tensor, teacher: torch.Tensor, start: int = 0,
+                    weights: torch.Tensor | None = None) -> torch.Tensor:
+    """Mean squared error of predictions (B, S, io) against teacher[:, 1:S+1], from step `start`,
+    each IO unit weighted by `weights` (io,) (default: equally):
+        L = sum_{b,t,i} w_i (y_i - teacher_i)^2 / (B S sum_i w_i)  (times io: equal weights give the plain mean)
 
     The shapes must match exactly: a teacher too short for the predictions would otherwise
     broadcast or silently compare fewer steps."""
@@ -117,4 +143,8 @@ def prediction_loss(pred: torch.Tensor, teacher: torch.Tensor, start: int = 0) -
     if teacher.shape[0] != B or teacher.shape[2] != io or teacher.shape[1] < S + 1:
         raise ValueError(f"predictions {list(pred.shape)} need a teacher of shape [{B}, >= {S + 1}, {io}], "
                          f"got {list(teacher.shape)}")
-    return ((pred[:, start:] - teacher[:, 1 + start: S + 1]) ** 2).mean()
+    err = (pred[:, start:] - teacher[:, 1 + start: S + 1]) ** 2  # (B, S - start, io)
+    if weights is None:
+        return err.mean()
+    w = weights.to(err)
+    return (err * w).mean() / w.mean()

@@ -6,18 +6,49 @@ x(0) = (features, joints) of the goal episode predicts the goal's image features
 
     min_{cs0, pb}  1/k sum_{t = T-k}^{T-1} | y_feat(t; cs0, pb, x(0)) - goal_feat |^2
 
-(k = `loss_steps`; k = 1 is the final step only). K restarts per goal run as one batch of
-B x K rows, each from its own starting point; the restart with the lowest loss is kept
-(as GLean does). The planned joints are the joint part of that rollout.
+(k = `loss_steps`; k = 1 is the final step only), plus, with a `prior`, a penalty that keeps
+the search where the model was trained (GLean's lesson: free search finds latent values only
+the model believes reach the goal):
+
+    + w 1/D sum_d ((z_d - mu_d) / sd_d)^2,   z = (cs0, pb), mu and sd over the training values
+
+K restarts per goal run as one batch of B x K rows, each from its own starting point; the
+restart with the lowest goal loss is kept (as GLean does). The planned joints are the joint
+part of that rollout.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
 import torch
 
 from tba.model.fit import only_training
-from tba.model.mtrnn import MTRNN
+from tba.model.mtrnn import MTRNN, forward_model
+
+
+@dataclass
+class Prior:
+    """Where training left Cs(0) and PB: per-dimension mean and spread, and the penalty's weight."""
+
+    cs0_mean: torch.Tensor  # (slow,)
+    cs0_sd: torch.Tensor  # (slow,)
+    pb_mean: torch.Tensor  # (pb,)
+    pb_sd: torch.Tensor  # (pb,)
+    weight: float
+
+    @classmethod
+    def of(cls, cs0: torch.Tensor, pb: torch.Tensor, weight: float, floor: float = 1e-3) -> "Prior":
+        """From training values cs0 (M, slow) and pb (N, pb); sd floored so an unused PB unit is not infinitely held."""
+        sd = lambda v: v.std(0).clamp_min(floor) if len(v) > 1 else torch.ones(v.shape[1])  # noqa: E731
+        return cls(cs0.mean(0), sd(cs0), pb.mean(0), sd(pb), weight)
+
+    def penalty(self, cs0: torch.Tensor, pb: torch.Tensor) -> torch.Tensor:
+        """(R,) w mean_d ((z_d - mu_d) / sd_d)^2 over the Cs(0) and PB dimensions of each row."""
+        z = torch.cat([(cs0 - self.cs0_mean.to(cs0)) / self.cs0_sd.to(cs0), (pb - self.pb_mean.to(pb)) / self.pb_sd.to(pb)], 1)
+        return self.weight * (z ** 2).mean(1)
 
 
 @dataclass
@@ -39,7 +70,7 @@ def goal_loss(prediction: torch.Tensor, goal: torch.Tensor, loss_steps: int) -> 
 
 def plan(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, steps: int, iterations: int, lr: float,
          cs0_init: torch.Tensor, pb_init: torch.Tensor, loss_steps: int = 1,
-         optimise: tuple[str, ...] = ("cs0", "pb")) -> Planned:
+         optimise: tuple[str, ...] = ("cs0", "pb"), prior: Prior | None = None) -> Planned:
     """Plan B goals with K restarts each.
 
     start (B, io) the first frame; goal (B, F) goal features; cs0_init (K, B, slow) and
@@ -73,7 +104,8 @@ def plan(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, steps: int, iter
             for _ in range(iterations):
                 opt.zero_grad(set_to_none=True)
                 # rows are independent: the sum's gradient is each row's own
-                goal_loss(model(first, cs0, pb, 1.0, steps), goals, loss_steps).sum().backward()
+                loss = goal_loss(model(first, cs0, pb, 1.0, steps), goals, loss_steps)
+                (loss if prior is None else loss + prior.penalty(cs0, pb)).sum().backward()
                 opt.step()
     with torch.no_grad():
         cs0, pb = cs0.detach(), pb.detach()
@@ -87,31 +119,16 @@ def plan(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, steps: int, iter
 
 def follow(model: MTRNN, start: torch.Tensor, joints: torch.Tensor, cs0: torch.Tensor,
            pb: torch.Tensor) -> torch.Tensor:
-    """What the model predicts a given motion does: the features run closed loop while the
-    joints are read from the motion (random shooting's predictor).
+    """What the model predicts a given motion does: the model run as a forward model, the
+    features closed loop and the joints read from the motion (random shooting's predictor):
+        x_io(t) = [y_feat(t-1), q(t)]
 
     start (C, io) the first frame; joints (C, T, J) the motion's normalised joint samples,
-    joints[:, 0] the start's; cs0 (C, slow), pb (C, pb). Returns (C, T - 1, io), the MTRNN
-    step of tba/model/mtrnn.py with feedback 1 on the F feature units and 0 on the joints:
-        x_io(t) = [y_feat(t-1), q(t)]
-    """
-    s = model.sizes
+    joints[:, 0] the start's; cs0 (C, slow), pb (C, pb). Returns (C, T - 1, io)."""
     C, T, J = joints.shape
-    F = s.io - J
-    W = model.W * model.mask  # (n, n)
-    drive = pb @ model.V.T + model.b  # (C, n)
-    u = torch.cat([start.new_zeros(C, s.io + s.fast), cs0], dim=1)  # (C, n) u(0)
-    y = torch.sigmoid(u)
-    feat = start[:, :F]  # y_feat(-1): the start frame's features
-    keep, inv_tau = 1.0 - model.inv_tau, model.inv_tau
-    outputs = []
-    for t in range(T - 1):
-        x = torch.cat([feat, joints[:, t], y[:, s.io:]], dim=1)  # (C, n)
-        u = keep * u + inv_tau * (x @ W.T + drive)  # u(t) = (1 - 1/tau) u(t-1) + (1/tau)(W x + V pb + b)
-        y = torch.sigmoid(u)
-        feat = y[:, :F]
-        outputs.append(y[:, : s.io])
-    return torch.stack(outputs, dim=1)  # (C, T - 1, io)
+    F = model.sizes.io - J
+    teacher = torch.cat([start[:, None, :F].expand(C, T, F), joints], dim=-1)  # (C, T, io): only frame 0's features are read
+    return model(teacher, cs0, pb, forward_model(model.sizes))
 
 
 def shoot(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, candidates: torch.Tensor, cs0: torch.Tensor,
@@ -132,3 +149,40 @@ def shoot(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, candidates: tor
     loss = torch.cat(losses).reshape(B, N)
     best = loss.argmin(1)  # (B,)
     return best, loss[torch.arange(B), best]
+
+
+def cem(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, motions: Callable[[np.ndarray], np.ndarray],
+        low: np.ndarray, high: np.ndarray, cs0: torch.Tensor, pb: torch.Tensor, candidates: int, iterations: int,
+        elite: int, rng: np.random.Generator, loss_steps: int = 1) -> tuple[np.ndarray, np.ndarray, int]:
+    """Planning over the motion itself: the cross-entropy method over the babbling family's
+    parameters (its via-poses), each candidate's outcome predicted by the forward model
+    (`follow`). Iteration 1 draws uniformly in the box [low, high] (random shooting); each
+    next one draws from a Gaussian fitted to the `elite` best so far, clipped to the box, so
+    the search never leaves the motions babbling made. The best candidate seen is kept.
+
+    start (B, io), goal (B, F), cs0 (B, slow), pb (B, pb); low/high (P, J) the box of the
+    via-poses; motions(poses (R, P, J)) -> normalised joint samples (R, T, J).
+    Returns (best poses (B, P, J), their loss (B,), rollout-steps per goal)."""
+    B = start.shape[0]
+    P, J = low.shape
+    best = np.zeros((B, P, J))
+    best_loss = np.full(B, np.inf)
+    pool_x, pool_l = np.zeros((B, 0, P, J)), np.zeros((B, 0))
+    mean, sd = None, None
+    rows = torch.arange(B, device=start.device).repeat_interleave(candidates)  # (B N,) goal of each candidate
+    for it in range(iterations):
+        if it == 0:
+            x = rng.uniform(low, high, size=(B, candidates, P, J))
+        else:
+            x = np.clip(mean[:, None] + sd[:, None] * rng.standard_normal((B, candidates, P, J)), low, high)
+        q = torch.from_numpy(motions(x.reshape(B * candidates, P, J))).to(start)  # (B N, T, J)
+        with torch.no_grad():
+            loss = goal_loss(follow(model, start[rows], q, cs0[rows], pb[rows]), goal[rows], loss_steps)
+        loss = loss.reshape(B, candidates).cpu().numpy()
+        pool_x, pool_l = np.concatenate([pool_x, x], 1), np.concatenate([pool_l, loss], 1)
+        order = np.argsort(pool_l, axis=1)[:, :elite]  # (B, E) the elite so far
+        pool_x, pool_l = np.take_along_axis(pool_x, order[..., None, None], 1), np.take_along_axis(pool_l, order, 1)
+        mean, sd = pool_x.mean(1), pool_x.std(1) + 1e-3 * (high - low)  # (B, P, J)
+        better = pool_l[:, 0] < best_loss
+        best[better], best_loss[better] = pool_x[better, 0], pool_l[better, 0]
+    return best, best_loss, iterations * candidates * (q.shape[1] - 1)  # B N (T - 1) forward steps per iteration

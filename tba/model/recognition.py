@@ -13,7 +13,7 @@ from typing import Optional
 import torch
 
 from tba.model import fit
-from tba.model.mtrnn import MTRNN
+from tba.model.mtrnn import MTRNN, forward_model, group_rates
 
 
 @dataclass
@@ -23,12 +23,12 @@ class Recognised:
     curve: list[dict]
 
 
-def recognise(model: MTRNN, data: torch.Tensor, epochs: int, lr: float, feedback: float, *,
+def recognise(model: MTRNN, data: torch.Tensor, epochs: int, lr: float, feedback: float | torch.Tensor, *,
               with_pb: bool = True, cs0: Optional[torch.Tensor] = None, pb: Optional[torch.Tensor] = None,
               motions: Optional[torch.Tensor] = None, prefix: Optional[int] = None,
-              label: str = "recognition") -> Recognised:
+              weights: Optional[torch.Tensor] = None, label: str = "recognition") -> Recognised:
     """Fit each sequence's PB and Cs(0) of data (B, T, io) to its first `prefix` predictions
-    (default: all), every weight fixed.
+    (default: all), every weight fixed, the IO units' errors weighted by `weights` (io,).
 
     A given `cs0` (B, slow) or `pb` (B, pb) stays fixed (with_pb=False also keeps PB at zero);
     `motions` (B,) ints make the sequences with the same value share one Cs(0)."""
@@ -42,7 +42,7 @@ def recognise(model: MTRNN, data: torch.Tensor, epochs: int, lr: float, feedback
     pb = pb.clone().to(data) if pb is not None else data.new_zeros(len(data), s.pb)
     train = ([] if fixed_cs0 else [table]) + ([] if fixed_pb else [pb])
     curve = fit.fit(model, data, table, pb, train, feedback, epochs, lr, steps=prefix, label=label,
-                    cs0_index=index) if train else []
+                    cs0_index=index, weights=weights) if train else []
     rows = table if index is None else table[index]
     return Recognised(rows.detach(), pb.detach(), curve)
 
@@ -56,3 +56,23 @@ def prefix_scores(model: MTRNN, data: torch.Tensor, epochs: int, lr: float, feed
     which recognition never saw."""
     r = recognise(model, data, epochs, lr, feedback, prefix=prefix, label="recognition (prefix)", **kw)
     return fit.mse(model, data, r.cs0, r.pb, 1.0, start=prefix), r
+
+
+def from_motion(model: MTRNN, data: torch.Tensor, epochs: int, lr: float, pb: Optional[torch.Tensor] = None,
+                label: str = "recognition (joints)") -> Recognised:
+    """Cs(0) recognised from the joints alone, the model run as a forward model (features
+    closed loop, joints read from the motion): what a planner that knows the motion, and not
+    its outcome, can know. PB stays as given (zero by default)."""
+    s = model.sizes
+    return recognise(model, data, epochs, lr, forward_model(s), pb=pb if pb is not None else data.new_zeros(len(data), s.pb),
+                     weights=group_rates(s, 0.0, 1.0), label=label)
+
+
+def forward_errors(model: MTRNN, data: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor) -> dict[str, float]:
+    """The forward model's feature error on data (B, T, io), joints given and features closed
+    loop: {all: mean over every predicted step, final: the last step only}."""
+    F = model.sizes.features
+    with torch.no_grad():
+        pred = model(data, cs0, pb, forward_model(model.sizes))[..., :F]  # (B, T - 1, F)
+    err = (pred - data[:, 1:, :F]) ** 2
+    return {"all": err.mean().item(), "final": err[:, -1].mean().item()}

@@ -30,7 +30,8 @@ NOT_A_COPY_RAD = 0.05  # RMS joint distance (rad, ~3 deg) above which a generate
 SMALL_R, LARGE_R = "r2", "r4"  # the paper's two radii are lost; the design quotes R = 2 and 4 px
 # the tool pairs whose PB centroids the paper compares (Fig. 16)
 CLAIMED_PAIRS = (("bare", "I"), ("bare", "T"), ("I", "T"), ("L", "I"), ("L", "T"), ("C", "L"), ("J", "L"))
-METHODS = ("plan", "none", "shoot", "shoot10x", "nearest", "oracle", "replay")
+METHODS = ("plan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay")
+CHAIN = ("features", "fidelity", "consistency")  # the links of the chain, in pixels (tba/evaluation/chain.py)
 
 Artifact = Callable[[str, str], Path]  # (run_id, artifact path) -> local file
 
@@ -122,6 +123,9 @@ def numbers(sel, artifact: Artifact) -> pd.DataFrame:
                     if m != "plan":
                         _metric(rows, e, f"compare.{m}.all.{r}.p", run, f"eval.compare.{m}.all.{r}.p")
             _metric(rows, e, "goals.all", run, "eval.goals.all")
+            for link in CHAIN:
+                for k in (f"{link}_px", f"{link}_baseline_px"):
+                    _metric(rows, e, f"chain.{k}.all", run, f"eval.chain.{k}.all")
         elif e == "fig23":
             _metric(rows, e, "trajectory_distance_rad.median", run, "eval.trajectory_distance_rad.median")
     return pd.DataFrame(rows, columns=["figure", "quantity", "features", "seed", "value", "run_id", "source"])
@@ -227,6 +231,13 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
         base = ", ".join(f"{m} {fmt(v('fig17', f'{m}.success.all.{r}'), pct=True)}" for m in METHODS[1:])
         c.append(_claim("fig17", f"success within R = {r[1:]} px", paper,
                         f"planner {fmt(plan, pct=True)} (baselines: {base})", _all(plan, test)))
+    links = "; ".join(f"{k} {fmt(v('fig17', f'chain.{k}_px.all'))} px (baseline "
+                      f"{fmt(v('fig17', f'chain.{k}_baseline_px.all'))})" for k in CHAIN)
+    fid, start = v("fig17", "chain.fidelity_px.all"), v("fig17", "chain.fidelity_baseline_px.all")
+    c.append(_claim("fig17", "the body model predicts where a motion leaves the object (median final error of the "
+                             "goals' own motions <= 1.5 px and <= half the object-stays baseline's)",
+                    "not measured in the paper", f"chain medians: {links}",
+                    _all(pd.concat([fid - 1.5, fid - 0.5 * start.reindex(fid.index)]), lambda x: x <= 0)))
     tr = pd.concat([v("fig17", f"plan.success.{t}.{LARGE_R}") for t in TRAINED], axis=1).mean(1)
     un = pd.concat([v("fig17", f"plan.success.{t}.{LARGE_R}") for t in UNSEEN], axis=1).mean(1)
     c.append(_claim("fig17", "untrained tools succeed as often as trained ones (within 5 points, R = 4 px)",

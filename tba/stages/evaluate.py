@@ -27,11 +27,12 @@ import torch
 from tba import artifacts, cache, recording, tracking
 from tba.config import select
 from tba.evaluation import figures as eval_figures
-from tba.evaluation import methods, stats
+from tba.evaluation import chain, methods, stats
 from tba.features import extractor as fx
 from tba.model import fit, recognition
 from tba.sim import execute
 from tba.stages import babble as babble_stage
+from tba.stages import features as features_stage
 from tba.stages import generate as generate_stage
 from tba.stages import runner
 from tba.validate import validate
@@ -41,7 +42,7 @@ VERSION = 1
 KEY = ["eval.radii", "eval.headline_radii", "eval.oracle_candidates", "eval.oracle_goals_per_tool",
        "eval.example_goals"]
 CODE = ["tba.sim.execute", "tba.sim.physics", "tba.evaluation.stats", "tba.evaluation.methods",
-        "tba.stages.evaluate"]
+        "tba.evaluation.chain", "tba.features.readout", "tba.stages.evaluate"]
 
 
 def cache_key(cfg) -> str:
@@ -210,7 +211,8 @@ def attribution(cfg, gen, final_images: dict) -> tuple[dict, dict]:
     recon = ((fx.reconstruct(ex, a["goal_image"]) - goal_img) ** 2).mean((1, 2))
     mean_img = ((goal_img - goal_img.mean(0)) ** 2).mean((1, 2))
     x = torch.from_numpy(a["goal_teacher"])
-    r = recognition.recognise(model, x, m.recognition_epochs, m.pb_lr, m.feedback, label="evaluate: goals' own motion")
+    feedback = fit.training_feedback(m, model.sizes)
+    r = recognition.recognise(model, x, m.recognition_epochs, m.pb_lr, feedback, label="evaluate: goals' own motion")
     with torch.no_grad():
         own = model(x, r.cs0, r.pb, 1.0)[:, -1, :F].numpy()
     own_final = ((own - a["goal_features"]) ** 2).mean(1)
@@ -223,7 +225,7 @@ def attribution(cfg, gen, final_images: dict) -> tuple[dict, dict]:
                 "goal_mean_features_mse": mean_features,
                 "plan_loss": a["plan.loss"], "predicted_vs_executed_mse": pred_vs_exec,
                 "goal_vs_executed_mse": goal_vs_exec}
-    out = {"eval.attr.own_motion_fit_mse": fit.mse(model, x, r.cs0, r.pb, m.feedback)}
+    out = {"eval.attr.own_motion_fit_mse": fit.mse(model, x, r.cs0, r.pb, feedback)}
     for tool in [*dict.fromkeys(a["tool"]), "all"]:
         sel = np.ones(len(a["tool"]), bool) if tool == "all" else a["tool"] == tool
         for k, v in per_goal.items():
@@ -246,6 +248,24 @@ def summary_table(cfg, metrics: dict, methods_shown: list[str]) -> str:
         lines.append(f"| {tool} | {int(metrics[f'eval.goals.{tool}'])} | " + " | ".join(cells)
                      + f" | {metrics[f'eval.final_error_px.{tool}']:.2f} |")
     return "\n".join(lines) + "\n"
+
+
+def mean_training_features(tr) -> np.ndarray:
+    """(T, F) the mean training sequence's features: each step's mean over the PB training rows."""
+    ex = tr.body.features.extractor
+    train = tr.role == "train"
+    feats = [fx.extract(ex, tr.data[str(t)].arrays["images"][tr.seq[train & (tr.tool == t)]])
+             for t in dict.fromkeys(tr.tool[train])]
+    return np.concatenate(feats).mean(0)
+
+
+def chain_line(metrics: dict) -> str:
+    """Where the planner loses the goal, over all goals: each link's median error beside its baseline's."""
+    names = {"features": "goal read off its features (usual place)",
+             "fidelity": "own motion predicted (object stays)", "consistency": "plan predicted vs executed (stays)"}
+    cells = [f"{text} {metrics[f'eval.chain.{k}_px.all']:.2f} px ({metrics[f'eval.chain.{k}_baseline_px.all']:.2f})"
+             for k, text in names.items() if f"eval.chain.{k}_px.all" in metrics]
+    return "chain, medians: " + "; ".join(cells) + "\n"
 
 
 # --------------------------------------------------------------------------- figures and recording
@@ -333,11 +353,17 @@ def _evaluate(cfg, st: runner.Stage, gen) -> None:
     outside = distance_to_trained_cm(cfg, gen.arrays["object_xy"])
     metrics["eval.start_outside_trained_cm.min"] = float(outside.min())
     metrics["eval.start_outside_trained_cm.median"] = float(np.median(outside))
-    for k, v in per_goal.items():  # the per-goal attribution beside the planner's rows
+    reader, usual = features_stage.pixel_readout(cfg, gen.tools.body.features)
+    pos, own = chain.positions(reader, gen.tools.model, gen.arrays, cfg.mtrnn.recognition_epochs, cfg.mtrnn.pb_lr)
+    per_goal.update(chain.columns(pos, usual, gen.arrays["start_px"], gen.arrays["goal_px"], final["plan"]))
+    per_goal.update(chain.feature_columns(own, gen.arrays["goal_teacher"], mean_training_features(gen.tools)))
+    for k, v in per_goal.items():  # the per-goal attribution and chain beside the planner's rows
         table.loc[table.method == "plan", k] = v
+    metrics.update(chain.metrics(table[table.method == "plan"]))
     st.metrics = metrics
     _figures(st, cfg, gen, curves, outcomes)
-    shown = ["plan", "none", *(methods.shoot_name(b) for b in cfg.eval.shoot_budgets), "nearest", "oracle", "replay"]
+    shown = ["plan", *(["paper"] if "paper" in gen.methods else []), "none",
+             *(methods.shoot_name(b) for b in cfg.eval.shoot_budgets), "nearest", "oracle", "replay"]
     artifacts.write_text(st.output("tables", "success.md"), summary_table(cfg, st.metrics, shown))
     artifacts.write_text(st.output("tables", "goals.csv"), table.to_csv(index=False))
     artifacts.write_text(st.output("tables", "curves.csv"), curves.to_csv(index=False))
@@ -360,7 +386,8 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None):
         m = st.metrics
         print(runner.summary(st, f"evaluate: {int(m['eval.goals.all'])} goals ({goal_set(cfg)}), "
                                  f"{cfg.features.kind.value} features; success within R px of the goal's object "
-                                 f"position (Wilson 95 %), 1 px = {m['eval.cm_per_px']:.2f} cm\n" + table.rstrip(),
+                                 f"position (Wilson 95 %), 1 px = {m['eval.cm_per_px']:.2f} cm\n" + table.rstrip()
+                                 + "\n" + chain_line(m).rstrip(),
                              {"goals": st.outputs / "tables" / "goals.csv",
                               "figure": st.outputs / "figures" / "fig17_success_vs_radius.png",
                               "recording": st.outputs / "recordings" / "evaluate.rrd"}))

@@ -26,6 +26,7 @@ from tba import artifacts, cache, figures, tracking
 from tba.config import ConfigError, Kind, select
 from tba.features import evaluate as fe
 from tba.features import extractor as fx
+from tba.features import readout
 from tba.features import train
 from tba.sim import babble as sim_babble
 from tba.sim import signal
@@ -122,6 +123,13 @@ def splits(cfg, data: dict) -> tuple[dict, dict]:
     for t in unseen:
         heldout[t] = np.arange(data[t].arrays["joints"].shape[0])
     return train_seqs, heldout
+
+
+def pixel_readout(cfg, feat: FeaturesResult):
+    """(the pixel readout of this extractor, the object's usual place): fitted on the
+    features' training frames (tba/features/readout.py)."""
+    return readout.from_training_frames(feat.extractor, {t: r.arrays for t, r in feat.data.items()},
+                                        splits(cfg, feat.data)[0])
 
 
 def _train(cfg, train_x: torch.Tensor, held_x: torch.Tensor) -> tuple[fx.Extractor, list[dict]]:

@@ -29,12 +29,12 @@ import torch
 
 from tba import artifacts, cache, figures, tracking
 from tba.artifacts import load_arrays
-from tba.config import ConfigError, select
+from tba.config import ConfigError, PlanSpace, select
 from tba.evaluation import goal_image as goal_image_io
 from tba.evaluation import methods
 from tba.features import extractor as fx
 from tba.model import plan as planner
-from tba.model import recognition, teacher
+from tba.model import fit, recognition, teacher
 from tba.sim import babble as sim_babble
 from tba.sim import goals
 from tba.stages import babble as babble_stage
@@ -70,7 +70,9 @@ def device() -> torch.device:
 
 
 def method_names(cfg) -> list[str]:
-    return ["plan", *(methods.shoot_name(m) for m in cfg.eval.shoot_budgets), "nearest", "replay", "none"]
+    """plan (plan.space's planner), the paper's planner beside a motion planner, the baselines."""
+    paper = ["paper"] if cfg.plan.space == PlanSpace.motion else []
+    return ["plan", *paper, *(methods.shoot_name(m) for m in cfg.eval.shoot_budgets), "nearest", "replay", "none"]
 
 
 def tool_cfgs(cfg) -> dict:
@@ -97,7 +99,10 @@ class Known:
     final_features: np.ndarray  # (M, F) its last frame's features
     joints: np.ndarray  # (M, T, J) its recorded joints (rad)
     cs0: np.ndarray  # (M, slow)
-    pb: dict  # tool -> (pb,) PB a goal of that tool starts from
+    motion: np.ndarray  # (M,) its motion (babbling index: rows of several tools share one)
+    pb: dict  # tool -> (pb,) PB a goal of that tool starts from (its centroid)
+    pb_by_motion: dict  # tool -> {motion: (pb,)} the PB that tool's sequence of that motion has
+    prior: planner.Prior  # where training left Cs(0) and PB
 
 
 def training_rows(tr: "tools_stage.ToolsResult") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -115,15 +120,19 @@ def known(cfg, tr: "tools_stage.ToolsResult", parent: Optional[str], names: list
     ex = tr.body.features.extractor
     train, joints, finals = training_rows(tr)
     final_features = fx.extract(ex, finals)
-    pb = {}
+    pb, by_motion = {}, {}
     for t in dict.fromkeys(tr.tool):  # a trained tool's PB training centroid, an unseen one's recognised centroid
         rows = tr.tool == t
         trained = rows & (tr.role == "train")
-        pb[t] = tr.pb[trained if trained.any() else rows].mean(0)
+        use = trained if trained.any() else rows
+        pb[t] = tr.pb[use].mean(0)
+        by_motion[t] = {int(k): v for k, v in zip(tr.seq[use], tr.pb[use])}
     new = [t for t in names if t not in pb]
     if new:
         pb.update(recognise_tools(cfg, tr, new, parent))
-    return Known(joints[:, 0], final_features, joints, tr.cs0[train], pb)
+    prior = planner.Prior.of(torch.from_numpy(tr.cs0[train]).float(), torch.from_numpy(tr.pb[train]).float(),
+                             cfg.plan.prior)
+    return Known(joints[:, 0], final_features, joints, tr.cs0[train], tr.seq[train], pb, by_motion, prior)
 
 
 def recognise_tools(cfg, tr: "tools_stage.ToolsResult", names: list[str], parent: Optional[str]) -> dict:
@@ -141,7 +150,8 @@ def recognise_tools(cfg, tr: "tools_stage.ToolsResult", names: list[str], parent
                               f"recognised with their Cs(0)")
         x = teacher.make(ex, data[t].arrays, seqs)
         cs0 = torch.from_numpy(np.stack([motion_cs0[int(s)] for s in seqs]))
-        r = recognition.recognise(tr.model, x, m.recognition_epochs, m.pb_lr, m.feedback, cs0=cs0,
+        r = recognition.recognise(tr.model, x, m.recognition_epochs, m.pb_lr, fit.training_feedback(m, tr.model.sizes),
+                                  cs0=cs0,
                                   label=f"generate: PB of {t}")
         out[t] = r.pb.numpy().mean(0)
     return out
@@ -155,26 +165,48 @@ def nearest_training(kn: Known, goal_f: np.ndarray, start_joints: np.ndarray, k:
     return methods.nearest(kn.final_features, goal_f, k, same_pose)
 
 
+def distinct_motions(kn: Known, ranked: np.ndarray, k: int) -> np.ndarray:
+    """(B, k) of each goal's ranked training rows (B, M), the first row of each of its k first
+    distinct motions (several tools' rows share a motion, and so its Cs(0)); repeated at the
+    end when there are fewer than k."""
+    out = np.empty((len(ranked), k), np.int64)
+    for g, rows in enumerate(ranked):
+        _, first = np.unique(kn.motion[rows], return_index=True)
+        pick = rows[np.sort(first)][:k]
+        out[g] = np.concatenate([pick, np.repeat(pick[-1:], k - len(pick))])
+    return out
+
+
+def restart_points(kn: Known, tool: str, goal_f: np.ndarray, start_joints: np.ndarray,
+                   k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Each goal's k restarts: (cs0 (k, B, slow), pb (k, B, pb)). Restart i starts from the i-th
+    nearest distinct training motion's Cs(0) and from the PB the goal's tool has on that motion
+    where it has one (else the tool's centroid): distinct motions, spread over the tool's PB."""
+    rows = distinct_motions(kn, nearest_training(kn, goal_f, start_joints, len(kn.motion)), k)  # (B, k)
+    own = kn.pb_by_motion.get(tool, {})
+    pb = np.stack([[own.get(int(kn.motion[r]), kn.pb[tool]) for r in g] for g in rows])  # (B, k, pb)
+    return kn.cs0[rows.T], pb.transpose(1, 0, 2)
+
+
 def plan_goals(cfg, model, kn: Known, tool: str, x0: np.ndarray, goal_f: np.ndarray, start_joints: np.ndarray):
     """Plan every goal of one tool in batches of plan.batch: (samples (B, T, J) rad, loss, restart,
     prediction (B, T - 1, io), cs0, pb, rollout-steps per goal, seconds per goal)."""
     p, dev = cfg.plan, device()
     T, J = cfg.babble.samples, start_joints.shape[1]
-    K = p.restarts
     model = model.to(dev)
-    near = nearest_training(kn, goal_f, start_joints, K)  # (B, K)
-    near = np.concatenate([near, np.repeat(near[:, :1], max(0, K - near.shape[1]), 1)], 1)  # fewer rows than K
+    cs0_all, pb_all = restart_points(kn, tool, goal_f, start_joints, p.restarts)  # (K, B, .)
     out = {k: [] for k in ("samples", "loss", "restart", "prediction", "cs0", "pb")}
     seconds, steps = [], 0
     jr = joint_range(cfg)
+    prior = kn.prior if p.prior > 0 else None
     for s in range(0, len(x0), p.batch):
         b = slice(s, s + p.batch)
         n = len(x0[b])
-        cs0_init = torch.from_numpy(kn.cs0[near[b].T]).float()  # (K, n, slow)
-        pb_init = torch.from_numpy(np.broadcast_to(kn.pb[tool], (K, n, len(kn.pb[tool]))).copy()).float()
+        cs0_init = torch.from_numpy(cs0_all[:, b]).float()  # (K, n, slow)
+        pb_init = torch.from_numpy(pb_all[:, b]).float()  # (K, n, pb)
         t0 = time.perf_counter()
         r = planner.plan(model, torch.from_numpy(x0[b]).to(dev), torch.from_numpy(goal_f[b]).to(dev), T - 1,
-                         p.iterations, p.lr, cs0_init, pb_init, p.loss_steps, tuple(p.optimise))
+                         p.iterations, p.lr, cs0_init, pb_init, p.loss_steps, tuple(p.optimise), prior)
         seconds += [(time.perf_counter() - t0) / n] * n
         steps = r.rollout_steps
         pred = r.prediction.cpu().numpy()
@@ -183,6 +215,39 @@ def plan_goals(cfg, model, kn: Known, tool: str, x0: np.ndarray, goal_f: np.ndar
         for k, v in (("loss", r.loss), ("restart", r.restart), ("prediction", r.prediction), ("cs0", r.cs0),
                      ("pb", r.pb)):
             out[k].append(v.cpu().numpy())
+    model.cpu()
+    return {k: np.concatenate(v) for k, v in out.items()}, steps, np.array(seconds)
+
+
+def plan_motions(cfg, model, kn: Known, tool: str, x0: np.ndarray, goal_f: np.ndarray, start_joints: np.ndarray,
+                 seeds: np.ndarray):
+    """The motion planner (tba/model/plan.py `cem`) on every goal of one tool, in batches of
+    plan.batch: the forward model with the tool's PB and the nearest training motion's Cs(0).
+    Returns what plan_goals does."""
+    p, bab, dev, jr = cfg.plan, cfg.babble, device(), joint_range(cfg)
+    box = [np.broadcast_to(np.array(v, float), (bab.random_poses, len(v))) for v in (bab.pose_low, bab.pose_high)]
+    model = model.to(dev)
+    near = nearest_training(kn, goal_f, start_joints)[:, 0]
+    out = {k: [] for k in ("samples", "loss", "restart", "prediction", "cs0", "pb")}
+    seconds, steps = [], 0
+    for s in range(0, len(x0), p.batch):
+        b = slice(s, s + p.batch)
+        n = len(x0[b])
+        initial = np.repeat(start_joints[b], p.candidates, 0)  # (n N, J): each candidate's goal's start pose
+        motions = lambda poses: teacher.normalise_joints(methods.through_poses(bab, initial, poses), jr)  # noqa: E731
+        start, cs0 = torch.from_numpy(x0[b]).to(dev), torch.from_numpy(kn.cs0[near[b]]).float().to(dev)
+        pb = torch.from_numpy(np.repeat(kn.pb[tool][None], n, 0)).float().to(dev)
+        t0 = time.perf_counter()
+        poses, loss, steps = planner.cem(model, start, torch.from_numpy(goal_f[b]).to(dev), motions, *box, cs0, pb,
+                                         p.candidates, p.cem_iterations, min(p.elite, p.candidates),
+                                         np.random.default_rng([*map(int, seeds[s]), 11]), p.loss_steps)
+        samples = methods.through_poses(bab, start_joints[b], poses)  # (n, T, J) rad
+        with torch.no_grad():
+            pred = planner.follow(model, start, torch.from_numpy(teacher.normalise_joints(samples, jr)).to(dev), cs0, pb)
+        seconds += [(time.perf_counter() - t0) / n] * n
+        for k, v in (("samples", samples), ("loss", loss), ("restart", np.zeros(n, np.int64)),
+                     ("prediction", pred.cpu().numpy()), ("cs0", cs0.cpu().numpy()), ("pb", pb.cpu().numpy())):
+            out[k].append(np.asarray(v))
     model.cpu()
     return {k: np.concatenate(v) for k, v in out.items()}, steps, np.array(seconds)
 
@@ -236,18 +301,23 @@ def _generate(cfg, tr: "tools_stage.ToolsResult", kn: Known, parent: Optional[st
         x0, goal_f = x[:, 0], x[:, -1, :F]
         start_joints = arrays["joints"][idx, 0]
         starts = sim_babble.plan(gc)[2][idx]  # (B, 2) drawn object starts
+        seeds = candidate_seeds(cfg, ti, idx)
         planned, steps, sec = plan_goals(cfg, model, kn, t, x0, goal_f, start_joints)
         B = len(idx)
+        paper = {}
+        if cfg.plan.space == PlanSpace.motion:  # the paper's planner beside it, as method `paper`
+            paper = {"paper.samples": planned["samples"], "paper.loss": planned["loss"],
+                     "paper.steps": np.full(B, steps), "paper.seconds": sec, "paper.prediction": planned["prediction"]}
+            planned, steps, sec = plan_motions(cfg, model, kn, t, x0, goal_f, start_joints, seeds)
         row = {"tool": np.array([t] * B), "goal": np.arange(B), "episode": idx, "pose": arrays["pose_index"][idx],
                "object_xy": starts.astype(np.float32), "start_px": arrays["object_px"][idx, 0],
                "goal_px": arrays["object_px"][idx, -1], "goal_pos": arrays["object_pos"][idx, -1],
                "start_image": arrays["images"][idx, 0], "goal_image": arrays["images"][idx, -1],
                "goal_joints": arrays["joints"][idx], "goal_features": goal_f, "start_frame": x0,
-               "goal_teacher": x,
+               "goal_teacher": x, "tool_pb": np.repeat(kn.pb[t][None], B, 0).astype(np.float32),
                "plan.samples": planned["samples"], "plan.loss": planned["loss"], "plan.steps": np.full(B, steps),
                "plan.seconds": sec, "plan.restart": planned["restart"], "plan.prediction": planned["prediction"],
-               "plan.cs0": planned["cs0"], "plan.pb": planned["pb"]}
-        seeds = candidate_seeds(cfg, ti, idx)
+               "plan.cs0": planned["cs0"], "plan.pb": planned["pb"], **paper}
         for mult in cfg.eval.shoot_budgets:
             name = methods.shoot_name(mult)
             n = max(1, mult * steps // (cfg.babble.samples - 1))

@@ -35,7 +35,7 @@ STAGE = "tools"
 VERSION = 2
 FORMAT = "tba.tools"
 KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.recognition_epochs", "mtrnn.feedback",
-       "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools", "mtrnn.recognize_tools", "babble.select", "babble.select_min_px", "split"]
+       "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools", "mtrnn.recognize_tools", "babble.select", "babble.select_min_px", "split"]
 CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.pb",
         "tba.sim.dataset"]
 ROLES = ("train", "heldout", "unseen")  # PB trained; recognised on a trained tool's held-out sequence; unseen tool
@@ -106,7 +106,8 @@ def _cs0_plan(cfg, model: MTRNN, ex, data: dict, tool: np.ndarray, seq: np.ndarr
     if m.tools_cs0 == ToolsCs0.body:
         bare = data["bare"].arrays  # the tools' bare-hand set, from the features stage
         twins = np.unique(seq)
-        r = recognition.recognise(model, teacher.make(ex, bare, twins), m.recognition_epochs, m.pb_lr, m.feedback,
+        r = recognition.recognise(model, teacher.make(ex, bare, twins), m.recognition_epochs, m.pb_lr,
+                                  fit.training_feedback(m, model.sizes),
                                   with_pb=False, label="tools: bare-hand twins' Cs(0)")
         return {"cs0": r.cs0[torch.from_numpy(np.searchsorted(twins, seq))]}
     return {}
@@ -141,7 +142,8 @@ def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
         cs0_table, index = torch.zeros(int(tr.sum()), model.sizes.slow), None
     pb_train = torch.zeros(int(tr.sum()), model.sizes.pb)
     curve = fit.fit(model, x[tr], cs0_table, pb_train, [model.V, pb_train] + ([] if "cs0" in train_plan else [cs0_table]),
-                    m.feedback, m.pb_epochs, m.pb_lr, label="tools: PB", cs0_index=index)
+                    fit.training_feedback(m, model.sizes), m.pb_epochs, m.pb_lr, label="tools: PB", cs0_index=index,
+                    weights=fit.loss_weights(m, model.sizes))
     cs0 = torch.zeros(len(x), model.sizes.slow)
     pbv = torch.zeros(len(x), model.sizes.pb)
     cs0[tr] = (cs0_table if index is None else cs0_table[index]).detach()
@@ -162,7 +164,7 @@ def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
             continue
         if kw is None:
             kw = {"cs0": torch.stack([motion_cs0[int(k)] for k in seq[sel]])}
-        r = recognition.recognise(model, x[sel], m.recognition_epochs, m.pb_lr, m.feedback,
+        r = recognition.recognise(model, x[sel], m.recognition_epochs, m.pb_lr, fit.training_feedback(m, model.sizes),
                                   label="tools: recognition", **kw)
         cs0[sel], pbv[sel] = r.cs0, r.pb
         if sel is held:
@@ -179,7 +181,8 @@ def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
     if held.any():
         # honest: PB (and Cs(0)) from a prefix, the rest closed loop
         metrics["pb.heldout_mse"], _ = recognition.prefix_scores(
-            model, x[held], m.recognition_epochs, m.pb_lr, m.feedback, m.prefix_steps, **_rows(plan, held))
+            model, x[held], m.recognition_epochs, m.pb_lr, fit.training_feedback(m, model.sizes), m.prefix_steps,
+            **_rows(plan, held))
         metrics.update(pb_ablation(cfg, model, x, plan, pbv, cs0, tool, role))
     st.save_metrics(metrics)
     _figures(st, cfg, model, ex, x, cs0, pbv, tool, role)
@@ -199,7 +202,8 @@ def pb_ablation(cfg, model: MTRNN, x: torch.Tensor, plan: dict, pbv: torch.Tenso
     centroid = {t: pbv[(tool == t) & (role == "train")].mean(0) for t in dict.fromkeys(tool[held])}
     for name, fixed in (("per_tool_pb", torch.stack([centroid[t] for t in tool[held]])),
                         ("no_pb", torch.zeros(int(held.sum()), model.sizes.pb))):
-        r = recognition.recognise(model, x[held], m.recognition_epochs, m.pb_lr, m.feedback, pb=fixed,
+        r = recognition.recognise(model, x[held], m.recognition_epochs, m.pb_lr, fit.training_feedback(m, model.sizes),
+                                  pb=fixed,
                                   label=f"tools: Cs(0) with {name}", **_rows(plan, held))
         out[f"pb.heldout_mse.{name}"] = fit.mse(model, x[held], r.cs0, fixed, 1.0)
     return out

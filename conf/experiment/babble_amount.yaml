@@ -1,0 +1,8 @@
+# @package _global_
+# How much babbling does the body model need? (a question the paper leaves open) The
+# evaluation of Fig. 17 with the body learning from mtrnn.body_sequences bare-hand sequences;
+# sweeps/babble_amount.yaml runs 150 (the paper's) .. 2,400 of them.
+experiment_name: babble_amount
+stage: evaluate
+eval:
+  tools: [bare, I, T, L, J, Y, C]
