@@ -373,8 +373,10 @@ class PlanConfig:
     optimise: list[str] = field(default_factory=lambda: ["cs0", "pb"])  # what BPTT changes: cs0 and/or pb
     loss_steps: int = 1  # the last this many predicted frames must match the goal (1: the final one)
     # weight of the prior that keeps Cs(0) and PB near the values training produced (a squared
-    # z-score per dimension, tba/model/plan.py); 0: free search (the paper)
-    prior: float = 0.0
+    # z-score per dimension, tba/model/plan.py); 0: free search (the paper). Tuned on goals of
+    # another seed (2000003; bare, T, L, 50 each), the paper's planner within 2 / 4 px: 0 14 % /
+    # 45 %, 0.1 21 % / 47 %, 1 18 % / 39 %
+    prior: float = 0.1
     batch: int = 100  # goals planned at once (one batch of batch x restarts rollouts)
 
 
