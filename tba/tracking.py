@@ -183,18 +183,39 @@ def run_tags(cfg: DictConfig) -> dict[str, str]:
     return {**tags, **hydra_context()}
 
 
+def end_abandoned(client, exp_id: str, entry: Path) -> list[str]:
+    """Mark KILLED every run still RUNNING on cache entry `entry`, and return their ids.
+
+    Call it holding the entry's lock: every process that opens a run on an entry holds that
+    lock until the run ends, so a RUNNING one found under it belongs to a process that died
+    without closing it (killed with -9, out of memory)."""
+    where = str(entry.resolve())
+    if "'" in where:  # not expressible in MLflow's filter syntax; such runs stay as they are
+        return []
+    runs = _retry(client.search_runs, [exp_id], f"tags.`tba.entry` = '{where}' and attributes.status = 'RUNNING'")
+    for r in runs:
+        _retry(client.set_tag, r.info.run_id, "tba.error", "its process ended without closing the run (killed?)")
+        _retry(client.set_terminated, r.info.run_id, "KILLED")
+    return [r.info.run_id for r in runs]
+
+
 @contextmanager
 def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] = None,
-              run_name: Optional[str] = None, parent: Optional[str] = None) -> Iterator[StageRun]:
+              run_name: Optional[str] = None, parent: Optional[str] = None,
+              entry: Optional[Path] = None) -> Iterator[StageRun]:
     """Open an MLflow run for one stage execution; close it FINISHED, FAILED or KILLED.
 
     The run is nested under `parent` (the run of a stage that needed this one), else under
-    the multirun's parent when there is one."""
+    the multirun's parent when there is one. `entry`: the cache entry whose lock the caller
+    holds; runs on it that a dead process left RUNNING are marked KILLED first."""
     from mlflow.entities import Param
 
     client = client_for(cfg.tracking)
     exp_id = experiment_id(client, cfg.tracking)
     tags = {"tba.stage": stage, "tba.cache_key": cache_key, "tba.git_commit": git_commit(), **run_tags(cfg)}
+    if entry is not None:
+        end_abandoned(client, exp_id, entry)
+        tags["tba.entry"] = str(entry.resolve())
     if tool is not None:
         tags["tba.tool"] = tool
     parent = parent or os.environ.get(PARENT_ENV)
@@ -204,6 +225,7 @@ def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] =
     run = _retry(client.create_run, exp_id, tags=tags, run_name=name)
     run_id = run.info.run_id
     sr = StageRun(client, run_id, exp_id, cfg.tracking.experiment, cfg.tracking.uri)
+    start = os.times()
     try:
         params = [Param(k, v[:6000]) for k, v in sorted(flatten(to_container(cfg)).items())]
         for i in range(0, len(params), 100):  # MLflow takes at most 100 params per batch
@@ -216,6 +238,11 @@ def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] =
         _retry(client.set_tag, run_id, "tba.error", f"{type(err).__name__}: {err}"[:5000])
         _retry(client.set_terminated, run_id, "FAILED")
         raise
+    # CPU seconds beside the wall time of the run: comparable across busy and idle machines.
+    # Worker processes count once they have ended (a pool's workers, at its shutdown).
+    end = os.times()
+    cpu = sum(b - a for a, b in zip(start[:4], end[:4]))
+    log_metrics(sr, {"run.cpu_seconds": cpu, "run.wall_seconds": end.elapsed - start.elapsed})
     _retry(client.set_terminated, run_id, "FINISHED")
 
 

@@ -149,14 +149,28 @@ def _tool_lists(cfg) -> list[tuple[str, list[str]]]:
             ("eval.tools", list(cfg.eval.tools))]
 
 
+def check_tool_fields(tool, source: str) -> None:
+    """A tool's YAML gives its name and segments, and every segment its length and width."""
+    for name in ("name", "segments"):
+        if OmegaConf.is_missing(tool, name):
+            hint = "segments: [] for a bare hand" if name == "segments" else "name: NAME"
+            raise ConfigError(f"{source}: the tool has no `{name}`: add it to its YAML ({hint}; see conf/tool/T.yaml)")
+    for i, seg in enumerate(tool.segments):
+        for name in ("length", "width"):
+            if OmegaConf.is_missing(seg, name):
+                raise ConfigError(f"{source}: segments[{i}] has no `{name}`: give every segment a length and a "
+                                  f"width in metres (see conf/tool/T.yaml)")
+
+
 def check_tools(cfg) -> None:
     """Every tool the config names exists, is well formed and fits the scene."""
     from tba.sim.scene import check_tool_fits
     from tba.sim.tools import load_tool, validate_tool
 
     def check(tool, key: str) -> None:
-        validate_tool(tool)
         where = "" if key == "tool" else f" (tool '{tool.name}', named in {key})"
+        check_tool_fields(tool, f"tool{where}")
+        validate_tool(tool)
         check_ranges(OmegaConf.create({"tool": OmegaConf.to_container(tool)}), where)
         check_tool_fits(cfg.scene, tool, cfg.babble, key)
 
@@ -180,6 +194,9 @@ def check_features(cfg) -> None:
     if f.kind == Kind.som and f.n_features != f.som.rows * f.som.cols:
         raise ConfigError(f"features.n_features={f.n_features} must equal features.som.rows * features.som.cols = "
                           f"{f.som.rows * f.som.cols} for a SOM (its features are the map's activations)")
+    if f.kind == Kind.dnn and not len(f.hidden):
+        raise ConfigError("features.hidden=[] leaves the autoencoder without hidden layers (a linear map, not "
+                          "the paper's deep network): give its encoder widths, e.g. features.hidden=[1000,500,250]")
     pixels = cfg.scene.camera.width * cfg.scene.camera.height
     if f.kind == Kind.dnn and f.n_features > pixels:
         raise ConfigError(f"features.n_features={f.n_features} exceeds the image's {pixels} pixels: "
@@ -265,5 +282,12 @@ def _validate_text(text: str) -> None:
 
 def validate(cfg: DictConfig) -> None:
     """Raise ConfigError naming the first bad key of `cfg`; do nothing else."""
+    from omegaconf.errors import MissingMandatoryValue
+
     check_stage(cfg)
-    _validate_text(OmegaConf.to_yaml(to_container(cfg)))
+    check_tool_fields(cfg.tool, "tool")  # a user's tool file that lacks a field: named before anything reads it
+    try:
+        text = OmegaConf.to_yaml(to_container(cfg))
+    except MissingMandatoryValue as err:
+        raise ConfigError(f"{err.full_key} has no value (???): set it in its YAML or on the command line") from err
+    _validate_text(text)

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import mlflow
+import pytest
 
 TBA = str(Path(sys.executable).parent / "tba")
 
@@ -61,6 +62,7 @@ def test_a_failing_multirun_marks_its_parent_run_failed(tmp_path):
     assert len(parents) == 1 and parents[0].info.status == "FAILED"
 
 
+@pytest.mark.slow
 def test_the_all_tools_sweep_definition_babbles_every_shipped_tool(tmp_path):
     sweeps = Path(__file__).resolve().parent.parent / "sweeps"
     out = run_tba(tmp_path, "-m", "--config-dir", str(sweeps), "--config-name", "babble_all_tools")
@@ -73,6 +75,7 @@ def test_the_all_tools_sweep_definition_babbles_every_shipped_tool(tmp_path):
     assert all(r.data.params.get("babble.sequences_per_pose") == "2" for r in runs if "tba.tool" in r.data.tags)
 
 
+@pytest.mark.slow
 def test_the_pb_selection_sweep_runs_the_tools_stage_once_per_condition(tmp_path):
     sweeps = Path(__file__).resolve().parent.parent / "sweeps"
     out = run_tba(tmp_path, "-m", "--config-dir", str(sweeps), "--config-name", "pb_all_vs_contact",

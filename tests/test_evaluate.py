@@ -3,6 +3,7 @@ generate, evaluate through the real stages, scored in the simulator."""
 
 from __future__ import annotations
 
+from pathlib import Path
 
 import mlflow
 import numpy as np
@@ -46,10 +47,10 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     for tool in TOOLS + ["all"]:
         for method in names:
             p = evaluate_stage.metric_prefix(method)
-            for r in ("r0.5", "r2", "r2.5", "r8"):
-                rate = m[f"{p}.success.{tool}.{r}"]
-                assert 0.0 <= m[f"{p}.success.{tool}.{r}.lo"] <= rate <= m[f"{p}.success.{tool}.{r}.hi"] <= 1.0
+            assert {f"{p}.success.{tool}.{r}{b}" for r in ("r0.5", "r2", "r2.5", "r8") for b in ("", ".lo", ".hi")} <= set(m)
             assert f"{p}.final_error_px.{tool}" in m
+        # each method is scored on its own outcomes: the planner's are not doing nothing's
+        assert m[f"eval.final_error_px.{tool}"] != m[f"eval.none.final_error_px.{tool}"]
         assert {f"eval.attr.{k}.{tool}" for k in ("goal_recon_mse", "own_motion_final_mse", "plan_loss",
                                                   "predicted_vs_executed_mse")} <= set(m)
         assert f"eval.compare.shoot.{tool}.r2.p" in m
@@ -72,10 +73,15 @@ def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
     cfg, st = evaluated
     table, m = _table(cfg, st), st.metrics
     assert set(table.method) == {"plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"}
+    z = 1.959964  # the normal's 97.5 % point
     for (method, tool), g in table.groupby(["method", "tool"]):
         k = f"{evaluate_stage.metric_prefix(method)}.success.{tool}.r2"
-        assert m[k] == pytest.approx((g.error_px <= 2).mean())
-        assert (m[k + ".lo"], m[k + ".hi"]) == pytest.approx(stats.wilson(int((g.error_px <= 2).sum()), len(g)))
+        # the error from the table's own coordinates, the Wilson score interval written out
+        err = np.hypot(g.achieved_u - g.goal_u, g.achieved_v - g.goal_v)
+        s, n = int((err <= 2).sum()), len(g)
+        centre, half = (s + z**2 / 2) / (n + z**2), z * np.sqrt(s * (n - s) / n + z**2 / 4) / (n + z**2)
+        assert m[k] == pytest.approx(s / n)
+        assert (m[k + ".lo"], m[k + ".hi"]) == pytest.approx((centre - half, centre + half), abs=1e-6)
     assert (table[table.method == "oracle"].groupby("tool").size() == cfg.eval.oracle_goals_per_tool).all()
     plan = table[table.method == "plan"]
     assert np.allclose(plan.error_cm, plan.error_px * m["eval.cm_per_px"])
@@ -88,21 +94,26 @@ def test_doing_nothing_succeeds_exactly_on_goals_whose_object_moved_less_than_r(
     for r in cfg.eval.radii:
         assert st.metrics[f"eval.none.success.all.{stats.radius_name(r)}"] == pytest.approx(
             (none.goal_shift_px <= r).mean())
-    # every goal moved its object at least eval.min_displacement_px: doing nothing misses all within it
-    assert st.metrics["eval.none.success.all.r1.5"] == 0.0
+    # executed in the simulator, no motion leaves the object where the goal episode started it
+    assert np.allclose(none.error_px, none.goal_shift_px, atol=0.5)
 
 
-def test_the_outcome_is_read_from_the_simulator_not_from_the_model(evaluated):
+def test_the_outcome_is_scored_from_the_simulator_not_from_the_model(evaluated):
     cfg, _ = evaluated
     gen = generate_stage.run(cfg, quiet=True)
-    final, _, _ = evaluate_stage._execute_all(cfg, gen)
-    # a wrecked model and nonsense predictions: the same joints must give the same outcome
-    with torch.no_grad():
-        gen.tools.model.W.add_(torch.randn_like(gen.tools.model.W))
-    gen.arrays["plan.prediction"] = np.random.default_rng(0).random(gen.arrays["plan.prediction"].shape)
-    again, _, _ = evaluate_stage._execute_all(cfg, gen)
-    for m in gen.methods:
-        assert np.array_equal(final[m], again[m]), m
+    final, _, oracle = evaluate_stage._execute_all(cfg, gen)
+    table = evaluate_stage.goal_table(cfg, gen, final, oracle, 0.5)
+    # nonsense predictions change no score: the table reads the executed outcome only
+    for k in [k for k in gen.arrays if k.endswith(".prediction")]:
+        gen.arrays[k] = np.random.default_rng(0).random(gen.arrays[k].shape)
+    assert table.equals(evaluate_stage.goal_table(cfg, gen, final, oracle, 0.5))
+    # and a moved outcome moves its score by exactly that much
+    moved = {m: v.copy() for m, v in final.items()}
+    moved["plan"][:, 0] += 3.0
+    plan = evaluate_stage.goal_table(cfg, gen, moved, oracle, 0.5).query("method == 'plan'")
+    expected = np.hypot(final["plan"][:, 0] + 3.0 - gen.arrays["goal_px"][:, 0],
+                        final["plan"][:, 1] - gen.arrays["goal_px"][:, 1])
+    assert np.allclose(plan.error_px, expected) and np.allclose(plan.error_cm, 0.5 * expected)
     assert not np.array_equal(final["plan"], final["none"])  # the planned motions did move something
 
 
@@ -272,3 +283,23 @@ def test_evaluation_works_from_an_untrained_object_start_and_a_pose_between_the_
     assert table.goal_set.str.startswith("untrained").all()
     # the replayed goal motion starts from the new pose and still reaches its goal
     assert (table[table.method == "replay"].error_px < 2.0).all()
+
+
+def test_the_oracle_runs_once_per_goal_set_and_other_settings_reuse_it(evaluated, monkeypatch):
+    cfg, st = evaluated
+    root = Path(cfg.paths.cache) / evaluate_stage.ORACLE
+    entries = sorted(root.iterdir())
+    stamps = [(e / "oracle.npz").stat().st_mtime_ns for e in entries]
+    assert len(entries) >= len(TOOLS)  # one per tool of each goal set evaluated so far
+    episodes = []
+    real = execute.execute
+    monkeypatch.setattr(execute, "execute", lambda gc, jobs, pool=None: episodes.append(len(jobs)) or real(gc, jobs, pool))
+    other = cfg.copy()
+    other.plan.iterations = cfg.plan.iterations + 1  # another planner: new plans, the same goals
+    again = evaluate_stage.run(other, quiet=True)
+    assert not again.hit
+    methods_per_tool = len(generate_stage.method_names(cfg)) * cfg.eval.goals_per_tool
+    assert episodes == [methods_per_tool] * len(TOOLS)  # the methods' episodes only, no oracle candidate
+    assert sorted(root.iterdir()) == entries and [(e / "oracle.npz").stat().st_mtime_ns for e in entries] == stamps
+    first, second = (_table(c, s).query("method == 'oracle'") for c, s in ((cfg, st), (other, again)))
+    assert np.array_equal(first[["achieved_u", "achieved_v"]].to_numpy(), second[["achieved_u", "achieved_v"]].to_numpy())

@@ -132,3 +132,74 @@ def test_a_data_set_with_a_wrong_array_is_refused(make_cfg, tmp_path):
     artifacts.save_arrays(not_a_dataset, {"x": np.zeros(3)}, {"format": "something.else"})
     with pytest.raises(ArtifactError, match="not a babbling data set"):
         dataset.load(not_a_dataset)
+
+
+def test_a_user_tool_without_segments_is_an_error_naming_the_field(make_cfg, tmp_path):
+    (tmp_path / "tool").mkdir()
+    (tmp_path / "tool" / "stub.yaml").write_text("name: stub\n")
+    cfg = make_cfg("tool=stub", f"hydra.searchpath=[file://{tmp_path}]")
+    with pytest.raises(ConfigError, match="no `segments`.*segments: \\[\\]"):
+        stage.run(cfg, quiet=True)
+
+
+def test_an_autoencoder_without_hidden_layers_is_refused_naming_the_key(make_cfg):
+    from tba.stages import features
+
+    with pytest.raises(ConfigError, match=r"features\.hidden=\[\]"):
+        features.run(make_cfg("features=dnn", "features.hidden=[]"), quiet=True)
+
+
+def _open_a_run_and_die(cfg) -> None:
+    from tba.stages import runner
+
+    with runner.begin(cfg, stage.STAGE, stage.cache_key(cfg), "dataset.npz"):
+        os.kill(os.getpid(), signal.SIGKILL)
+
+
+def test_a_run_whose_process_was_killed_is_marked_killed_when_its_stage_next_runs(make_cfg):
+    cfg = make_cfg()
+    child = mp.get_context("spawn").Process(target=_open_a_run_and_die, args=(cfg,))
+    child.start()
+    child.join(120)
+    assert child.exitcode == -signal.SIGKILL
+    client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
+    exp = client.get_experiment_by_name("tba").experiment_id
+    ghost = [r for r in client.search_runs([exp], "attributes.status = 'RUNNING'")
+             if r.data.tags.get("tba.cache_key") == stage.cache_key(cfg)]
+    assert len(ghost) == 1
+    stage.run(cfg, quiet=True)
+    after = client.get_run(ghost[0].info.run_id)
+    assert after.info.status == "KILLED" and "killed" in after.data.tags["tba.error"]
+    statuses = {r.info.status for r in client.search_runs([exp]) if r.data.tags.get("tba.cache_key") == stage.cache_key(cfg)}
+    assert statuses == {"KILLED", "FINISHED"}
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state not in ("Z", "X")  # a zombie has ended; only its parent's reaping is left
+
+
+def _pool_then_die(pid_file: str) -> None:
+    from tba.sim.pool import make_pool
+
+    pool = make_pool(2)
+    pids = {pool.submit(os.getpid).result() for _ in range(8)}
+    Path(pid_file).write_text(" ".join(map(str, pids)))
+    os.kill(os.getpid(), signal.SIGKILL)
+
+
+def test_simulator_workers_end_when_their_parent_is_killed(tmp_path):
+    pid_file = tmp_path / "workers"
+    child = mp.get_context("spawn").Process(target=_pool_then_die, args=(str(pid_file),))
+    child.start()
+    child.join(120)
+    assert child.exitcode == -signal.SIGKILL
+    workers = [int(p) for p in pid_file.read_text().split()]
+    assert workers and all(w != child.pid for w in workers)
+    deadline = time.monotonic() + 15
+    while any(map(_alive, workers)) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not any(map(_alive, workers)), "orphaned babbling workers outlived their parent"

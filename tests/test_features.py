@@ -213,6 +213,7 @@ def test_the_hessian_free_extractor_logs_why_cg_stopped(make_cfg):
     assert len(client.get_metric_history(result.run_id, "features.curve.cg_stop")) == cfg.features.hf.iterations
 
 
+@pytest.mark.slow  # 20 s of HF iterations
 def test_hf_leaves_the_mean_image_plateau_where_the_settings_before_it_stalled(make_cfg):
     # real babbling images, a small autoencoder, 50 HF iterations: the settings before
     # issue 8 (logistic code layer, lambda 1, full-batch gradient) barely leave the error of

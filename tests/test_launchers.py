@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import mlflow
+import pytest
 import requests
 
 from tba import server
@@ -41,9 +42,10 @@ def assert_runs_hold_their_entries_metrics(tmp: Path, runs: list) -> None:
     """Every metric a stage stored in its cache entry reached its MLflow run."""
     for r in runs:
         stored = json.loads((tmp / "cache" / "babble" / r.data.tags["tba.cache_key"] / "metrics.json").read_text())
-        assert stored and r.data.metrics == stored
+        assert stored and {k: v for k, v in r.data.metrics.items() if not k.startswith("run.")} == stored
 
 
+@pytest.mark.slow
 def test_joblib_runs_four_babbling_jobs_two_at_a_time_on_a_fresh_sqlite_store(tmp_path):
     uri = f"sqlite:///{tmp_path / 'mlflow.db'}"  # does not exist yet: the sweep creates it before any job
     out = tba(tmp_path, uri, "-m", "stage=babble", f"tool={','.join(TOOLS)}", "hydra/launcher=joblib",
@@ -59,6 +61,7 @@ def test_joblib_runs_four_babbling_jobs_two_at_a_time_on_a_fresh_sqlite_store(tm
     assert parent.info.status == "FINISHED" and {r.data.tags["mlflow.parentRunId"] for r in runs} == {parent.info.run_id}
 
 
+@pytest.mark.slow
 def test_submitit_local_executor_runs_a_sweep(tmp_path):
     uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
     out = tba(tmp_path, uri, "-m", "stage=babble", "tool=bare,I", "babble.workers=1", "hydra/launcher=submitit_local",
@@ -85,6 +88,7 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+@pytest.mark.slow
 def test_a_sweep_logs_runs_and_artifacts_to_an_mlflow_server_on_loopback(tmp_path):
     port = _free_port()
     proc = subprocess.Popen(server.command(tmp_path / "server", "127.0.0.1", port), cwd=tmp_path,

@@ -50,8 +50,11 @@ def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tiny_pipelin
     assert len(body_runs) == 1
     bm = body_runs[0].data.metrics
     assert {"body.heldout_mse", "body.baseline.hold_prefix_mse", "body.heldout_mse.full_fit_open_loop"} <= set(bm)
-    # training fits the bare-hand sequences better than their mean sequence does
-    assert bm["body.train_mse.open_loop"] < bm["body.baseline.mean_sequence_mse"]
+    # training lowers its own loss (the logged curve, the training mode throughout); the
+    # held-out comparison with the mean sequence is tests/test_body_model.py's
+    curve = client.get_metric_history(body_runs[0].info.run_id, "body.curve.loss")
+    loss = [m.value for m in sorted(curve, key=lambda m: m.step)]
+    assert len(loss) >= 2 and loss[-1] < 0.99 * loss[0], loss
     # the body babbles its own bare-hand motions (mtrnn.body_motions=own) beside the features
     below_body = _children(client, body_runs[0].info.run_id)
     assert sorted(r.data.tags["tba.stage"] for r in below_body) == ["babble", "features"]
@@ -103,7 +106,10 @@ def test_a_cache_hit_redoes_no_work_and_babbles_nothing(tiny_pipeline, monkeypat
     assert _children(client, again.run_id) == []  # no upstream stage ran
     hit = client.get_run(again.run_id)
     assert hit.data.tags["tba.cache_hit"] == "true"
-    assert hit.data.metrics == client.get_run(result.run_id).data.metrics
+    stage_metrics = lambda run: {k: v for k, v in run.data.metrics.items() if not k.startswith("run.")}  # noqa: E731
+    assert stage_metrics(hit) == stage_metrics(client.get_run(result.run_id))
+    # what the hit itself cost: a fraction of the computation it replaces
+    assert hit.data.metrics["run.cpu_seconds"] < client.get_run(result.run_id).data.metrics["run.cpu_seconds"]
     assert {a.path for a in client.list_artifacts(again.run_id, "figures")} == {"figures/pb_pca.png"}
 
 

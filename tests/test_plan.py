@@ -30,13 +30,14 @@ def _model_and_goals(b: int = 16):
 
 def test_planning_lowers_the_goal_loss_and_leaves_every_weight_unchanged():
     model, start, goal = _model_and_goals()
-    before = {k: v.detach().clone() for k, v in model.named_parameters()}
+    before = {k: v.detach().numpy().tobytes() for k, v in model.named_parameters()}
     zeros = (torch.zeros(1, len(start), SIZES.slow), torch.zeros(1, len(start), SIZES.pb))
     unplanned = planner.plan(model, start, goal, STEPS, 0, 0.05, *zeros)
     planned = planner.plan(model, start, goal, STEPS, 300, 0.05, *zeros)
     assert planned.loss.mean() < 0.2 * unplanned.loss.mean(), (planned.loss.mean(), unplanned.loss.mean())
     for k, v in model.named_parameters():
-        assert torch.equal(v, before[k]) and not v.grad_fn, k
+        # planning differentiates through the model: no gradient may land on, or step, a weight
+        assert v.grad is None and v.detach().numpy().tobytes() == before[k], k
     # the planned rollout is the model's own closed loop from the start frame
     with torch.no_grad():
         again = model(start[:, None], planned.cs0, planned.pb, 1.0, STEPS)

@@ -17,6 +17,9 @@ import yaml
 
 from tba.report.runs import REQUIRED
 
+# the whole `make reproduce` at tiny scale and five reports: about 6 minutes on 2 cores
+pytestmark = pytest.mark.slow
+
 SEEDS = (1, 2)
 # tiny scale babbles 4 sequences per tool: too few for contact-only babbling (Fig. 14) to keep
 # a training and a held-out bare-hand sequence for the body, so these runs babble a little more
@@ -94,9 +97,11 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     # the summary is the mean over seeds of those numbers, and the claims table names every figure
     summary = pd.read_csv(folder / "summary.csv")
     r = summary[(summary.figure == "fig17") & (summary.quantity == "plan.success.all.r4") & (summary.features == "dnn")]
-    assert r["mean"].iloc[0] == pytest.approx(nums[(nums.figure == "fig17") & (nums.quantity == "plan.success.all.r4")
-                                                   & (nums.features == "dnn")].value.mean())
-    assert r.lo.iloc[0] <= r["mean"].iloc[0] <= r.hi.iloc[0]
+    per_seed = nums[(nums.figure == "fig17") & (nums.quantity == "plan.success.all.r4") & (nums.features == "dnn")].value
+    assert r["mean"].iloc[0] == pytest.approx(per_seed.mean())
+    # Student-t over the two seeds, from the printed table: t(0.975, 1 df) = 12.706, sd/sqrt(2) = |a - b| / 2
+    half = 12.7062 * abs(per_seed.iloc[0] - per_seed.iloc[1]) / 2
+    assert (r.lo.iloc[0], r.hi.iloc[0]) == pytest.approx((per_seed.mean() - half, per_seed.mean() + half), abs=1e-4)
     claims = pd.read_csv(folder / "claims.csv")
     assert set(claims.figure) == set(REQUIRED) and set(claims.holds) <= {"yes", "no", "n/a"}
     for fig in REQUIRED:  # every figure's runs are listed with their ids
@@ -169,3 +174,28 @@ def test_a_report_of_an_empty_store_says_what_to_run(tmp_path):
     env = {"MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'mlflow.db'}"}
     out = tba(tmp_path, env, "stage=report", f"report.root={tmp_path / 'reports'}")
     assert out.returncode == 2 and "make reproduce" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_the_babble_amount_sweep_gets_its_table_and_figure_in_the_report(store, tmp_path):
+    tmp, env, _ = store
+    db = tmp_path / "mlflow.db"
+    shutil.copyfile(tmp / "mlflow.db", db)
+    env2 = {**env, "MLFLOW_TRACKING_URI": f"sqlite:///{db}"}
+    sweeps = Path(__file__).resolve().parent.parent / "sweeps"
+    # 2 initial poses at tiny scale: 8 and 12 sequences are 4 and 6 per pose
+    out = tba(tmp_path, env2, "-m", "--config-dir", str(sweeps), "--config-name", "babble_amount",
+              "mtrnn.body_sequences=8,12", "eval.tools=[bare,T]", *TINY, f"seed={SEEDS[0]}")
+    assert out.returncode == 0, out.stderr[-3000:]
+    done = tba(tmp_path, env2, "stage=report", "report.name=amount", f"report.root={tmp_path / 'reports'}")
+    assert done.returncode == 0, done.stderr[-3000:]
+    folder = tmp_path / "reports" / "amount"
+    table = pd.read_csv(folder / "babble_amount.csv")
+    assert sorted(table.sequences) == [8, 12]
+    client = mlflow.MlflowClient(env2["MLFLOW_TRACKING_URI"])
+    for _, row in table.iterrows():  # the success rates are the primary runs' own metrics
+        metrics = client.get_run(row.run_id).data.metrics
+        assert metrics["eval.paper.success.all.r4"] == pytest.approx(row["paper planner r4"])
+    assert (table.body_s > 0).all() and (folder / "figures" / "babble_amount.png").stat().st_size > 1000
+    readme = (folder / "README.md").read_text()
+    assert "## How much babbling the body needs" in readme and "![babble_amount.png]" in readme
+    assert str(tmp_path) not in readme  # the store is named without a machine path

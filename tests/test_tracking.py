@@ -41,7 +41,10 @@ def test_babble_run_logs_config_tags_and_metrics(finished):
         assert name in m
     assert m["babble.frames"] == 40 and m["babble.frames_per_s"] > 0
     assert m == pytest.approx({**stage.summarize(result.arrays), **{k: m[k] for k in m if k.startswith(
-        ("babble.seconds", "babble.frames_per_s", "babble.workers", "babble.cm_per_px", "babble.tool_width_px"))}})
+        ("babble.seconds", "babble.frames_per_s", "babble.workers", "babble.cm_per_px", "babble.tool_width_px",
+         "run."))}})
+    # the run's own cost: CPU beside wall time (this babbling ran in one process)
+    assert 0 < m["run.cpu_seconds"] and 0 < m["run.wall_seconds"] >= m["babble.seconds"]
     # the camera's scale at the object, and the tool at least ~1.5 px wide there
     assert m["babble.cm_per_px"] < 3.8 and m["babble.tool_width_px"] >= 1.5
 

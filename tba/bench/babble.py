@@ -23,6 +23,7 @@ import numpy as np
 import tba  # noqa: F401
 from tba.config import register_configs
 from tba.sim import babble, physics
+from tba.sim.pool import make_pool, worker_count
 from tba.sim.scene import build_scene, compile_scene
 from tba.sim.trajectory import reference
 
@@ -84,7 +85,7 @@ def single_process_fps(cfg, points: np.ndarray, starts: np.ndarray) -> float:
 def babble_tools(tools: list[str], workers: int) -> tuple[float, dict]:
     """Wall time (pool start-up included) and data of babbling every tool at paper scale."""
     start = time.perf_counter()
-    pool = babble.make_pool(workers) if workers > 1 else None
+    pool = make_pool(workers) if workers > 1 else None
     try:
         data = {t: babble.simulate(compose(t, [f"babble.workers={workers}"]), pool=pool) for t in tools}
     finally:
@@ -114,7 +115,7 @@ def main() -> None:
     print(f"  dm_control Physics.step + .render      {dmc:8.0f} frames/s")
     print(f"  ratio                                   {ours / dmc:8.1f} x")
 
-    workers = babble.worker_count(cfg.babble)
+    workers = worker_count(cfg.babble)
     for tools, target in ((TRAINED, 20.0), (ALL, 45.0)):
         seconds, data = babble_tools(tools, workers)
         frames = sum(d["images"].shape[0] * d["images"].shape[1] for d in data.values())

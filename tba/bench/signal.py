@@ -19,13 +19,14 @@ import time
 import tba  # noqa: F401
 from tba.bench.babble import ALL, compose
 from tba.sim import babble, dataset, signal
+from tba.sim.pool import make_pool
 from tba.stages import babble as babble_stage
 
 
 def measure(tools: list[str], overrides: list[str], workers: int) -> tuple[dict, dict, dict]:
     """(tool -> arrays, tool -> per-tool metrics, pair metrics) of babbling every tool."""
     data, per_tool = {}, {}
-    pool = babble.make_pool(workers) if workers > 1 else None
+    pool = make_pool(workers) if workers > 1 else None
     try:
         for t in tools:
             cfg = compose(t, [*overrides, f"babble.workers={workers}"])

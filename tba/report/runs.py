@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
 import pandas as pd
 
 from tba.config import ConfigError
@@ -58,6 +59,7 @@ def search(client, experiment: str) -> pd.DataFrame:
     df["scale"] = df["tags.tba.scale"].fillna("unknown")
     df["commit"] = df["tags.tba.git_commit"].fillna("unknown")
     df["seconds"] = (df.end_time - df.start_time).dt.total_seconds()
+    df["cpu_seconds"] = df["metrics.run.cpu_seconds"] if "metrics.run.cpu_seconds" in df else np.nan
     df["primary"] = df["tags.tba.stage"].notna() & (df["tags.tba.stage"] == df["params.stage"])
     return df
 
@@ -132,13 +134,16 @@ def stage_times(sel: Selection) -> pd.DataFrame:
     per seed; and each seed's whole time (the sum of its jobs' runs)."""
     runs = sel.runs
     child_time = runs.groupby("tags.mlflow.parentRunId").seconds.sum()
+    child_cpu = runs.groupby("tags.mlflow.parentRunId").cpu_seconds.sum(min_count=1)
     children = runs.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
     rows = []
     for _, p in sel.primary.iterrows():
         job = pd.concat([runs[runs.run_id == p.run_id], descendants(runs, p.run_id, children)])
         for _, r in job.iterrows():
             own = r.seconds - child_time.get(r.run_id, 0.0)
+            own_cpu = r.cpu_seconds - np.nan_to_num(child_cpu.get(r.run_id, 0.0))
             rows.append({"seed": int(p.seed), "job": f"{p.experiment} {p.features}", "stage": r["tags.tba.stage"],
                          "features": r.features, "cache_hit": r["tags.tba.cache_hit"] == "true",
-                         "seconds": max(own, 0.0), "job_seconds": p.seconds if r.run_id == p.run_id else 0.0})
+                         "seconds": max(own, 0.0), "cpu_seconds": max(own_cpu, 0.0),
+                         "job_seconds": p.seconds if r.run_id == p.run_id else 0.0})
     return pd.DataFrame(rows)

@@ -11,7 +11,6 @@ tool, so differences between tools' data sets come from the tools.
 
 from __future__ import annotations
 
-import functools
 import multiprocessing as mp
 import os
 import time
@@ -22,6 +21,7 @@ import numpy as np
 
 from tba.config import ConfigError
 from tba.sim import physics
+from tba.sim.pool import make_pool, worker_count
 from tba.sim.scene import compile_scene
 from tba.sim.trajectory import waypoints
 
@@ -74,39 +74,6 @@ def _simulate_chunk(xml: str, scene, babble, items: list[tuple[int, np.ndarray, 
         _WORKER_SIMS[key] = physics.make_sim(xml, scene)
     sim = _WORKER_SIMS[key]
     return [(i, physics.run_sequence(sim, pts, babble, scene, xy)) for i, pts, xy in items]
-
-
-def worker_count(babble) -> int:
-    """babble.workers (0 = one per core), or 1 inside a parallel launcher's worker that
-    cannot start processes of its own (see foreign_start_method)."""
-    if babble.workers < 0:
-        raise ConfigError(f"babble.workers must be >= 0 (0 = one per core), got {babble.workers}")
-    workers = babble.workers or len(os.sched_getaffinity(0))
-    method = foreign_start_method()
-    if workers > 1 and method is not None:
-        _say_in_process(method, workers)
-        return 1
-    return workers
-
-
-def foreign_start_method() -> Optional[str]:
-    """The start method this process was made with when multiprocessing itself does not know
-    it: joblib's loky workers (hydra/launcher=joblib) report 'loky', and a child spawned from
-    one dies with "cannot find context for 'loky'". The launcher already runs one job per
-    core, so such a job simulates in its own process."""
-    method = mp.get_start_method(allow_none=True)
-    return method if method is not None and method not in mp.get_all_start_methods() else None
-
-
-@functools.lru_cache(maxsize=None)
-def _say_in_process(method: str, workers: int) -> None:
-    print(f"babble: this job runs in a '{method}' worker of a parallel launcher, which cannot host a process "
-          f"pool: simulating in this process instead of {workers} workers (babble.workers)", flush=True)
-
-
-def make_pool(workers: int) -> ProcessPoolExecutor:
-    # spawn, not fork: a forked child must not inherit the parent's GL or MLflow threads
-    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"))
 
 
 def simulate(cfg, pool: Optional[ProcessPoolExecutor] = None,

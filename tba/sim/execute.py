@@ -14,7 +14,7 @@ from typing import Optional
 
 import numpy as np
 
-from tba.sim import babble as sim_babble
+from tba.sim import pool as sim_pool
 from tba.sim import physics
 from tba.sim.scene import compile_scene
 
@@ -67,7 +67,7 @@ def execute(cfg, jobs: list[Job], pool=None) -> list[dict]:
 
 def worker_pool(cfg, jobs: int) -> Optional[object]:
     """babble.workers processes for `jobs` jobs, or None to run in this process."""
-    workers = sim_babble.worker_count(cfg.babble)
+    workers = sim_pool.worker_count(cfg.babble)
     if workers <= 1 or jobs < 2 * max(1, cfg.babble.chunk):
         return None
-    return sim_babble.make_pool(workers)
+    return sim_pool.make_pool(workers)

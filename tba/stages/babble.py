@@ -19,6 +19,7 @@ from tba import artifacts, cache, figures, progress, tracking
 from tba.config import select
 from tba.sim import babble as sim_babble
 from tba.sim import dataset, physics
+from tba.sim import pool as sim_pool
 from tba.sim.scene import compile_scene
 from tba.stages import runner
 from tba.validate import validate
@@ -166,7 +167,7 @@ def _simulate(cfg, st: runner.Stage, pool) -> tuple[dict, dict]:
     artifacts.write_text(st.output("dataset", "config.yaml"), OmegaConf.to_yaml(cfg, resolve=True))
     # how fast it was made stays out of the data set, so the same config gives the same bytes
     st.save_metrics({**summarize(data), **view(cfg), "babble.seconds": seconds, "babble.frames_per_s": n * t / seconds,
-                     "babble.workers": float(sim_babble.worker_count(cfg.babble))})
+                     "babble.workers": float(sim_pool.worker_count(cfg.babble))})
     dataset.save(st.main, data, meta)  # last: the entry is complete once dataset.npz exists
     return data, meta
 

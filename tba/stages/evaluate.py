@@ -16,6 +16,7 @@ which every rate can be recomputed, Figs 17-23 and a Rerun recording of example 
 
 from __future__ import annotations
 
+import hashlib
 import time
 from pathlib import Path
 from typing import Optional
@@ -73,8 +74,8 @@ def _execute_all(cfg, gen: "generate_stage.Generated") -> tuple[dict, dict, dict
     kept = {}
     oracle = np.full((G, 2), np.nan, np.float32)
     oracle_seconds = np.full(G, np.nan)
-    n_jobs = G * len(gen.methods) + len(cfg.eval.tools) * e.oracle_goals_per_tool * e.oracle_candidates
-    pool = execute.worker_pool(cfg, n_jobs)
+    pool = execute.worker_pool(cfg, G * len(gen.methods) + len(cfg.eval.tools) * e.oracle_goals_per_tool
+                               * e.oracle_candidates)
     try:
         for ti, t in enumerate(cfg.eval.tools):
             gc = gen.goal_cfgs[t]
@@ -93,21 +94,52 @@ def _execute_all(cfg, gen: "generate_stage.Generated") -> tuple[dict, dict, dict
                         kept[r] = out
             sub = rows[: e.oracle_goals_per_tool]
             if e.oracle_candidates and len(sub):
-                t0 = time.perf_counter()
-                seeds = generate_stage.candidate_seeds(cfg, ti, a["episode"][sub])
-                jobs = [execute.Job(a["goal_joints"][r, 0], s, a["object_xy"][r])
-                        for r, seed in zip(sub, seeds)
-                        for s in methods.babbling_motions(cfg.babble, a["goal_joints"][r, 0], e.oracle_candidates,
-                                                          np.random.default_rng(seed))]
-                outs = execute.execute(gc, jobs, pool)
-                px = np.array([o["final_px"] for o in outs]).reshape(len(sub), e.oracle_candidates, 2)
-                err = np.linalg.norm(px - a["goal_px"][sub, None], axis=-1)  # (S, N)
-                oracle[sub] = px[np.arange(len(sub)), err.argmin(1)]
-                oracle_seconds[sub] = (time.perf_counter() - t0) / len(sub)
+                oracle[sub], oracle_seconds[sub] = _oracle(cfg, gc, ti, a, sub, pool)
     finally:
         if pool is not None:
             pool.shutdown()
     return final, {"images": final_image, "kept": kept}, {"final_px": oracle, "seconds": oracle_seconds}
+
+
+ORACLE = "oracle"
+ORACLE_CODE = ["tba.sim.execute", "tba.sim.physics", "tba.sim.scene", "tba.sim.trajectory", "tba.evaluation.methods"]
+
+
+def oracle_key(cfg, gc, tool_index: int, a: dict, sub: np.ndarray) -> str:
+    """The oracle's result depends on the goals alone (their starts, goal positions and
+    episodes), the scene and tool it runs in and its candidates: never on features, body or
+    planner, so every extractor, body and planner setting scored on one goal set shares it."""
+    goals = hashlib.sha256(b"".join(np.ascontiguousarray(x).tobytes() for x in (
+        a["goal_joints"][sub, 0], a["object_xy"][sub], a["goal_px"][sub], a["episode"][sub]))).hexdigest()[:20]
+    payload = {"candidates": cfg.eval.oracle_candidates, "goal_seed": cfg.eval.goal_seed, "tool_index": tool_index,
+               "goals": goals, "candidate_babble": select(cfg, ["babble.pose_low", "babble.pose_high", "babble.random_poses",
+                                                         "babble.samples", "babble.sample_period_s"]), "world": babble_stage.cache_payload(gc)}
+    return cache.key(ORACLE, 1, payload, code=ORACLE_CODE)
+
+
+def _oracle(cfg, gc, tool_index: int, a: dict, sub: np.ndarray, pool) -> tuple[np.ndarray, np.ndarray]:
+    """((S, 2) the best of eval.oracle_candidates babbling-style motions per goal of `sub`,
+    tried in the simulator itself; (S,) seconds per goal), computed once per goal set."""
+    e = cfg.eval
+    entry = cache.entry(cfg.paths.cache, ORACLE, oracle_key(cfg, gc, tool_index, a, sub))
+    path = entry / "oracle.npz"
+    with runner.entry_lock(entry):
+        if path.exists():
+            got, _ = artifacts.load_arrays(path, "oracle result")
+            return got["final_px"], got["seconds"]
+        t0 = time.perf_counter()
+        seeds = generate_stage.candidate_seeds(cfg, tool_index, a["episode"][sub])
+        jobs = [execute.Job(a["goal_joints"][r, 0], s, a["object_xy"][r])
+                for r, seed in zip(sub, seeds)
+                for s in methods.babbling_motions(cfg.babble, a["goal_joints"][r, 0], e.oracle_candidates,
+                                                  np.random.default_rng(seed))]
+        outs = execute.execute(gc, jobs, pool)
+        px = np.array([o["final_px"] for o in outs]).reshape(len(sub), e.oracle_candidates, 2)
+        err = np.linalg.norm(px - a["goal_px"][sub, None], axis=-1)  # (S, N)
+        best = px[np.arange(len(sub)), err.argmin(1)].astype(np.float32)
+        seconds = np.full(len(sub), (time.perf_counter() - t0) / len(sub))
+        artifacts.save_arrays(path, {"final_px": best, "seconds": seconds}, {"tool": gc.tool.name})
+        return best, seconds
 
 
 # --------------------------------------------------------------------------- scoring

@@ -28,7 +28,7 @@ from tba.features import evaluate as fe
 from tba.features import extractor as fx
 from tba.features import readout
 from tba.features import train
-from tba.sim import babble as sim_babble
+from tba.sim import pool as sim_pool
 from tba.sim import signal
 from tba.sim.dataset import partition
 from tba.sim.tools import load_tool
@@ -97,8 +97,8 @@ def babble_all(cfg, names: list[str], parent: Optional[str], key: str = "feature
         for name in names:
             c = tool_cfg(cfg, name, key)
             entry = cache.entry(cfg.paths.cache, babble_stage.STAGE, babble_stage.cache_key(c))
-            if pool is None and not (entry / "dataset.npz").exists() and sim_babble.worker_count(c.babble) > 1:
-                pool = sim_babble.make_pool(sim_babble.worker_count(c.babble))
+            if pool is None and not (entry / "dataset.npz").exists() and sim_pool.worker_count(c.babble) > 1:
+                pool = sim_pool.make_pool(sim_pool.worker_count(c.babble))
             results[name] = babble_stage.run(c, pool=pool, quiet=True, parent=parent)
     finally:
         if pool is not None:

@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 from tba import artifacts, tracking
+from tba.report import babble_amount as ba
 from tba.report import claims as cl
 from tba.report import figures as rf
 from tba.report import runs as rr
@@ -116,6 +117,10 @@ def times_section(times: pd.DataFrame, seeds: list[int]) -> str:
     per = cold.pivot_table(index=["stage", "features"], columns="seed", values="seconds", aggfunc="sum").fillna(0)
     per = (per / 60).round(1)
     per.columns = [f"seed {c} (min)" for c in per.columns]
+    # CPU minutes (every process of the stage) beside the wall time: a busy machine's wall
+    # time grows, its CPU time does not
+    per["CPU, mean over seeds (min)"] = (cold.groupby(["stage", "features"]).cpu_seconds.sum(min_count=1)
+                                        / 60 / max(len(seeds), 1)).round(1)
     stage_order = ["babble", "features", "body", "tools", "generate", "evaluate"]
     per = per.reset_index().sort_values("stage", key=lambda s: s.map({n: i for i, n in enumerate(stage_order)}))
     total = times.groupby("seed").job_seconds.sum() / 60
@@ -126,9 +131,9 @@ def times_section(times: pd.DataFrame, seeds: list[int]) -> str:
     lines.append(f"| all {len(seeds)} | {total.sum():.1f} | {reuse.sum():.1f} |")
     if len(total):
         one = total.iloc[0]
-        lines += ["", f"One seed (seed {total.index[0]}): {one:.0f} minutes against the target of 30: "
-                      f"{'met' if one < 30 else 'missed'}. All {len(total)} seeds: {total.sum():.0f} minutes against "
-                      f"{30 * len(total)}: {'met' if total.sum() < 30 * len(total) else 'missed'}."]
+        lines += ["", f"One seed (seed {total.index[0]}): {one:.0f} minutes against the target of 15: "
+                      f"{'met' if one <= 15 else 'missed'}. All {len(total)} seeds: {total.sum():.0f} minutes against "
+                      f"{15 * len(total)}: {'met' if total.sum() <= 15 * len(total) else 'missed'}."]
     return "\n".join(lines) + "\n"
 
 
@@ -209,22 +214,37 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
         drawn[e].append(name)
         copied.append(name)
     times = rr.stage_times(sel)
+    amount = ba.table(sel.runs)
+    if not amount.empty:  # the babble_amount sweep, when the store holds it
+        artifacts.write_text(out / "babble_amount.csv", amount.to_csv(index=False))
+        ba.figure(figs / "babble_amount.png", amount)
     artifacts.write_text(out / "configs.yaml", configs_yaml(sel))
     artifacts.write_text(out / "numbers.csv", nums.to_csv(index=False))
     artifacts.write_text(out / "summary.csv", summ.to_csv(index=False))
     artifacts.write_text(out / "claims.csv", claims.to_csv(index=False))
     artifacts.write_text(out / "stage_times.csv", times.to_csv(index=False))
-    artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn))
+    artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn, amount))
     return {"claims": claims, "numbers": nums, "figures": drawn}
 
 
+def store_name(uri: str) -> str:
+    """The tracking store as a reader elsewhere can name it: a file store by its file name
+    (no machine path), a server by its address."""
+    from urllib.parse import urlparse
+
+    u = urlparse(uri)
+    if u.scheme in ("http", "https"):
+        return f"{u.scheme}://{u.netloc}"
+    return f"{u.scheme + ':' if u.scheme else ''}{Path(u.path or uri).name}"
+
+
 def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, times: pd.DataFrame,
-           drawn: dict[str, list[str]]) -> str:
+           drawn: dict[str, list[str]], amount: pd.DataFrame) -> str:
     r = cfg.report
     commits = ", ".join(sel.commits) or "none"
     parts = [f"# Report `{r.name}`: Takahashi et al. (2015) reproduced\n",
              f"Built by `tba stage=report` on {dt.date.today().isoformat()} from the MLflow store "
-             f"`{cfg.tracking.uri}` (experiment `{cfg.tracking.experiment}`) alone: {len(sel.primary)} runs of "
+             f"`{store_name(cfg.tracking.uri)}` (experiment `{cfg.tracking.experiment}`) alone: {len(sel.primary)} runs of "
              f"commit {commits}, scale `{sel.scale}`, seeds {sel.seeds} (independent replicates of the whole "
              f"pipeline, babbling included). Every number is the mean over seeds with its Student-t 95 % interval "
              f"in brackets; success rates also carry, per seed, their Wilson 95 % interval over goals. "
@@ -261,10 +281,17 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
         if len(c):
             parts += ["Claims:\n", *[f"- {row.claim}: **{row.holds}** ({row.here})" for row in c.itertuples()], ""]
         parts += ["Runs:\n", runs_table(sel, exps), ""]
+    if not amount.empty:
+        parts += ["## How much babbling the body needs (sweeps/babble_amount.yaml)\n",
+                  "The body learnt from each amount of bare-hand babbling, everything else fixed: the forward "
+                  "model's median final object error on held-out motions (joints given) beside the object's start, "
+                  "the paper's planner and the nearest training motion at 2 and 4 px, and the minutes the body and "
+                  "evaluate stages computed. Per run: `babble_amount.csv`.\n",
+                  "![babble_amount.png](figures/babble_amount.png)\n", md_table(ba.summary(amount)), ""]
     parts += ["## Wall-clock time per stage\n",
               "Minutes each stage spent computing (cache misses; a stage's own run less the runs nested in it), per "
-              "seed, and each seed's whole time (every job's run, cache hits included). Targets: one seed under 30 "
-              "minutes, three under 90, from a cold cache on 2 cores.\n", times_section(times, sel.seeds), ""]
+              "seed, and each seed's whole time (every job's run, cache hits included). Targets: one seed in at most 15 "
+              "minutes, three in 45, from a cold cache on 2 cores.\n", times_section(times, sel.seeds), ""]
     if sel.notes:
         parts += ["## Notes\n", *[f"- {n}" for n in sel.notes], ""]
     return "\n".join(parts)

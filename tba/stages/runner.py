@@ -97,7 +97,7 @@ def begin(cfg, name: str, key: str, main: str, tool: Optional[str] = None, run_n
     entry = cache.entry(cfg.paths.cache, name, key)
     with entry_lock(entry):
         hit = (entry / main).exists()
-        with tracking.stage_run(cfg, name, key, tool=tool, run_name=run_name, parent=parent) as sr:
+        with tracking.stage_run(cfg, name, key, tool=tool, run_name=run_name, parent=parent, entry=entry) as sr:
             if not hit:
                 artifacts.remove_stale_temporaries(entry, recursive=True)
             tracking.set_tag(sr, "tba.cache_hit", str(hit).lower())

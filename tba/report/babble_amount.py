@@ -1,0 +1,99 @@
+"""How much babbling does the body need? The babble_amount sweep's runs as one table and one
+figure: the forward model's fidelity, planner success and each stage's time against the number
+of bare-hand sequences the body learnt from (sweeps/babble_amount.yaml).
+
+Read from the MLflow runs alone: each job's primary run (stage evaluate, experiment
+babble_amount) for the success rates, its nested body run for the fidelity and the sequence
+count, every nested run for the time its stage computed (cache misses only).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from tba import figures
+from tba.report import runs as rr
+
+EXPERIMENT = "babble_amount"
+STAGES = ("babble", "features", "body", "tools", "generate", "evaluate")
+# (metric of the primary run, column): the planners beside the baselines at the two radii
+SUCCESS = [(f"eval.{m}success.all.r{r}", f"{name} r{r}") for m, name in
+           (("paper.", "paper planner"), ("", "motion planner"), ("nearest.", "nearest"), ("shoot.", "shoot"))
+           for r in (2, 4)]
+
+
+def table(df: pd.DataFrame) -> pd.DataFrame:
+    """One row per finished babble_amount job: sequences, fidelity (px), success, stage seconds."""
+    if df.empty or "tags.tba.experiment" not in df:
+        return pd.DataFrame()
+    primary = df[(df["tags.tba.experiment"] == EXPERIMENT) & df.primary & (df.status == "FINISHED")]
+    children = df.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
+    child_time = df.groupby("tags.mlflow.parentRunId").seconds.sum()
+    rows = []
+    for _, p in primary.iterrows():
+        nested = rr.descendants(df, p.run_id, children)
+        body = nested[nested["tags.tba.stage"] == "body"]
+        if body.empty:
+            continue
+        b = body.iloc[0]
+        row = {"seed": p.seed, "run_id": p.run_id,
+               "sequences": sum(b.get(f"metrics.body.sequences.{k}", 0.0) for k in ("train", "validation", "heldout")),
+               "fidelity_px": b.get("metrics.body.fidelity.final_px", np.nan),
+               "start_px": b.get("metrics.body.fidelity.baseline.start_px", np.nan),
+               "feature_mse": b.get("metrics.body.fidelity.feature_mse", np.nan),
+               "mean_sequence_mse": b.get("metrics.body.fidelity.baseline.mean_sequence_mse", np.nan)}
+        row.update({col: p.get(f"metrics.{metric}", np.nan) for metric, col in SUCCESS})
+        job = pd.concat([df[df.run_id == p.run_id], nested])
+        for stage in STAGES:
+            cold = job[(job["tags.tba.stage"] == stage) & (job["tags.tba.cache_hit"] != "true")]
+            own = cold.seconds - cold.run_id.map(child_time).fillna(0.0)
+            row[f"{stage}_s"] = float(own.clip(lower=0).sum()) if len(cold) else np.nan
+        rows.append(row)
+    return pd.DataFrame(rows).sort_values(["sequences", "seed"]).reset_index(drop=True) if rows else pd.DataFrame()
+
+
+def figure(path: Path, t: pd.DataFrame) -> Path:
+    """Three panels against the sequences (log axis): fidelity (px) beside the object's start,
+    success at 2 and 4 px per method, each stage's minutes."""
+    plt = figures.pyplot()
+    g = t.groupby("sequences").mean(numeric_only=True).reset_index()
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
+    a = axes[0]
+    a.plot(g.sequences, g.fidelity_px, "o-", label="forward model (joints given)")
+    a.plot(g.sequences, g.start_px, "s--", color="gray", label="object's start (no change)")
+    a.set(ylabel="median final object error (px)", title="held-out fidelity")
+    a = axes[1]
+    for name, style in (("paper planner", "-"), ("motion planner", "-"), ("nearest", "--"), ("shoot", ":")):
+        for r, marker in ((2, "o"), (4, "s")):
+            col = f"{name} r{r}"
+            if g[col].notna().any():
+                a.plot(g.sequences, 100 * g[col], linestyle=style, marker=marker, label=f"{name}, R = {r} px")
+    a.set(ylabel="success over all goals (%)", title="planning from a goal image", ylim=(0, 100))
+    a = axes[2]
+    for stage in STAGES:
+        if g[f"{stage}_s"].notna().any() and (g[f"{stage}_s"] > 0).any():
+            a.plot(g.sequences, g[f"{stage}_s"] / 60, "o-", label=stage)
+    a.set(ylabel="minutes computing (cold cache)", title="cost per stage", yscale="log")
+    for a in axes:
+        a.set_xscale("log", base=2)
+        a.set_xlabel("bare-hand babbling sequences of the body")
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    return figures.save_figure(path, fig)
+
+
+def summary(t: pd.DataFrame) -> pd.DataFrame:
+    """Means over seeds per amount, as the report prints them (success in %, times in minutes)."""
+    g = t.groupby("sequences")
+    out = g.mean(numeric_only=True)[["fidelity_px", "start_px"]].round(1)
+    for col in ("paper planner r2", "paper planner r4", "nearest r2", "nearest r4"):
+        out[f"{col} (%)"] = (100 * g[col].mean()).round(0)
+    for stage in ("body", "evaluate"):
+        out[f"{stage} (min)"] = (g[f"{stage}_s"].mean() / 60).round(1)
+    out.insert(0, "seeds", g.size())
+    out = out.reset_index()
+    out["sequences"] = out.sequences.astype(int)
+    return out

@@ -1,0 +1,63 @@
+"""Worker processes for the simulator: how many, and a pool that ends with its parent.
+
+Kept out of every cache key on purpose: how results are made in parallel never changes
+what they are (tests/test_babble.py checks the single-process result is the same).
+"""
+
+from __future__ import annotations
+
+import functools
+import multiprocessing as mp
+import os
+import threading
+import time
+from concurrent.futures import ProcessPoolExecutor
+from typing import Optional
+
+from tba.config import ConfigError
+
+
+def worker_count(babble) -> int:
+    """babble.workers (0 = one per core), or 1 inside a parallel launcher's worker that
+    cannot start processes of its own (see foreign_start_method)."""
+    if babble.workers < 0:
+        raise ConfigError(f"babble.workers must be >= 0 (0 = one per core), got {babble.workers}")
+    workers = babble.workers or len(os.sched_getaffinity(0))
+    method = foreign_start_method()
+    if workers > 1 and method is not None:
+        _say_in_process(method, workers)
+        return 1
+    return workers
+
+
+def foreign_start_method() -> Optional[str]:
+    """The start method this process was made with when multiprocessing itself does not know
+    it: joblib's loky workers (hydra/launcher=joblib) report 'loky', and a child spawned from
+    one dies with "cannot find context for 'loky'". The launcher already runs one job per
+    core, so such a job simulates in its own process."""
+    method = mp.get_start_method(allow_none=True)
+    return method if method is not None and method not in mp.get_all_start_methods() else None
+
+
+@functools.lru_cache(maxsize=None)
+def _say_in_process(method: str, workers: int) -> None:
+    print(f"babble: this job runs in a '{method}' worker of a parallel launcher, which cannot host a process "
+          f"pool: simulating in this process instead of {workers} workers (babble.workers)", flush=True)
+
+
+def _end_with(parent: int) -> None:
+    """Worker initializer: exit once `parent` is gone. A parent killed with -9 never shuts its
+    pool down, and its idle workers would otherwise wait on the task queue for ever."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="end-with-parent", daemon=True).start()
+
+
+def make_pool(workers: int) -> ProcessPoolExecutor:
+    # spawn, not fork: a forked child must not inherit the parent's GL or MLflow threads
+    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                               initializer=_end_with, initargs=(os.getpid(),))
