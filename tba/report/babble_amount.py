@@ -49,8 +49,8 @@ def table(df: pd.DataFrame) -> pd.DataFrame:
         job = pd.concat([df[df.run_id == p.run_id], nested])
         for stage in STAGES:
             cold = job[(job["tags.tba.stage"] == stage) & (job["tags.tba.cache_hit"] != "true")]
-            own = cold.seconds - cold.run_id.map(child_time).fillna(0.0)
-            row[f"{stage}_s"] = float(own.clip(lower=0).sum()) if len(cold) else np.nan
+            own = cold.seconds.to_numpy(float) - np.array([child_time.get(r, 0.0) for r in cold.run_id], float)
+            row[f"{stage}_s"] = float(own.clip(min=0).sum()) if len(cold) else np.nan
         rows.append(row)
     return pd.DataFrame(rows).sort_values(["sequences", "seed"]).reset_index(drop=True) if rows else pd.DataFrame()
 
