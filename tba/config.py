@@ -384,7 +384,10 @@ class PlanConfig:
 class EvalConfig:
     """Goal sets: episodes babbled with their own seed, kept when the object moved."""
 
-    goal_seed: int = 1_000_003  # babbling seed of the goal episodes; must differ from `seed`
+    # babbling seed of the goal episodes; must differ from `seed`. By default 1,000,003 + seed,
+    # so each replicate scores its own goal set and the intervals over seeds include goal
+    # sampling; set it to score every seed on one goal set
+    goal_seed: int = II("tba_goal_seed:${seed}")
     goals_per_tool: int = 20  # goals per evaluated tool (paper scale: 100)
     min_displacement_px: float = 2.0  # an episode is a goal when its object moved at least this far
     # metres added to every goal's object start: the paper's Fig. 22 tests untrained positions,
@@ -425,6 +428,11 @@ class Config:
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
     paths: PathsConfig = field(default_factory=PathsConfig)
+
+
+GOAL_SEED_BASE = 1_000_003
+# before any config is composed or unpickled (worker processes import this module for its enums)
+OmegaConf.register_new_resolver("tba_goal_seed", lambda seed: GOAL_SEED_BASE + int(seed), replace=True)
 
 
 def register_configs() -> None:

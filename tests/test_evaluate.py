@@ -54,6 +54,11 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
         assert {f"eval.attr.{k}.{tool}" for k in ("goal_recon_mse", "own_motion_final_mse", "plan_loss",
                                                   "predicted_vs_executed_mse")} <= set(m)
         assert f"eval.compare.shoot.{tool}.r2.p" in m
+    for k in [k for k in m if k.endswith(".p")]:  # Holm over the run's family, never below the raw p
+        assert m[k] <= m[k + "_holm"] <= 1.0
+    # over all tools: the interval that resamples whole motions beside the per-row one
+    assert m["eval.success.all.r2.cluster_lo"] <= m["eval.success.all.r2"] <= m["eval.success.all.r2.cluster_hi"]
+    assert "eval.compare.shoot.all.r2.p_rows" in m
     assert m["eval.cost.plan.rollout_steps_per_goal"] > 0 and m["eval.cost.none.rollout_steps_per_goal"] == 0
     # shooting at 1x spends the planner's rollout-steps, at 10x ten times as many (to a candidate)
     steps = cfg.babble.samples - 1
@@ -255,6 +260,28 @@ def test_success_statistics_match_their_definitions():
     pval, only_a, only_b = stats.mcnemar(a, b)
     assert (only_a, only_b) == (5, 1) and pval == pytest.approx(2 * (1 + 6) / 64)  # exact binomial, two-sided
     assert stats.radius_name(2.0) == "r2" and stats.radius_name(2.5) == "r2.5"
+
+
+def test_holm_multiplies_the_kth_smallest_p_by_m_minus_k_plus_1_and_stays_monotone():
+    assert stats.holm({"a": 0.01, "b": 0.04, "c": 0.03}) == pytest.approx({"a": 0.03, "c": 0.06, "b": 0.06})
+    assert stats.holm({"a": 0.6, "b": 0.9}) == {"a": 1.0, "b": 1.0}
+
+
+def test_goals_that_share_a_motion_across_tools_count_once_in_the_intervals():
+    rng = np.random.default_rng(3)
+    success = rng.random(60) < 0.4
+    alone = stats.cluster_rate_interval(success, np.arange(60))
+    # the same 60 outcomes seen by seven tools: 420 rows but no more information
+    copies, clusters = np.repeat(success, 7), np.repeat(np.arange(60), 7)
+    clustered, rows = stats.cluster_rate_interval(copies, clusters), stats.wilson(int(copies.sum()), len(copies))
+    assert clustered == pytest.approx(alone, abs=0.02)
+    assert clustered[1] - clustered[0] > 2 * (rows[1] - rows[0])  # sqrt(7) = 2.6 times the rows' width
+    a, b = rng.random(60) < 0.6, rng.random(60) < 0.3
+    p_once, *_ = stats.cluster_paired(a, b, np.arange(60))
+    p_seven, lo, hi = stats.cluster_paired(np.repeat(a, 7), np.repeat(b, 7), clusters)
+    assert p_seven == pytest.approx(p_once, abs=0.01) and lo < a.mean() - b.mean() < hi
+    assert stats.mcnemar(np.repeat(a, 7), np.repeat(b, 7))[0] < p_once / 100  # what the rows would claim
+    assert stats.cluster_paired(a, a, np.arange(60))[0] == 1.0
 
 
 def test_untrained_starts_lie_outside_the_trained_region_by_the_offset(make_cfg):

@@ -51,3 +51,11 @@ def test_an_empty_goal_set_is_an_error_naming_the_key(make_cfg):
 def test_bad_eval_and_plan_settings_are_refused_naming_the_key(make_cfg, overrides, message):
     with pytest.raises(ConfigError, match=message):
         validate(make_cfg(*overrides))
+
+
+def test_each_seed_scores_its_own_goal_set_unless_one_is_chosen(make_cfg):
+    seeds = [make_cfg(f"seed={s}").eval.goal_seed for s in (0, 1, 2)]
+    assert seeds == [1_000_003, 1_000_004, 1_000_005]  # seed 0's goal set is the one it always had
+    assert make_cfg("seed=1", "eval.goal_seed=1000003").eval.goal_seed == 1_000_003
+    a, b = (goals.goal_config(make_cfg(f"seed={s}"), 2) for s in (0, 1))
+    assert a.seed != b.seed and a.seed != 0 and b.seed != 1  # other episodes, never the training ones

@@ -121,7 +121,8 @@ def numbers(sel, artifact: Artifact) -> pd.DataFrame:
                         for t in TOOLS:
                             _metric(rows, e, f"plan.success.{t}.{r}", run, f"eval.success.{t}.{r}")
                     if m != "plan":
-                        _metric(rows, e, f"compare.{m}.all.{r}.p", run, f"eval.compare.{m}.all.{r}.p")
+                        for k in ("p", "p_holm"):  # raw and Holm-adjusted over the run's family
+                            _metric(rows, e, f"compare.{m}.all.{r}.{k}", run, f"eval.compare.{m}.all.{r}.{k}")
             _metric(rows, e, "goals.all", run, "eval.goals.all")
             for link in CHAIN:
                 for k in (f"{link}_px", f"{link}_baseline_px"):
@@ -248,11 +249,13 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
                     f"DNN {fmt(dn, pct=True)} vs SOM {fmt(sm, pct=True)}", _all(dn - sm.reindex(dn.index), lambda x: x > 0)))
     # Figs 18-22: example motions; from an untrained start
     plan, none = v("fig18_22", f"plan.success.all.{LARGE_R}"), v("fig18_22", f"none.success.all.{LARGE_R}")
-    p = v("fig18_22", f"compare.none.all.{LARGE_R}.p")
+    p, holm = v("fig18_22", f"compare.none.all.{LARGE_R}.p"), v("fig18_22", f"compare.none.all.{LARGE_R}.p_holm")
+    held = holm if len(holm) else p  # runs made before the Holm adjustment carry the raw p only
     c.append(_claim("fig18_22", "from an untrained start, motions bring the object near the goal (planner beats "
-                                "no motion, McNemar p < 0.05, R = 4 px)", "Fig. 22 (one example)",
+                                "no motion, Holm-adjusted p < 0.05, R = 4 px)", "Fig. 22 (one example)",
                     f"planner {fmt(plan, pct=True)} vs no motion {fmt(none, pct=True)}; p per seed "
-                    f"{' '.join(f'{x:.2g}' for x in p)}", _all(p, lambda x: x < 0.05)))
+                    f"{' '.join(f'{x:.2g}' for x in p)}, Holm-adjusted {' '.join(f'{x:.2g}' for x in holm) or 'n/a'}",
+                    _all(held, lambda x: x < 0.05)))
     # Fig. 23: generated vs training trajectories
     dist = v("fig23", "trajectory_distance_rad.median")
     c.append(_claim("fig23", f"generated motions differ from the training ones (median RMS distance to the nearest "

@@ -178,6 +178,14 @@ def distance_to_trained_cm(cfg, xy: np.ndarray) -> np.ndarray:
     return 100 * np.linalg.norm(outside, axis=1)
 
 
+def motion_clusters(table: pd.DataFrame) -> np.ndarray:
+    """(rows,) one id per goal episode's motion: episode i of a pose has the same arm motion
+    and object start for every tool (its seed does not involve the tool), so its rows share
+    the id; the object start, drawn per (pose, i), identifies it."""
+    keys = table[["pose", "start_x_cm", "start_y_cm"]].to_numpy(float)
+    return np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
+
+
 def metric_prefix(method: str) -> str:
     return "eval" if method == "plan" else f"eval.{method}"
 
@@ -188,12 +196,17 @@ def success_metrics(cfg, table: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
     metrics, curves = {}, []
     groups = [((m, t), g.error_px) for (m, t), g in table.groupby(["method", "tool"], sort=False)]
     groups += [((m, "all"), g.error_px) for m, g in table.groupby("method", sort=False)]
+    table = table.assign(motion=motion_clusters(table))
+    episodes = {m: g.motion.to_numpy() for m, g in table.groupby("method", sort=False)}
     for (m, tool), errs in groups:
         p = metric_prefix(m)
         for r, rate, lo, hi in stats.success_curve(errs.to_numpy(), cfg.eval.radii):
             name = f"{p}.success.{tool}.{stats.radius_name(r)}"
             metrics[name], metrics[name + ".lo"], metrics[name + ".hi"] = rate, lo, hi
             curves.append({"method": m, "tool": tool, "radius": r, "rate": rate, "low": lo, "high": hi})
+            if tool == "all":  # the tools share their episodes: resample whole episodes
+                metrics[name + ".cluster_lo"], metrics[name + ".cluster_hi"] = stats.cluster_rate_interval(
+                    errs.to_numpy() <= r, episodes[m])
         metrics[f"{p}.final_error_px.{tool}"] = float(np.median(errs))
         metrics[f"{p}.goals.{tool}"] = float(len(errs))
     return metrics, pd.DataFrame(curves)
@@ -201,9 +214,15 @@ def success_metrics(cfg, table: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
 
 def paired_metrics(cfg, table: pd.DataFrame) -> dict:
     """The planner against each baseline on the same goals at each headline radius:
-    eval.compare.<baseline>.<tool>.r<R>.{diff, diff_lo, diff_hi, p, only_plan, only_baseline}."""
+    eval.compare.<baseline>.<tool>.r<R>.{diff, diff_lo, diff_hi, p, p_holm, only_plan, only_baseline}.
+
+    Per tool the goals are independent episodes: exact McNemar, paired bootstrap. Over all
+    tools ("all") an episode recurs once per tool: a cluster sign-flip test and a cluster
+    bootstrap, the per-row McNemar and bootstrap beside them (.p_rows, .diff_lo_rows,
+    .diff_hi_rows). p_holm: Holm's adjustment over every comparison of the run."""
     out = {}
-    wide = table.pivot_table(index=["tool", "goal"], columns="method", values="error_px")
+    wide = table.assign(motion=motion_clusters(table)).pivot_table(index=["tool", "goal", "motion"],
+                                                                   columns="method", values="error_px")
     for b in (m for m in wide.columns if m != "plan"):
         for tool in [*dict.fromkeys(table.tool), "all"]:
             w = wide if tool == "all" else wide.loc[[tool]]
@@ -217,6 +236,12 @@ def paired_metrics(cfg, table: pd.DataFrame) -> dict:
                 k = f"eval.compare.{b}.{tool}.{stats.radius_name(r)}"
                 out.update({f"{k}.diff": pa.mean() - pb.mean(), f"{k}.diff_lo": lo, f"{k}.diff_hi": hi,
                             f"{k}.p": p, f"{k}.only_plan": only_a, f"{k}.only_baseline": only_b})
+                if tool == "all":
+                    out.update({f"{k}.p_rows": p, f"{k}.diff_lo_rows": lo, f"{k}.diff_hi_rows": hi})
+                    clusters = w.index.get_level_values("motion").to_numpy()
+                    out[f"{k}.p"], out[f"{k}.diff_lo"], out[f"{k}.diff_hi"] = stats.cluster_paired(pa, pb, clusters)
+    family = {k[:-len(".p")]: v for k, v in out.items() if k.endswith(".p")}
+    out.update({f"{k}.p_holm": v for k, v in stats.holm(family).items()})
     return out
 
 

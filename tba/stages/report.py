@@ -86,7 +86,8 @@ def quantity_table(nums: pd.DataFrame, figure: str, pct: bool = False, select=No
 
 
 def wilson_table(sel: rr.Selection, experiment: str, radii=(cl.SMALL_R, cl.LARGE_R)) -> str:
-    """Success per seed with its Wilson 95 % interval over goals (the run's .lo/.hi metrics)."""
+    """Success per seed with its 95 % interval over goals: the cluster bootstrap over the goals'
+    motions (each recurs once per tool) where the run has it, else Wilson's (.lo/.hi)."""
     rows = []
     for m in cl.METHODS:
         for r in radii:
@@ -94,8 +95,10 @@ def wilson_table(sel: rr.Selection, experiment: str, radii=(cl.SMALL_R, cl.LARGE
             for _, run in sel.primary[sel.primary.experiment == experiment].sort_values(["features", "seed"]).iterrows():
                 k = f"metrics.{cl.metric_prefix(m)}.success.all.{r}"
                 if k in run and pd.notna(run[k]):
+                    lo, hi = (k + ".cluster_lo", k + ".cluster_hi") if pd.notna(run.get(k + ".cluster_lo")) else \
+                        (k + ".lo", k + ".hi")
                     row[f"{run.features.upper()} seed {int(run.seed)}"] = \
-                        f"{100 * run[k]:.0f} % ({100 * run[k + '.lo']:.0f}-{100 * run[k + '.hi']:.0f})"
+                        f"{100 * run[k]:.0f} % ({100 * run[lo]:.0f}-{100 * run[hi]:.0f})"
             rows.append(row)
     return md_table(pd.DataFrame(rows).fillna("-"))
 
@@ -247,7 +250,7 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
              f"`{store_name(cfg.tracking.uri)}` (experiment `{cfg.tracking.experiment}`) alone: {len(sel.primary)} runs of "
              f"commit {commits}, scale `{sel.scale}`, seeds {sel.seeds} (independent replicates of the whole "
              f"pipeline, babbling included). Every number is the mean over seeds with its Student-t 95 % interval "
-             f"in brackets; success rates also carry, per seed, their Wilson 95 % interval over goals. "
+             f"in brackets; success rates also carry, per seed, their 95 % interval over goals (clustered by motion). "
              f"`numbers.csv` holds every number with the run id and the metric it came from, "
              f"`configs.yaml` the configs of the runs (the values they share, then each run's own).\n"]
     if len(sel.commits) > 1:
@@ -268,7 +271,8 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
             if e in ("fig17", "fig18_22"):
                 parts += [f"**{e}**: success over all goals, mean over seeds (95 % interval)\n",
                           quantity_table(nums, e, pct=True, select=lambda q: ".success.all." in q),
-                          "", f"**{e}**: per seed, Wilson 95 % interval over goals\n", wilson_table(sel, e), ""]
+                          "", f"**{e}**: per seed, 95 % interval over goals (a cluster bootstrap over the goals' motions, "
+                          f"which recur once per tool; Wilson's for runs made before it)\n", wilson_table(sel, e), ""]
                 if e == "fig17":
                     parts += ["**fig17**: the planner per tool\n",
                               quantity_table(nums, e, pct=True, select=lambda q: q.startswith("plan.success.")
