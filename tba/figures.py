@@ -21,6 +21,29 @@ def grid(tiles: np.ndarray, zoom: int = 4, gap: int = 2, background: int = 128) 
     return sheet
 
 
+def labelled_grid(path: Path, tiles: np.ndarray, rows: list[str], cols: list[str], title: str = "",
+                  zoom: int = 4) -> Path:
+    """uint8 tiles (rows, cols, H, W) saved as one PNG figure with each row and column named
+    (what a tile shows, and when or which): a grid a reader can read without its caption."""
+    r, c, h, w = tiles.shape
+    if (len(rows), len(cols)) != (r, c):
+        raise ValueError(f"a {r} x {c} grid needs {r} row and {c} column labels, got {len(rows)} and {len(cols)}")
+    plt = pyplot()
+    sheet = grid(tiles, zoom)
+    fig, ax = plt.subplots(figsize=(1.6 + sheet.shape[1] / 72, 0.6 + sheet.shape[0] / 72 + 0.3 * bool(title)))
+    ax.imshow(sheet, cmap="gray", vmin=0, vmax=255, interpolation="nearest")
+    ax.set_yticks([(i + 0.5) * (h * zoom + 2) - 1 for i in range(r)], rows, fontsize=7)
+    ax.set_xticks([(j + 0.5) * (w * zoom + 2) - 1 for j in range(c)], cols, fontsize=7, rotation=0)
+    ax.tick_params(length=0)
+    ax.xaxis.tick_top()
+    for side in ax.spines.values():
+        side.set_visible(False)
+    if title:
+        ax.set_title(title, fontsize=8, pad=14)
+    fig.tight_layout()
+    return save_figure(path, fig)
+
+
 def to_uint8(images: np.ndarray) -> np.ndarray:
     """Images in [0, 1] -> uint8."""
     return (np.clip(images, 0.0, 1.0) * 255).round().astype(np.uint8)

@@ -241,3 +241,17 @@ def test_hf_leaves_the_mean_image_plateau_where_the_settings_before_it_stalled(m
     # here), the defaults pass 0.8 within about 35
     assert min(ratio["before"]) > 0.85, ratio["before"]
     assert min(ratio["defaults"]) < 0.75, ratio["defaults"]
+
+
+def test_image_grids_name_their_rows_and_columns(tmp_path):
+    from PIL import Image
+
+    from tba import figures
+
+    tiles = np.random.default_rng(0).integers(0, 255, (2, 3, 24, 32), dtype=np.uint8)
+    with pytest.raises(ValueError, match="2 row and 3 column labels"):
+        figures.labelled_grid(tmp_path / "bad.png", tiles, ["a"], ["t1", "t2", "t3"])
+    path = figures.labelled_grid(tmp_path / "ok.png", tiles, ["image", "reconstruction"], ["t1", "t2", "t3"], "title")
+    bare = figures.grid(tiles)
+    width, height = Image.open(path).size
+    assert width > bare.shape[1] and height > bare.shape[0]  # room for the labels and the title

@@ -48,17 +48,20 @@ def success_vs_radius(path: Path, curves: pd.DataFrame, tools: list[str], title:
     return figures.save_figure(path, fig)
 
 
-def filmstrip(path: Path, goal: np.ndarray, predicted: np.ndarray, executed: np.ndarray, frames: int = 6) -> Path:
+def filmstrip(path: Path, goal: np.ndarray, predicted: np.ndarray, executed: np.ndarray, period_s: float,
+              title: str, frames: int = 6) -> Path:
     """Per example goal, two rows: [goal image | planned prediction at `frames` steps] and
     [start frame | executed frames at the same steps]. goal (G, H, W) uint8, predicted
     (G, T - 1, H, W) in [0, 1] (prediction t is of frame t + 1), executed (G, T, H, W) uint8."""
     G, T = executed.shape[:2]
     steps = np.unique(np.linspace(1, T - 1, frames).round().astype(int))
-    tiles = []
+    tiles, rows = [], []
     for g in range(G):
         tiles.append([goal[g]] + [figures.to_uint8(predicted[g, s - 1]) for s in steps])
         tiles.append([executed[g, 0]] + [executed[g, s] for s in steps])
-    return figures.save_png(path, figures.grid(np.array(tiles), zoom=4))
+        rows += [f"goal {g}: goal | predicted", f"goal {g}: start | executed"]
+    cols = ["goal / start"] + [f"t = {s * period_s:.1f} s" for s in steps]
+    return figures.labelled_grid(path, np.array(tiles), rows, cols, title)
 
 
 def trajectories(path: Path, examples: list[dict], distances: np.ndarray, joint_names: list[str],

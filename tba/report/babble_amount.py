@@ -25,11 +25,13 @@ SUCCESS = [(f"eval.{m}success.all.r{r}", f"{name} r{r}") for m, name in
            for r in (2, 4)]
 
 
-def table(df: pd.DataFrame) -> pd.DataFrame:
-    """One row per finished babble_amount job: sequences, fidelity (px), success, stage seconds."""
+def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
+    """One row per finished babble_amount job of `scale`: sequences, fidelity (px), success,
+    stage seconds, and the commit it ran (a sweep run across commits shows it)."""
     if df.empty or "tags.tba.experiment" not in df:
         return pd.DataFrame()
-    primary = df[(df["tags.tba.experiment"] == EXPERIMENT) & df.primary & (df.status == "FINISHED")]
+    primary = df[(df["tags.tba.experiment"] == EXPERIMENT) & df.primary & (df.status == "FINISHED")
+                 & (df.scale == scale)]
     children = df.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
     child_time = df.groupby("tags.mlflow.parentRunId").seconds.sum()
     rows = []
@@ -39,7 +41,7 @@ def table(df: pd.DataFrame) -> pd.DataFrame:
         if body.empty:
             continue
         b = body.iloc[0]
-        row = {"seed": p.seed, "run_id": p.run_id,
+        row = {"seed": p.seed, "run_id": p.run_id, "commit": str(p.commit)[:12],
                "sequences": sum(b.get(f"metrics.body.sequences.{k}", 0.0) for k in ("train", "validation", "heldout")),
                "fidelity_px": b.get("metrics.body.fidelity.final_px", np.nan),
                "start_px": b.get("metrics.body.fidelity.baseline.start_px", np.nan),

@@ -101,13 +101,15 @@ def progress_bar(label: str):
     return report
 
 
-def contact_sheet(arrays: dict[str, np.ndarray], rows: int, cols: int = 6, zoom: int = 4) -> np.ndarray:
-    """A grid of frames (uint8): evenly spaced sequences down, evenly spaced samples across."""
+def contact_sheet(path: Path, arrays: dict[str, np.ndarray], rows: int, period_s: float, title: str,
+                  cols: int = 6) -> Path:
+    """A labelled grid of frames: evenly spaced sequences down, evenly spaced samples across."""
     images = arrays["images"]
     n, t = images.shape[:2]
     seqs = np.unique(np.linspace(0, n - 1, min(rows, n)).round().astype(int))
     steps = np.unique(np.linspace(0, t - 1, min(cols, t)).round().astype(int))
-    return figures.grid(images[seqs][:, steps], zoom)
+    return figures.labelled_grid(path, images[seqs][:, steps], [f"sequence {i}" for i in seqs],
+                                 [f"t = {k * period_s:.1f} s" for k in steps], title)
 
 
 def record(path: Path, cfg, arrays: dict[str, np.ndarray], meta: dict, run_id: str) -> Path:
@@ -161,8 +163,8 @@ def _simulate(cfg, st: runner.Stage, pool) -> tuple[dict, dict]:
         "config": cache_payload(cfg),
     }
     tool = cfg.tool.name
-    figures.save_png(st.output("figures", f"contact_sheet_{tool}.png"),
-                     contact_sheet(data, cfg.tracking.contact_sheet_sequences))
+    contact_sheet(st.output("figures", f"contact_sheet_{tool}.png"), data, cfg.tracking.contact_sheet_sequences,
+                  cfg.babble.sample_period_s, f"babbling with tool {tool}: camera frames")
     record(st.output("recordings", f"babble_{tool}.rrd"), cfg, data, meta, st.run.run_id)
     artifacts.write_text(st.output("dataset", "config.yaml"), OmegaConf.to_yaml(cfg, resolve=True))
     # how fast it was made stays out of the data set, so the same config gives the same bytes

@@ -339,7 +339,8 @@ def _figures(st: runner.Stage, cfg, gen, curves: pd.DataFrame, outcomes: dict) -
         name = f"fig22_untrained_start_{t}.png" if untrained else f"fig18_21_filmstrip_{t}.png"
         eval_figures.filmstrip(st.output("figures", name), a["goal_image"][rows],
                                fx.decode(ex, a["plan.prediction"][rows][..., :F]),
-                               np.stack([outcomes["kept"][r]["images"] for r in rows]))
+                               np.stack([outcomes["kept"][r]["images"] for r in rows]), cfg.babble.sample_period_s,
+                               f"tool {t}: the planner's predicted frames against the executed ones")
     dist = np.sqrt(((a["plan.samples"] - trained_nearest(a["plan.samples"], gen)) ** 2).mean((1, 2)))
     examples = [{"label": f"{a['tool'][r]} goal {a['goal'][r]}", "planned": a["plan.samples"][r],
                  "nearest": trained_nearest(a["plan.samples"][r:r + 1], gen)[0]}

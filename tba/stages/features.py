@@ -236,22 +236,27 @@ def _figures(st: runner.Stage, ex: fx.Extractor, cfg, data: dict, heldout: dict,
     for t, seq in heldout.items():
         imgs = data[t].arrays["images"][seq]
         pick = imgs.reshape(-1, *ex.image_shape)[np.linspace(0, imgs.shape[0] * imgs.shape[1] - 1, 8).astype(int)]
-        figures.save_png(st.output("figures", f"recon_{t}.png"), recon_grid(ex, pick))
+        figures.labelled_grid(st.output("figures", f"recon_{t}.png"), recon_tiles(ex, pick),
+                              ["held-out image", "reconstruction"], [f"frame {i + 1}" for i in range(len(pick))],
+                              f"{label} features, tool {t}: 8 held-out frames and their reconstructions")
     if cfg.features.kind == Kind.som:
-        figures.save_png(st.output("figures", "som_reference_vectors.png"),
-                         som_sheet(ex, cfg.features.som.rows, cfg.features.som.cols))
+        r, c = cfg.features.som.rows, cfg.features.som.cols
+        figures.labelled_grid(st.output("figures", "som_reference_vectors.png"), som_tiles(ex, r, c),
+                              [f"map row {i}" for i in range(r)], [f"map column {j}" for j in range(c)],
+                              "the SOM's reference vectors, laid out as the map", zoom=3)
     curve_figure(st.output("figures", "learning_curve.png"), curve, label)
     record(st.output("recordings", "features.rrd"), ex, data, heldout, cfg.features.record_sequences, st.run.run_id)
 
 
-def recon_grid(ex: fx.Extractor, images: np.ndarray) -> np.ndarray:
-    """Originals (top row) over reconstructions (bottom row), uint8."""
-    return figures.grid(np.stack([images, figures.to_uint8(fx.reconstruct(ex, images))]))
+def recon_tiles(ex: fx.Extractor, images: np.ndarray) -> np.ndarray:
+    """(2, N, H, W) uint8: originals over their reconstructions."""
+    return np.stack([images, figures.to_uint8(fx.reconstruct(ex, images))])
 
 
-def som_sheet(ex: fx.Extractor, rows: int, cols: int) -> np.ndarray:
-    """The SOM's reference vectors as images, laid out as the map (the paper's Figs 10-11)."""
-    return figures.grid(figures.to_uint8(ex.params.numpy().reshape(rows, cols, *ex.image_shape)), zoom=3)
+def som_tiles(ex: fx.Extractor, rows: int, cols: int) -> np.ndarray:
+    """(rows, cols, H, W) uint8: the SOM's reference vectors as images, laid out as the map
+    (the paper's Figs 10-11)."""
+    return figures.to_uint8(ex.params.numpy().reshape(rows, cols, *ex.image_shape))
 
 
 def curve_figure(path: Path, curve: list[dict], label: str) -> Path:

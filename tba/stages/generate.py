@@ -423,10 +423,11 @@ def run_goal_image(cfg, quiet: bool = False, parent: Optional[str] = None) -> Ge
             csv = "time_s," + ",".join(names) + "\n" + "".join(
                 f"{t:.2f}," + ",".join(f"{q:.5f}" for q in row) + "\n" for t, row in zip(t_s, arrays["samples"]))
             artifacts.write_text(st.output("tables", "planned_motion.csv"), csv)
-            figures.save_png(st.output("figures", "goal_image_plan.png"), figures.grid(
-                figures.to_uint8(np.stack([arrays["start_image"] / 255.0, image / 255.0,
-                                           fx.decode(tr.body.features.extractor, planned["prediction"][0, -1, :goal_f.shape[1]]),
-                                           arrays["final_image"] / 255.0]))[None], 6))
+            figures.labelled_grid(st.output("figures", "goal_image_plan.png"), figures.to_uint8(np.stack([
+                arrays["start_image"] / 255.0, image / 255.0,
+                fx.decode(tr.body.features.extractor, planned["prediction"][0, -1, :goal_f.shape[1]]),
+                arrays["final_image"] / 255.0]))[None], [f"tool {cfg.tool.name}"],
+                ["start", "goal image", "predicted final", "executed final"], "a plan from a goal image", zoom=6)
             meta = {"format": FORMAT, "version": VERSION, "cache_key": key, "methods": ["plan"], "per_pose": {}}
             artifacts.save_arrays(st.main, arrays, meta)
         st.publish()

@@ -217,7 +217,7 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
         drawn[e].append(name)
         copied.append(name)
     times = rr.stage_times(sel)
-    amount = ba.table(sel.runs)
+    amount = ba.table(sel.runs, sel.scale)
     if not amount.empty:  # the babble_amount sweep, when the store holds it
         artifacts.write_text(out / "babble_amount.csv", amount.to_csv(index=False))
         ba.figure(figs / "babble_amount.png", amount)
