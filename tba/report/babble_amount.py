@@ -27,13 +27,14 @@ SUCCESS = [(f"eval.{m}success.all.r{r}", f"{name} r{r}") for m, name in
 
 def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
     """One row per finished babble_amount job of `scale`: sequences, fidelity (px), success,
-    stage seconds, and the commit it ran (a sweep run across commits shows it)."""
+    each stage's wall and CPU seconds, and the commit it ran (a sweep run across commits shows it)."""
     if df.empty or "tags.tba.experiment" not in df:
         return pd.DataFrame()
     primary = df[(df["tags.tba.experiment"] == EXPERIMENT) & df.primary & (df.status == "FINISHED")
                  & (df.scale == scale)]
     children = df.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
     child_time = df.groupby("tags.mlflow.parentRunId").seconds.sum()
+    child_cpu = df.groupby("tags.mlflow.parentRunId").cpu_seconds.sum()
     rows = []
     for _, p in primary.iterrows():
         nested = rr.descendants(df, p.run_id, children)
@@ -41,7 +42,8 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
         if body.empty:
             continue
         b = body.iloc[0]
-        row = {"seed": p.seed, "run_id": p.run_id, "commit": str(p.commit)[:12],
+        commit = str(p.commit)
+        row = {"seed": p.seed, "run_id": p.run_id, "commit": commit[:12] + ("-dirty" if commit.endswith("-dirty") else ""),
                "sequences": sum(b.get(f"metrics.body.sequences.{k}", 0.0) for k in ("train", "validation", "heldout")),
                "fidelity_px": b.get("metrics.body.fidelity.final_px", np.nan),
                "start_px": b.get("metrics.body.fidelity.baseline.start_px", np.nan),
@@ -53,6 +55,8 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
             cold = job[(job["tags.tba.stage"] == stage) & (job["tags.tba.cache_hit"] != "true")]
             own = cold.seconds.to_numpy(float) - np.array([child_time.get(r, 0.0) for r in cold.run_id], float)
             row[f"{stage}_s"] = float(own.clip(min=0).sum()) if len(cold) else np.nan
+            cpu = cold.cpu_seconds.to_numpy(float) - np.array([child_cpu.get(r, 0.0) for r in cold.run_id], float)
+            row[f"{stage}_cpu_s"] = float(np.nansum(cpu.clip(min=0))) if len(cold) and np.isfinite(cpu).any() else np.nan
         rows.append(row)
     return pd.DataFrame(rows).sort_values(["sequences", "seed"]).reset_index(drop=True) if rows else pd.DataFrame()
 
