@@ -43,7 +43,8 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
             continue
         b = body.iloc[0]
         commit = str(p.commit)
-        row = {"seed": p.seed, "run_id": p.run_id, "commit": commit[:12] + ("-dirty" if commit.endswith("-dirty") else ""),
+        dirty = "-dirty" if commit.endswith("-dirty") else ""
+        row = {"seed": p.seed, "run_id": p.run_id, "commit": commit[:12] + dirty,
                "sequences": sum(b.get(f"metrics.body.sequences.{k}", 0.0) for k in ("train", "validation", "heldout")),
                "fidelity_px": b.get("metrics.body.fidelity.final_px", np.nan),
                "start_px": b.get("metrics.body.fidelity.baseline.start_px", np.nan),
@@ -56,7 +57,8 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
             own = cold.seconds.to_numpy(float) - np.array([child_time.get(r, 0.0) for r in cold.run_id], float)
             row[f"{stage}_s"] = float(own.clip(min=0).sum()) if len(cold) else np.nan
             cpu = cold.cpu_seconds.to_numpy(float) - np.array([child_cpu.get(r, 0.0) for r in cold.run_id], float)
-            row[f"{stage}_cpu_s"] = float(np.nansum(cpu.clip(min=0))) if len(cold) and np.isfinite(cpu).any() else np.nan
+            known = len(cold) and np.isfinite(cpu).any()
+            row[f"{stage}_cpu_s"] = float(np.nansum(cpu.clip(min=0))) if known else np.nan
         rows.append(row)
     return pd.DataFrame(rows).sort_values(["sequences", "seed"]).reset_index(drop=True) if rows else pd.DataFrame()
 

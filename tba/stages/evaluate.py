@@ -111,9 +111,10 @@ def oracle_key(cfg, gc, tool_index: int, a: dict, sub: np.ndarray) -> str:
     planner, so every extractor, body and planner setting scored on one goal set shares it."""
     goals = hashlib.sha256(b"".join(np.ascontiguousarray(x).tobytes() for x in (
         a["goal_joints"][sub, 0], a["object_xy"][sub], a["goal_px"][sub], a["episode"][sub]))).hexdigest()[:20]
+    motions = select(cfg, ["babble.pose_low", "babble.pose_high", "babble.random_poses", "babble.samples",
+                           "babble.sample_period_s"])  # what the candidates are drawn from
     payload = {"candidates": cfg.eval.oracle_candidates, "goal_seed": cfg.eval.goal_seed, "tool_index": tool_index,
-               "goals": goals, "candidate_babble": select(cfg, ["babble.pose_low", "babble.pose_high", "babble.random_poses",
-                                                         "babble.samples", "babble.sample_period_s"]), "world": babble_stage.cache_payload(gc)}
+               "goals": goals, "candidate_babble": motions, "world": babble_stage.cache_payload(gc)}
     return cache.key(ORACLE, 1, payload, code=ORACLE_CODE)
 
 
