@@ -25,6 +25,11 @@ SUCCESS = [(f"eval.{m}success.all.r{r}", f"{name} r{r}") for m, name in
            for r in (2, 4)]
 
 
+# the evaluate run's chain (tba/evaluation/chain.py) on the goal episodes, where the object moved
+CHAIN = [("eval.chain.fidelity_px.all", "goal_fidelity_px"), ("eval.chain.fidelity_baseline_px.all", "goal_stays_px"),
+         ("eval.chain.features_px.all", "goal_features_px"), ("eval.chain.consistency_px.all", "consistency_px")]
+
+
 def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
     """One row per finished babble_amount job of `scale`: sequences, fidelity (px), success,
     each stage's wall and CPU seconds, and the commit it ran (a sweep run across commits shows it)."""
@@ -50,7 +55,7 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
                "start_px": b.get("metrics.body.fidelity.baseline.start_px", np.nan),
                "feature_mse": b.get("metrics.body.fidelity.feature_mse", np.nan),
                "mean_sequence_mse": b.get("metrics.body.fidelity.baseline.mean_sequence_mse", np.nan)}
-        row.update({col: p.get(f"metrics.{metric}", np.nan) for metric, col in SUCCESS})
+        row.update({col: p.get(f"metrics.{metric}", np.nan) for metric, col in SUCCESS + CHAIN})
         job = pd.concat([df[df.run_id == p.run_id], nested])
         for stage in STAGES:
             cold = job[(job["tags.tba.stage"] == stage) & (job["tags.tba.cache_hit"] != "true")]
@@ -70,15 +75,19 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
     g = t.groupby("sequences").mean(numeric_only=True).reset_index()
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
     a = axes[0]
-    a.plot(g.sequences, g.fidelity_px, "o-", label="forward model (joints given)")
-    a.plot(g.sequences, g.start_px, "s--", color="gray", label="object's start (no change)")
-    a.set(ylabel="median final object error (px)", title="held-out fidelity")
+    a.plot(g.sequences, g.fidelity_px, "o-", color="C0", label="held-out body motions: model")
+    a.plot(g.sequences, g.start_px, "o--", color="C0", alpha=0.5, label="... the object stays")
+    a.plot(g.sequences, g.goal_fidelity_px, "s-", color="C1", label="goal episodes (moved): model")
+    a.plot(g.sequences, g.goal_stays_px, "s--", color="C1", alpha=0.5, label="... the object stays")
+    a.set(ylabel="median final object error (px)", title="forward model, joints given")
     a = axes[1]
-    for name, style in (("paper planner", "-"), ("motion planner", "-"), ("nearest", "--"), ("shoot", ":")):
+    for (name, style), color in zip((("paper planner", "-"), ("motion planner", "-"), ("nearest", "--"),
+                                      ("shoot", ":")), ("C0", "C1", "C2", "C3")):
         for r, marker in ((2, "o"), (4, "s")):
             col = f"{name} r{r}"
             if g[col].notna().any():
-                a.plot(g.sequences, 100 * g[col], linestyle=style, marker=marker, label=f"{name}, R = {r} px")
+                a.plot(g.sequences, 100 * g[col], linestyle=style, marker=marker, color=color,
+                       label=f"{name}, R = {r} px")
     a.set(ylabel="success over all goals (%)", title="planning from a goal image", ylim=(0, 100))
     a = axes[2]
     for stage in STAGES:
@@ -87,6 +96,8 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
     a.set(ylabel="minutes computing (cold cache)", title="cost per stage", yscale="log")
     for a in axes:
         a.set_xscale("log", base=2)
+        a.set_xticks(g.sequences, [f"{int(n)}" for n in g.sequences])
+        a.minorticks_off()
         a.set_xlabel("bare-hand babbling sequences of the body")
         a.legend(fontsize=7)
     fig.tight_layout()
@@ -96,7 +107,7 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
 def summary(t: pd.DataFrame) -> pd.DataFrame:
     """Means over seeds per amount, as the report prints them (success in %, times in minutes)."""
     g = t.groupby("sequences")
-    out = g.mean(numeric_only=True)[["fidelity_px", "start_px"]].round(1)
+    out = g.mean(numeric_only=True)[["fidelity_px", "start_px", "goal_fidelity_px", "goal_stays_px"]].round(1)
     for col in ("paper planner r2", "paper planner r4", "nearest r2", "nearest r4"):
         out[f"{col} (%)"] = (100 * g[col].mean()).round(0)
     for stage in ("body", "evaluate"):
@@ -105,3 +116,48 @@ def summary(t: pd.DataFrame) -> pd.DataFrame:
     out = out.reset_index()
     out["sequences"] = out.sequences.astype(int)
     return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    """python -m tba.report.babble_amount [--scale paper] [--out reports/babble_amount]: the
+    sweep's table, figure and a README from the MLflow store ($MLFLOW_TRACKING_URI, else
+    sqlite:///mlflow.db), without the paper's other experiments."""
+    import argparse
+    import os
+
+    import mlflow
+
+    from tba import artifacts
+    from tba.config import ConfigError
+    from tba.stages.report import md_table, store_name
+
+    ap = argparse.ArgumentParser(description=main.__doc__.split("\n")[0])
+    ap.add_argument("--scale", default="paper")
+    ap.add_argument("--out", default="reports/babble_amount")
+    ap.add_argument("--experiment", default="tba", help="the MLflow experiment")
+    args = ap.parse_args(argv)
+    uri = os.environ.get("MLFLOW_TRACKING_URI", "sqlite:///mlflow.db")
+    t = table(rr.search(mlflow.MlflowClient(uri), args.experiment), args.scale)
+    if t.empty:
+        raise SystemExit(str(ConfigError(f"the store {store_name(uri)} holds no finished babble_amount run at scale "
+                                         f"{args.scale}: run `tba -m --config-dir sweeps --config-name babble_amount "
+                                         f"scale={args.scale}` first")))
+    out = Path(args.out)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    artifacts.write_text(out / "babble_amount.csv", t.to_csv(index=False))
+    figure(out / "figures" / "babble_amount.png", t)
+    commits = ", ".join(sorted(set(t.commit)))
+    artifacts.write_text(out / "README.md", "\n".join([
+        "# How much babbling the body needs\n",
+        f"The `babble_amount` sweep (`sweeps/babble_amount.yaml`) at scale `{args.scale}`, read from the MLflow store "
+        f"`{store_name(uri)}` alone: {len(t)} runs, commits {commits}. The body learnt from each amount of bare-hand "
+        "babbling, everything else fixed: the forward model's median final object error (joints given, features "
+        "closed loop) on the body's held-out motions and on the goal episodes (where the object moved), each beside "
+        "the object staying where it started, the paper's planner and the nearest training motion at 2 and 4 px, and the "
+        "minutes the body and evaluate stages computed (wall; CPU seconds per stage in `babble_amount.csv`).\n",
+        "![babble_amount.png](figures/babble_amount.png)\n", md_table(summary(t)), ""]))
+    print(f"babble amount: {out / 'README.md'} ({len(t)} runs)")
+
+
+if __name__ == "__main__":
+    main()

@@ -288,7 +288,8 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
     if not amount.empty:
         parts += ["## How much babbling the body needs (sweeps/babble_amount.yaml)\n",
                   "The body learnt from each amount of bare-hand babbling, everything else fixed: the forward "
-                  "model's median final object error on held-out motions (joints given) beside the object's start, "
+                  "model's median final object error (joints given) on held-out body motions and on the goal "
+                  "episodes, each beside the object staying where it started, "
                   "the paper's planner and the nearest training motion at 2 and 4 px, and the minutes the body and "
                   "evaluate stages computed. Per run: `babble_amount.csv`.\n",
                   "![babble_amount.png](figures/babble_amount.png)\n", md_table(ba.summary(amount)), ""]
