@@ -16,6 +16,7 @@ import pandas as pd
 
 from tba import figures
 from tba.report import runs as rr
+from tba.report.text import md_table, store_name
 
 EXPERIMENT = "babble_amount"
 STAGES = ("babble", "features", "body", "tools", "generate", "evaluate")
@@ -129,7 +130,6 @@ def main(argv: list[str] | None = None) -> None:
 
     from tba import artifacts
     from tba.config import ConfigError
-    from tba.stages.report import md_table, store_name
 
     ap = argparse.ArgumentParser(description=main.__doc__.split("\n")[0])
     ap.add_argument("--scale", default="paper")

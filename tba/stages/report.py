@@ -28,6 +28,7 @@ from tba.report import babble_amount as ba
 from tba.report import claims as cl
 from tba.report import figures as rf
 from tba.report import runs as rr
+from tba.report.text import md_table, store_name
 from tba.validate import validate
 
 STAGE = "report"
@@ -62,13 +63,6 @@ class Downloads:
 
 
 # --------------------------------------------------------------------------- markdown helpers
-def md_table(df: pd.DataFrame) -> str:
-    cols = list(df.columns)
-    lines = ["| " + " | ".join(map(str, cols)) + " |", "|" + "---|" * len(cols)]
-    lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in df.itertuples(index=False)]
-    return "\n".join(lines) + "\n"
-
-
 def quantity_table(nums: pd.DataFrame, figure: str, pct: bool = False, select=None) -> str:
     """A figure's numbers: mean (95 % interval) over seeds and the per-seed values, a column per extractor."""
     f = nums[nums.figure == figure]
@@ -228,17 +222,6 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
     artifacts.write_text(out / "stage_times.csv", times.to_csv(index=False))
     artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn, amount))
     return {"claims": claims, "numbers": nums, "figures": drawn}
-
-
-def store_name(uri: str) -> str:
-    """The tracking store as a reader elsewhere can name it: a file store by its file name
-    (no machine path), a server by its address."""
-    from urllib.parse import urlparse
-
-    u = urlparse(uri)
-    if u.scheme in ("http", "https"):
-        return f"{u.scheme}://{u.netloc}"
-    return f"{u.scheme + ':' if u.scheme else ''}{Path(u.path or uri).name}"
 
 
 def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, times: pd.DataFrame,
