@@ -357,9 +357,11 @@ class PathsConfig:
 class PlanConfig:
     """The goal-image planner (tba/model/plan.py), every weight fixed."""
 
-    # motion: CEM over the babbling family's via-poses through the forward model (evaluated
-    # beside the paper's planner, method `paper`); cs0: the paper's planner alone, as `plan`
-    space: PlanSpace = PlanSpace.motion
+    # cs0: the paper's planner, as `plan`; motion: CEM over the babbling family's via-poses
+    # through the forward model, with the paper's planner beside it as method `paper`. cs0 is
+    # the default because it won on goals of another seed (2000003; bare, T, L, 50 each; within
+    # 2 / 4 px): cs0 21 % / 47 %, motion 11 % / 40 %
+    space: PlanSpace = PlanSpace.cs0
     candidates: int = 64  # motion: candidate motions per CEM iteration, per goal
     cem_iterations: int = 4  # motion: CEM iterations (the first is random shooting)
     elite: int = 8  # motion: the best candidates the next iteration's Gaussian is fitted to

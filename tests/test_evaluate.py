@@ -28,6 +28,7 @@ def evaluated(tiny_pipeline):
     cfg = cfg.copy()
     cfg.stage = "evaluate"
     cfg.eval.tools = TOOLS
+    cfg.plan.space = "motion"  # both planners: the motion planner as `plan`, the paper's as `paper`
     st = evaluate_stage.run(cfg, quiet=True)
     return cfg, st
 
@@ -330,3 +331,10 @@ def test_the_oracle_runs_once_per_goal_set_and_other_settings_reuse_it(evaluated
     assert sorted(root.iterdir()) == entries and [(e / "oracle.npz").stat().st_mtime_ns for e in entries] == stamps
     first, second = (_table(c, s).query("method == 'oracle'") for c, s in ((cfg, st), (other, again)))
     assert np.array_equal(first[["achieved_u", "achieved_v"]].to_numpy(), second[["achieved_u", "achieved_v"]].to_numpy())
+
+
+def test_the_default_planner_is_the_papers_and_the_motion_planner_brings_it_as_a_second_method(make_cfg):
+    cfg = make_cfg()
+    assert cfg.plan.space == "cs0" and "paper" not in generate_stage.method_names(cfg)
+    cfg.plan.space = "motion"
+    assert generate_stage.method_names(cfg)[:2] == ["plan", "paper"]

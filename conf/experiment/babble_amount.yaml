@@ -4,5 +4,8 @@
 # sweeps/babble_amount.yaml runs 150 (the paper's) .. 2,400 of them.
 experiment_name: babble_amount
 stage: evaluate
+# both planners, so that the sweep's figure shows the paper's beside the motion planner
+plan:
+  space: motion
 eval:
   tools: [bare, I, T, L, J, Y, C]
