@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-slow bench compare-features reproduce report server setup clean-cache
+.PHONY: run test test-slow test-slurm bench compare-features reproduce report server setup clean-cache
 
 run: $(STAMP)
 	$(BIN)/tba stage=evaluate scale=quick
@@ -14,6 +14,12 @@ test: $(STAMP)
 
 test-slow: $(STAMP)
 	$(BIN)/python -m pytest -m slow
+
+# sweeps through a real one-node SLURM cluster on this machine (root; installs Debian's SLURM if missing)
+test-slurm: $(STAMP)
+	@command -v slurmctld >/dev/null || PATH="$$PATH:/usr/sbin" command -v slurmctld >/dev/null || \
+	  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurm-wlm munge; }
+	$(BIN)/python -m pytest -m slurm
 
 bench: $(STAMP)
 	$(BIN)/python -m tba.bench.babble

@@ -14,6 +14,8 @@ defaults:
   - scale: quick
   # an experiment (conf/experiment/, `# @package _global_`) sets a figure's condition
   - experiment: null
+  # what a scale changes for one experiment (conf/scale_experiment/<scale>_<experiment>.yaml)
+  - optional scale_experiment: ${scale}_${experiment}
   - _self_
 
 tracking:

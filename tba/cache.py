@@ -17,8 +17,9 @@ import functools
 import hashlib
 import importlib.util
 import json
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import Iterable, Iterator, Sequence
 
 
 def source_text(module: str) -> bytes:
@@ -51,3 +52,22 @@ def key(stage: str, version: int, payload: dict, upstream: Iterable[tuple[str, s
 
 def entry(root: str | Path, stage: str, cache_key: str) -> Path:
     return Path(root).expanduser().resolve() / stage / cache_key
+
+
+@contextmanager
+def lock(entry: Path) -> Iterator[None]:
+    """Hold the entry's lock: one process computes an entry, any other waits, then finds it
+    complete. A killed holder's lock is released by the operating system."""
+    from filelock import FileLock, Timeout
+
+    entry.mkdir(parents=True, exist_ok=True)
+    held = FileLock(str(entry / ".lock"))
+    try:
+        held.acquire(timeout=0)
+    except Timeout:
+        print(f"  waiting for another process to finish {entry}", flush=True)
+        held.acquire()
+    try:
+        yield
+    finally:
+        held.release()

@@ -9,6 +9,7 @@ status 2 and a message naming its key.
 
 from __future__ import annotations
 
+import signal
 import sys
 
 import hydra
@@ -28,8 +29,18 @@ def run_stage(cfg: DictConfig):
     return importlib.import_module(f"tba.stages.{cfg.stage}").run(cfg)
 
 
+def _terminated(signum, frame) -> None:
+    # SIGTERM (scancel, a job's time limit, `kill`): unwind like Ctrl-C, so every open MLflow
+    # run is closed KILLED and every cache entry's lock released, instead of dying mid-write
+    raise KeyboardInterrupt(f"terminated by signal {signum}")
+
+
 @hydra.main(config_path=CONF_DIR, config_name="config", version_base="1.3")
 def _main(cfg: DictConfig) -> None:
+    try:  # the job's own process: also where a launcher (submitit, joblib) runs it
+        signal.signal(signal.SIGTERM, _terminated)
+    except ValueError:  # not the main thread: leave signals to whoever owns it
+        pass
     try:
         run_stage(cfg)
     except (ConfigError, ArtifactError) as err:

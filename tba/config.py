@@ -380,6 +380,11 @@ class PlanConfig:
     # 45 %, 0.1 21 % / 47 %, 1 18 % / 39 %
     prior: float = 0.1
     batch: int = 100  # goals planned at once (one batch of batch x restarts rollouts)
+    # method `replan`: after every replan_every samples of the motion are executed, the camera
+    # frames and joints seen so far re-fit Cs(0) and PB (replan_iterations Adam steps) and the
+    # rest of the motion is planned again; replan_every >= babble.samples - 1: one plan, no re-planning
+    replan_every: int = 5  # samples executed between two looks (assumed)
+    replan_iterations: int = 25  # Adam steps per look (the planner's own count, assumed)
 
 
 @dataclass
@@ -404,8 +409,12 @@ class EvalConfig:
     # success radii (px) of the success-vs-radius curves; metrics spell them r0.5, r1, r1.5, ...
     radii: list[float] = field(default_factory=lambda: [0.5 * k for k in range(1, 17)])
     headline_radii: list[float] = field(default_factory=lambda: [2.0, 4.0])  # the table's and the paired tests'
-    # random shooting with the learned model at these multiples of the planner's rollout-steps
-    shoot_budgets: list[int] = field(default_factory=lambda: [1, 10])
+    # the methods each goal is attempted with (tba/evaluation/methods/, one module each; or
+    # package.module:ATTRIBUTE for one of your own): plan (plan.space's planner, compared with
+    # every other), paper and motion (the two planners by name), shoot / shoot<N>x (random
+    # shooting at N times the planner's rollout-steps), nearest, none, replay, oracle
+    methods: list[str] = field(default_factory=lambda: ["plan", "none", "shoot", "shoot10x", "nearest", "oracle",
+                                                        "replay"])
     oracle_candidates: int = 16  # simulator oracle: babbling-style motions tried in the simulator per goal
     oracle_goals_per_tool: int = 5  # ... on this many goals of each tool (the first ones)
     example_goals: int = 3  # goals per tool in the filmstrips, the trajectory figure and the recording

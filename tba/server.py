@@ -27,6 +27,23 @@ def command(root: str | Path, host: str = "127.0.0.1", port: int = 5000) -> list
             "--host", host, "--port", str(port), "--workers", "1"]
 
 
+def wait_until_up(uri: str, seconds: float = 60.0) -> None:
+    """Return once the server at `uri` answers its health check; raise after `seconds`."""
+    import time
+
+    import requests
+
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        try:
+            if requests.get(uri + "/health", timeout=1).ok:
+                return
+        except requests.RequestException:
+            pass
+        time.sleep(0.5)
+    raise TimeoutError(f"the MLflow server at {uri} did not answer within {seconds:.0f} s")
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--root", default="mlflow-server", help="folder of the SQLite store and the artifacts")

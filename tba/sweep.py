@@ -13,6 +13,8 @@ import time
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
+from tba.progress import clock  # noqa: F401  (tba.reproduce and the report take it from here)
+
 
 def job_count(config: DictConfig) -> int:
     """Jobs of the multirun `config` describes: the product of its sweeps' lengths, the
@@ -26,11 +28,6 @@ def job_count(config: DictConfig) -> int:
         lengths[ov.get_key_element()] = len(list(ov.sweep_string_iterator())) if ov.is_sweep_override() else 1
     return math.prod(lengths.values())
 
-
-def clock(seconds: float) -> str:
-    """6m30s, or 1h02m05s past an hour."""
-    m, s = divmod(int(round(seconds)), 60)
-    return f"{m // 60}h{m % 60:02d}m{s:02d}s" if m >= 60 else f"{m}m{s:02d}s"
 
 
 class Progress(Callback):

@@ -102,9 +102,10 @@ RANGES: dict[str, Range] = {
     "mtrnn.prefix_steps": AT_LEAST_1, "mtrnn.seed": NON_NEGATIVE, "mtrnn.record_sequences": NON_NEGATIVE,
     # planning and evaluation
     "plan.iterations": NON_NEGATIVE, "plan.lr": POSITIVE, "plan.restarts": AT_LEAST_1, "plan.loss_steps": AT_LEAST_1,
-    "plan.batch": AT_LEAST_1, "plan.prior": NON_NEGATIVE, "plan.candidates": AT_LEAST_1,
+    "plan.batch": AT_LEAST_1, "plan.replan_every": AT_LEAST_1, "plan.replan_iterations": NON_NEGATIVE,
+    "plan.prior": NON_NEGATIVE, "plan.candidates": AT_LEAST_1,
     "plan.cem_iterations": AT_LEAST_1, "plan.elite": AT_LEAST_1, "eval.object_spread.*": NON_NEGATIVE, "eval.radii.*": POSITIVE,
-    "eval.headline_radii.*": POSITIVE, "eval.shoot_budgets.*": AT_LEAST_1, "eval.oracle_candidates": NON_NEGATIVE,
+    "eval.headline_radii.*": POSITIVE, "eval.oracle_candidates": NON_NEGATIVE,
     "eval.oracle_goals_per_tool": NON_NEGATIVE, "eval.example_goals": NON_NEGATIVE,
     "eval.goal_seed": NON_NEGATIVE, "eval.goals_per_tool": AT_LEAST_1, "eval.min_displacement_px": NON_NEGATIVE,
     "eval.object_offset.*": Range(-1.0, 1.0), "eval.initial_poses.*.*": Range(-math.pi, math.pi),
@@ -245,8 +246,9 @@ def check_eval(cfg) -> None:
         raise ConfigError("eval.tools is empty: name the tools to evaluate")
     if not e.radii:
         raise ConfigError("eval.radii is empty: give the success radii in pixels")
-    if len(set(e.shoot_budgets)) != len(e.shoot_budgets):
-        raise ConfigError(f"eval.shoot_budgets={list(e.shoot_budgets)} names a budget twice")
+    from tba.evaluation import methods
+
+    methods.selected(cfg)  # every name known, plan among them, none twice
     if not cfg.plan.optimise or set(cfg.plan.optimise) - {"cs0", "pb"}:
         raise ConfigError(f"plan.optimise={list(cfg.plan.optimise)} must name cs0 and/or pb")
     if cfg.plan.loss_steps > cfg.babble.samples - 1:

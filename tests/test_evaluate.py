@@ -3,16 +3,18 @@ generate, evaluate through the real stages, scored in the simulator."""
 
 from __future__ import annotations
 
+from collections import Counter
 from pathlib import Path
 
 import mlflow
 import numpy as np
 import pandas as pd
 import pytest
-import torch
 
 from tba.config import ConfigError
-from tba.evaluation import goal_image, methods, stats
+from tba.evaluation import execution, goal_image, motions, scoring, stats
+from tba.evaluation import methods as methods_
+from tba.evaluation.methods import motion, oracle, paper
 from tba.recording import entity_rows
 from tba.sim import execute, goals
 from tba.stages import babble as babble_stage
@@ -29,6 +31,7 @@ def evaluated(tiny_pipeline):
     cfg.stage = "evaluate"
     cfg.eval.tools = TOOLS
     cfg.plan.space = "motion"  # both planners: the motion planner as `plan`, the paper's as `paper`
+    cfg.eval.methods = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay"]
     st = evaluate_stage.run(cfg, quiet=True)
     return cfg, st
 
@@ -47,7 +50,7 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     names = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"]
     for tool in TOOLS + ["all"]:
         for method in names:
-            p = evaluate_stage.metric_prefix(method)
+            p = scoring.metric_prefix(method)
             assert {f"{p}.success.{tool}.{r}{b}" for r in ("r0.5", "r2", "r2.5", "r8") for b in ("", ".lo", ".hi")} <= set(m)
             assert f"{p}.final_error_px.{tool}" in m
         # each method is scored on its own outcomes: the planner's are not doing nothing's
@@ -81,7 +84,7 @@ def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
     assert set(table.method) == {"plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"}
     z = 1.959964  # the normal's 97.5 % point
     for (method, tool), g in table.groupby(["method", "tool"]):
-        k = f"{evaluate_stage.metric_prefix(method)}.success.{tool}.r2"
+        k = f"{scoring.metric_prefix(method)}.success.{tool}.r2"
         # the error from the table's own coordinates, the Wilson score interval written out
         err = np.hypot(g.achieved_u - g.goal_u, g.achieved_v - g.goal_v)
         s, n = int((err <= 2).sum()), len(g)
@@ -107,16 +110,18 @@ def test_doing_nothing_succeeds_exactly_on_goals_whose_object_moved_less_than_r(
 def test_the_outcome_is_scored_from_the_simulator_not_from_the_model(evaluated):
     cfg, _ = evaluated
     gen = generate_stage.run(cfg, quiet=True)
-    final, _, oracle = evaluate_stage._execute_all(cfg, gen)
-    table = evaluate_stage.goal_table(cfg, gen, final, oracle, 0.5)
+    with execute.pool_on_demand(cfg) as pool_for:
+        worlds = {t: babble_stage.cache_payload(gc) for t, gc in gen.goal_cfgs.items()}
+        final, _, _ = execution.execute_methods(cfg, gen, methods_.selected(cfg), pool_for, worlds)
+    table = scoring.goal_table(cfg, gen, final, 0.5)
     # nonsense predictions change no score: the table reads the executed outcome only
     for k in [k for k in gen.arrays if k.endswith(".prediction")]:
         gen.arrays[k] = np.random.default_rng(0).random(gen.arrays[k].shape)
-    assert table.equals(evaluate_stage.goal_table(cfg, gen, final, oracle, 0.5))
+    assert table.equals(scoring.goal_table(cfg, gen, final, 0.5))
     # and a moved outcome moves its score by exactly that much
     moved = {m: v.copy() for m, v in final.items()}
     moved["plan"][:, 0] += 3.0
-    plan = evaluate_stage.goal_table(cfg, gen, moved, oracle, 0.5).query("method == 'plan'")
+    plan = scoring.goal_table(cfg, gen, moved, 0.5).query("method == 'plan'")
     expected = np.hypot(final["plan"][:, 0] + 3.0 - gen.arrays["goal_px"][:, 0],
                         final["plan"][:, 1] - gen.arrays["goal_px"][:, 1])
     assert np.allclose(plan.error_px, expected) and np.allclose(plan.error_cm, 0.5 * expected)
@@ -137,8 +142,8 @@ def test_planning_lowers_the_planning_loss_on_real_goals(evaluated):
     a, sel, args = _tool_goals(cfg, "T")
     cfg0 = cfg.copy()
     cfg0.plan.iterations = 0
-    before, _, _ = generate_stage.plan_goals(cfg0, *args)
-    after, _, _ = generate_stage.plan_goals(cfg, *args)
+    before = paper.plan_goals(cfg0, *args)
+    after = paper.plan_goals(cfg, *args)
     assert after["loss"].mean() < before["loss"].mean()
     # the paper's planner, stored as method `paper` beside the motion planner
     assert np.allclose(after["loss"], a["paper.loss"][sel], rtol=1e-4, atol=1e-7)
@@ -147,15 +152,15 @@ def test_planning_lowers_the_planning_loss_on_real_goals(evaluated):
 def test_the_motion_planner_is_reproduced_and_beats_its_own_first_random_draw(evaluated):
     cfg, _ = evaluated
     a, sel, args = _tool_goals(cfg, "T")
-    args = (*args, generate_stage.candidate_seeds(cfg, TOOLS.index("T"), a["episode"][sel]))
-    again, steps, _ = generate_stage.plan_motions(cfg, *args)
+    args = (*args, motions.candidate_seeds(cfg.eval.goal_seed, TOOLS.index("T"), a["episode"][sel]))
+    again = motion.plan_motions(cfg, *args)
     assert np.allclose(again["loss"], a["plan.loss"][sel], rtol=1e-4, atol=1e-7)  # the stored plan is this one
     assert np.allclose(again["samples"], a["plan.samples"][sel], atol=1e-5)
     cfg1 = cfg.copy()
     cfg1.plan.cem_iterations = 1  # random shooting: the first iteration alone
-    first, _, _ = generate_stage.plan_motions(cfg1, *args)
+    first = motion.plan_motions(cfg1, *args)
     assert (again["loss"] <= first["loss"] + 1e-7).all() and again["loss"].mean() < first["loss"].mean()
-    assert steps == cfg.plan.cem_iterations * cfg.plan.candidates * (cfg.babble.samples - 1)
+    assert (again["steps"] == cfg.plan.cem_iterations * cfg.plan.candidates * (cfg.babble.samples - 1)).all()
 
 
 def test_the_chain_metrics_are_the_medians_of_the_per_goal_table(evaluated):
@@ -196,13 +201,13 @@ def test_replaying_a_goal_episode_from_its_samples_reaches_its_goal(make_cfg):
 def test_babbling_style_candidates_start_at_rest_at_the_start_pose_within_the_pose_range(make_cfg):
     cfg = make_cfg()
     start = np.array(cfg.babble.initial_poses[1])
-    c = methods.babbling_motions(cfg.babble, start, 50, np.random.default_rng(0))
+    c = motions.babbling_motions(cfg.babble, start, 50, np.random.default_rng(0))
     assert c.shape == (50, cfg.babble.samples, 3)
     assert np.allclose(c[:, 0], start)
     assert (c >= np.minimum(start, cfg.babble.pose_low) - 1e-6).all()
     assert (c <= np.maximum(start, cfg.babble.pose_high) + 1e-6).all()
     # the first n of a larger draw are the n-draw (the oracle tries shooting's first candidates)
-    assert np.array_equal(c[:5], methods.babbling_motions(cfg.babble, start, 5, np.random.default_rng(0)))
+    assert np.array_equal(c[:5], motions.babbling_motions(cfg.babble, start, 5, np.random.default_rng(0)))
 
 
 def test_a_goal_image_file_is_planned_for_and_the_motion_written(evaluated, tmp_path):
@@ -291,9 +296,9 @@ def test_untrained_starts_lie_outside_the_trained_region_by_the_offset(make_cfg)
     far = make_cfg("eval.object_offset=[0.0,0.18]", "eval.object_spread=[0.0,0.0]")
     starts = sim_babble.plan(goals.goal_config(far, 2))[2]
     # the trained starts reach y = -0.12 + 0.14: a start at y = 0.06 is 4 cm beyond
-    assert evaluate_stage.distance_to_trained_cm(far, starts) == pytest.approx(4.0)
+    assert scoring.distance_to_trained_cm(far, starts) == pytest.approx(4.0)
     near = make_cfg()
-    assert (evaluate_stage.distance_to_trained_cm(near, sim_babble.plan(goals.goal_config(near, 4))[2]) == 0).all()
+    assert (scoring.distance_to_trained_cm(near, sim_babble.plan(goals.goal_config(near, 4))[2]) == 0).all()
 
 
 def test_evaluation_works_from_an_untrained_object_start_and_a_pose_between_the_trained_ones(evaluated):
@@ -313,28 +318,163 @@ def test_evaluation_works_from_an_untrained_object_start_and_a_pose_between_the_
     assert (table[table.method == "replay"].error_px < 2.0).all()
 
 
-def test_the_oracle_runs_once_per_goal_set_and_other_settings_reuse_it(evaluated, monkeypatch):
+def test_goal_set_results_run_once_and_another_planner_reuses_them(evaluated, monkeypatch):
     cfg, st = evaluated
-    root = Path(cfg.paths.cache) / evaluate_stage.ORACLE
+    root = Path(cfg.paths.cache) / oracle.STAGE
     entries = sorted(root.iterdir())
     stamps = [(e / "oracle.npz").stat().st_mtime_ns for e in entries]
     assert len(entries) >= len(TOOLS)  # one per tool of each goal set evaluated so far
     episodes = []
     real = execute.execute
-    monkeypatch.setattr(execute, "execute", lambda gc, jobs, pool=None: episodes.append(len(jobs)) or real(gc, jobs, pool))
+    monkeypatch.setattr(execute, "execute", lambda gc, jobs, pool=None, label="": episodes.append(len(jobs))
+                        or real(gc, jobs, pool, label))
     other = cfg.copy()
     other.plan.iterations = cfg.plan.iterations + 1  # another planner: new plans, the same goals
     again = evaluate_stage.run(other, quiet=True)
     assert not again.hit
-    methods_per_tool = len(generate_stage.method_names(cfg)) * cfg.eval.goals_per_tool
-    assert episodes == [methods_per_tool] * len(TOOLS)  # the methods' episodes only, no oracle candidate
+    # only the methods that use the model ran episodes: no oracle candidate, no replay or none
+    uses_model = [m.name for m in methods_.selected(cfg) if m.uses_model]
+    assert episodes == [cfg.eval.goals_per_tool] * len(uses_model) * len(TOOLS)
+    assert all(again.metrics[f"eval.simulated.{m}"] == 0 for m in ("oracle", "none", "replay"))
+    assert again.metrics["eval.simulated.plan"] == cfg.eval.goals_per_tool * len(TOOLS)
     assert sorted(root.iterdir()) == entries and [(e / "oracle.npz").stat().st_mtime_ns for e in entries] == stamps
-    first, second = (_table(c, s).query("method == 'oracle'") for c, s in ((cfg, st), (other, again)))
-    assert np.array_equal(first[["achieved_u", "achieved_v"]].to_numpy(), second[["achieved_u", "achieved_v"]].to_numpy())
+    for m in ("oracle", "none", "replay"):  # the same outcomes, read back
+        first, second = (_table(c, s).query(f"method == '{m}'") for c, s in ((cfg, st), (other, again)))
+        assert np.array_equal(first[["achieved_u", "achieved_v"]].to_numpy(), second[["achieved_u", "achieved_v"]].to_numpy())
 
 
-def test_the_default_planner_is_the_papers_and_the_motion_planner_brings_it_as_a_second_method(make_cfg):
+def test_the_default_planner_is_the_papers_and_the_methods_resolve_by_name(make_cfg):
     cfg = make_cfg()
-    assert cfg.plan.space == "cs0" and "paper" not in generate_stage.method_names(cfg)
-    cfg.plan.space = "motion"
-    assert generate_stage.method_names(cfg)[:2] == ["plan", "paper"]
+    assert cfg.plan.space == "cs0" and "paper" not in cfg.eval.methods
+    names = [m.name for m in methods_.selected(cfg)]
+    assert names[0] == "plan" and set(names) == set(cfg.eval.methods)
+    assert methods_.resolve("shoot3x").propose is methods_.resolve("shoot").propose
+    flags = {m.name: m.flags() for m in methods_.selected(cfg)}
+    assert flags["replay"] == "goal_motion" and flags["oracle"] == "simulator" and flags["plan"] == "model"
+
+
+@pytest.mark.parametrize("methods,message", [
+    ("[none,shoot]", "lacks 'plan'"),
+    ("[plan,shot]", "unknown method 'shot'.*nearest.*shoot"),
+    ("[plan,nearest,nearest]", "names a method twice"),
+    ("[plan,tba.no_such_module:M]", "cannot load 'tba.no_such_module:M'"),
+    ("[plan,tba.config:Config]", "not a tba.evaluation.methods.Method"),
+])
+def test_bad_method_names_are_refused_naming_the_fix(make_cfg, methods, message):
+    from tba.validate import validate
+
+    with pytest.raises(ConfigError, match=message):
+        validate(make_cfg("stage=evaluate", f"eval.methods={methods}"))
+
+
+def _stay_twice(ctx, g, name):
+    """A method of a test's own: no motion, proposed by this file (declared as using the model, so
+    its outcomes are not shared with `none`'s)."""
+    B = len(g.start_joints)
+    return {"samples": np.repeat(g.start_joints[:, None], ctx.cfg.babble.samples, 1), "loss": np.zeros(B),
+            "steps": np.zeros(B, np.int64), "seconds": np.zeros(B)}
+
+
+STAY = methods_.Method("stay", _stay_twice)
+
+
+def test_a_method_defined_in_a_test_file_runs_in_evaluate_beside_the_built_in_ones(evaluated):
+    cfg, _ = evaluated
+    c = cfg.copy()
+    c.eval.tools, c.eval.goals_per_tool = ["T"], 3
+    c.eval.methods = ["plan", "none", f"{__name__}:STAY", "replan"]
+    c.plan.replan_every = 4  # tiny scale's 10 samples: re-planned after samples 4 and 8
+    st = evaluate_stage.run(c, quiet=True)
+    table = _table(c, st)
+    replan = table[table.method == "replan"]
+    assert len(replan) == 3 and (replan.sim_episodes == 2 + 1).all()  # two looks, then its execution
+    assert st.metrics["eval.compare.replan.T.r2.p"] <= 1.0
+    mine = table[table.method == "stay"]
+    assert len(mine) == 3  # scored in the simulator like any method: staying put is doing nothing
+    assert np.allclose(mine.error_px.to_numpy(), table[table.method == "none"].error_px.to_numpy())
+    assert "eval.stay.success.T.r2" in st.metrics and st.metrics["eval.simulated.stay"] == 3
+
+
+def test_a_cached_evaluate_computes_every_upstream_key_once(evaluated, monkeypatch):
+    from tba import cache
+
+    cfg, st = evaluated
+    made = []
+    real = cache.key
+    monkeypatch.setattr(cache, "key", lambda *a, **k: made.append(real(*a, **k)) or made[-1])
+    again = evaluate_stage.run(cfg, quiet=True)
+    assert again.hit and again.key == st.key
+    stages = Counter(a for a in made)
+    assert max(stages.values()) == 1, [k for k, n in stages.items() if n > 1]  # no key computed twice
+    # and each stage's own key once: evaluate, generate, tools, body, the extractor and its evaluation
+    assert len(made) >= 6
+
+
+def test_the_printed_summary_fits_100_columns_and_names_the_full_table(evaluated, capsys):
+    cfg, st = evaluated
+    evaluate_stage.run(cfg)  # a cache hit prints the same summary
+    out = capsys.readouterr().out
+    table = out[out.index("\ntool "):out.index("chain, median")].strip().splitlines()
+    assert len(table) == len(cfg.eval.tools) + 2 and max(len(line) for line in table) <= 100
+    assert "/" in table[1] and "success.md" in out  # rates as r2/r4, the full table named
+    assert all(len(line) <= 100 for line in out[out.index("chain, median"):].splitlines()[:4])
+
+
+def test_replan_that_never_looks_again_is_the_papers_plan(evaluated):
+    cfg, _ = evaluated
+    c = cfg.copy()
+    c.plan.replan_every = c.babble.samples  # no sample at which to look again
+    gen = generate_stage.run(c, quiet=True)
+    tr = gen.tools
+    g, _, _ = generate_stage._goals(generate_stage.tool_cfgs(c)["T"], TOOLS.index("T"), tr, None)
+    kn = generate_stage.known(c, tr, None, TOOLS)
+    ctx = methods_.Context(c, tr.model, kn, 0, lambda jobs: None, tr.body.features.extractor)
+    got = methods_.resolve("replan").propose(ctx, g, "replan")
+    assert np.allclose(got["samples"], gen.arrays["paper.samples"][gen.arrays["tool"] == "T"], atol=1e-6)
+    assert (got["sim_episodes"] == 0).all()
+
+
+@pytest.mark.slow
+def test_a_second_extractor_scored_on_the_same_goals_simulates_no_oracle_none_or_replay_episode(evaluated):
+    cfg, st = evaluated
+    root = Path(cfg.paths.cache) / oracle.STAGE
+    before = {e.name: (e / "oracle.npz").stat().st_mtime_ns for e in root.iterdir()}
+    som = cfg.copy()
+    som.features = compose_som_features(cfg)
+    again = evaluate_stage.run(som, quiet=True)
+    assert again.key != st.key  # another extractor, body, PB and plans: the same goal sets
+    assert all(again.metrics[f"eval.simulated.{m}"] == 0 for m in ("oracle", "none", "replay"))
+    assert again.metrics["eval.simulated.plan"] > 0
+    assert {e.name: (e / "oracle.npz").stat().st_mtime_ns for e in root.iterdir()} == before
+
+
+def compose_som_features(cfg):
+    """cfg's features group switched to the SOM at tiny scale, as `features=som scale=tiny` composes it."""
+    from tests.conftest import compose_config
+
+    return compose_config("scale=tiny", "features=som", *(f"features.{k}={v}" for k, v in
+                                                          (("tools", "[" + ",".join(cfg.features.tools) + "]"),
+                                                           ("eval_tools", "[" + ",".join(cfg.features.eval_tools) + "]")))
+                          ).features
+
+
+RAKE = ("name: rake\nsegments:\n  - {length: 0.18, width: 0.02}\n"
+        "  - {length: 0.16, width: 0.02, x: 0.18, y: -0.08, angle: 90}\n")
+
+
+def test_a_users_own_yaml_tool_is_babbled_recognised_planned_and_scored(evaluated, tmp_path):
+    from omegaconf import OmegaConf
+
+    from tba.config import ToolConfig
+
+    cfg, _ = evaluated
+    c = cfg.copy()
+    c.tool = OmegaConf.merge(OmegaConf.structured(ToolConfig), OmegaConf.create(RAKE))  # as tool=rake composes it
+    c.eval.tools, c.eval.goals_per_tool, c.eval.methods = ["rake"], 2, ["plan", "none", "nearest"]
+    st = evaluate_stage.run(c, quiet=True)
+    m = st.metrics
+    assert m["eval.goals.rake"] == 2 and 0.0 <= m["eval.success.rake.r4"] <= 1.0
+    gen = generate_stage.run(c, quiet=True)
+    trained = set(gen.tools.tool)
+    assert "rake" not in trained and np.isfinite(gen.arrays["tool_pb"]).all()  # its PB recognised here
+    assert not np.allclose(gen.arrays["tool_pb"][0], np.zeros_like(gen.arrays["tool_pb"][0]))

@@ -9,12 +9,10 @@ import os
 import socket
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import mlflow
 import pytest
-import requests
 
 from tba import server
 
@@ -95,14 +93,7 @@ def test_a_sweep_logs_runs_and_artifacts_to_an_mlflow_server_on_loopback(tmp_pat
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, stdin=subprocess.DEVNULL)
     uri = f"http://127.0.0.1:{port}"
     try:
-        for _ in range(120):
-            try:
-                if requests.get(uri + "/health", timeout=1).ok:
-                    break
-            except requests.RequestException:
-                time.sleep(0.5)
-        else:
-            raise AssertionError("the MLflow server did not answer within 60 s")
+        server.wait_until_up(uri)
         out = tba(tmp_path, uri, "-m", "stage=babble", "tool=bare,T", "babble.workers=1")
         assert out.returncode == 0, out.stderr[-3000:]
         runs = stage_runs(uri, "babble")

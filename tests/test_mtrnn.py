@@ -213,17 +213,16 @@ def test_prefix_recognition_never_sees_the_steps_it_is_scored_on():
     assert score_b > 10 * score_a  # ... and the score is of the part it did not read
 
 
-def test_training_progress_is_silent_off_a_terminal_and_in_ci(capsys, monkeypatch):
+def test_short_training_prints_nothing_off_a_terminal_and_a_terminal_gets_a_bar(capsys, monkeypatch):
     from tba import progress
 
     model, data, _, _ = _planted(B=2)
-    recognition.recognise(model, data, 20, 0.05, 0.5)
-    assert capsys.readouterr().err == ""  # pytest's stderr is no terminal
-    monkeypatch.setenv("CI", "true")
+    recognition.recognise(model, data, 20, 0.05, 0.5)  # seconds: under progress.QUIET_S
+    out = capsys.readouterr()
+    assert out.err == "" and out.out == ""  # pytest's streams are no terminal
+    assert isinstance(progress.bar(10, "x"), progress.Lines)
     monkeypatch.setattr("sys.stderr.isatty", lambda: True, raising=False)
-    assert not progress.enabled()
-    monkeypatch.delenv("CI")
-    assert progress.enabled()
+    assert not isinstance(progress.bar(10, "x"), progress.Lines)  # tqdm's bar
 
 
 def test_pb_motion_distances_tell_tool_coding_from_motion_coding():

@@ -71,7 +71,9 @@ def test_the_tools_phase_leaves_every_body_weight_bit_identical(tiny_pipeline, m
     body = body_stage.run(cfg, quiet=True)
     stored = body.path.read_bytes()
     calls = []
-    real_fit = tools_stage.fit.fit
+    from tba.model import fit
+
+    real_fit = fit.fit
 
     def spy(model, teacher, cs0, pb, train, *args, **kwargs):  # the real training, with weight snapshots
         before = {k: getattr(model, k).detach().clone() for k in ("W", "b", "V")}
@@ -79,7 +81,7 @@ def test_the_tools_phase_leaves_every_body_weight_bit_identical(tiny_pipeline, m
         calls.append({k: torch.equal(v, getattr(model, k)) for k, v in before.items()})
         return out
 
-    monkeypatch.setattr(tools_stage.fit, "fit", spy)
+    monkeypatch.setattr(fit, "fit", spy)
     c = cfg.copy()
     c.mtrnn.pb_epochs = 61  # a new tools entry: PB training runs again (body is a cache hit)
     tools_stage.run(c, quiet=True)

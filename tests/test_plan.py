@@ -154,3 +154,30 @@ def test_cem_over_the_motion_finds_a_planted_motion_better_than_its_first_random
     _, loss, steps = planner.cem(model, start, goal, motions, low, high, cs0, pb, 32, 6, 4, np.random.default_rng(1))
     assert (loss <= first).all() and np.median(loss) < 0.2 * np.median(first), (loss, first)
     assert steps == 6 * 32 * STEPS
+
+
+def test_replanning_from_an_observed_prefix_follows_the_world_where_one_plan_does_not():
+    # planted drift: the world's first frames come from another (cs0, pb) than the one the
+    # goal's rollout needs. One plan sees only the goal; re-planning also sees those frames
+    gen = torch.Generator().manual_seed(1)
+    model = MTRNN(SIZES, gen)
+    with torch.no_grad():
+        model.V.normal_(0.0, 1.0, generator=gen)
+    b = 16
+    start = torch.rand(b, SIZES.io, generator=gen)
+    planted = [(2 * torch.randn(b, SIZES.slow, generator=gen), torch.randn(b, SIZES.pb, generator=gen))
+               for _ in range(2)]
+    with torch.no_grad():
+        aimed, drifted = (model(start[:, None], c, p, 1.0, STEPS) for c, p in planted)  # (b, STEPS, io)
+    goal = aimed[:, -1, :4]
+    observed = torch.cat([start[:, None], drifted[:, :6]], dim=1)  # frames 0 .. 6, as the world went
+    zeros = torch.zeros(b, SIZES.slow), torch.zeros(b, SIZES.pb)
+    once = planner.plan(model, start, goal, STEPS, 200, 0.05, zeros[0][None], zeros[1][None])
+    pred, _, _, loss = planner.plan_from_prefix(model, start, goal, observed, STEPS, 200, 0.05, *zeros)
+    prefix_err = lambda p: ((p[:, :6] - drifted[:, :6]) ** 2).mean().item()  # noqa: E731
+    assert prefix_err(pred) < 0.5 * prefix_err(once.prediction), (prefix_err(pred), prefix_err(once.prediction))
+    # ... and still plans towards the goal from there: its goal loss far below where it started
+    start_loss = planner.goal_loss(model(start[:, None], *zeros, 1.0, STEPS), goal, 1).detach()
+    assert loss.mean() < 0.5 * start_loss.mean()
+    with pytest.raises(ValueError, match="re-planning needs"):
+        planner.plan_from_prefix(model, start, goal, observed[:, :1], STEPS, 1, 0.05, *zeros)

@@ -21,9 +21,9 @@ from tba.report.runs import REQUIRED
 pytestmark = pytest.mark.slow
 
 SEEDS = (1, 2)
-# tiny scale babbles 4 sequences per tool: too few for contact-only babbling (Fig. 14) to keep
-# a training and a held-out bare-hand sequence for the body, so these runs babble a little more
-TINY = ("scale=tiny", "babble.workers=1", "babble.sequences_per_pose=5", "split.heldout_fraction=0.3")
+# the tiny scale as a user gets it: Fig. 14's contact-only babbling babbles more at this scale
+# by the scale's own config (conf/scale_experiment/tiny_fig14.yaml), not by overrides here
+TINY = ("scale=tiny", "babble.workers=1")
 
 
 def run(cwd: Path, env: dict, *args: str, timeout: int = 900) -> subprocess.CompletedProcess:

@@ -1,4 +1,4 @@
-"""Planning restarts (tba/stages/generate.py): distinct motions, spread over the tool's PB."""
+"""Planning restarts (tba/evaluation/known.py): distinct motions, spread over the tool's PB."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import torch
 
 from tba.model import plan as planner
-from tba.stages import generate
+from tba.evaluation import known as generate
 
 
 def _known() -> generate.Known:

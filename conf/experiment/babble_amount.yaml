@@ -9,3 +9,4 @@ plan:
   space: motion
 eval:
   tools: [bare, I, T, L, J, Y, C]
+  methods: [plan, paper, none, shoot, shoot10x, nearest, oracle, replay]

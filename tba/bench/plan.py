@@ -19,7 +19,6 @@ import numpy as np
 import torch
 
 import tba  # noqa: F401
-from tba.model import plan as planner
 from tba.model import teacher
 
 
@@ -36,7 +35,8 @@ def main() -> None:
 
     from tba.cli import CONF_DIR
     from tba.config import register_configs
-    from tba.evaluation import methods
+    from tba.evaluation import motions
+    from tba.evaluation.methods import paper, shoot
     from tba.sim import execute, goals
     from tba.stages import babble as babble_stage
     from tba.stages import generate as generate_stage
@@ -71,14 +71,15 @@ def main() -> None:
         return float(np.mean(err <= 2)), float(np.mean(err <= 4))
 
     t0 = time.perf_counter()
-    planned, steps, _ = generate_stage.plan_goals(cfg, tr.model, kn, args.tool, x0, goal_f, q0)
+    planned = paper.plan_goals(cfg, tr.model, kn, args.tool, x0, goal_f, q0)
     plan_s = time.perf_counter() - t0
+    steps = int(planned["steps"][0])
     rows = [("BPTT planner", steps, plan_s / B, *success(planned["samples"]))]
-    seeds = generate_stage.candidate_seeds(cfg, 0, idx)
+    seeds = motions.candidate_seeds(cfg.eval.goal_seed, 0, idx)
     for mult in (int(b) for b in args.budgets.split(",")):
         n = max(1, mult * steps // (T - 1))
-        s, _, sec = generate_stage.shoot_goals(cfg, tr.model, kn, args.tool, x0, goal_f, q0, n, seeds)
-        rows.append((f"random shooting {methods.shoot_name(mult)} ({n} motions)", n * (T - 1), float(sec.mean()),
+        s, _, sec = shoot.shoot_goals(cfg, tr.model, kn, args.tool, x0, goal_f, q0, n, seeds)
+        rows.append((f"random shooting {shoot.name_of(mult)} ({n} motions)", n * (T - 1), float(sec.mean()),
                      *success(s)))
 
     # the planner's cost over a plain closed-loop forward pass of the same B x K rows

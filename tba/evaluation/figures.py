@@ -10,6 +10,8 @@ import numpy as np
 import pandas as pd
 
 from tba import figures
+from tba.evaluation import known, scoring
+from tba.features import extractor as fx
 
 
 def success_vs_radius(path: Path, curves: pd.DataFrame, tools: list[str], title: str) -> Path:
@@ -87,3 +89,35 @@ def trajectories(path: Path, examples: list[dict], distances: np.ndarray, joint_
     axes[J].set_ylabel("goals")
     fig.tight_layout()
     return figures.save_figure(path, fig)
+
+
+def draw(output, cfg, gen, curves: pd.DataFrame, outcomes: dict) -> float:
+    """Figs 17-23 of one evaluation, under output(folder, name); returns the median RMS distance
+    (rad) of the planned joint trajectories to the nearest training ones."""
+    a, ex = gen.arrays, gen.tools.body.features.extractor
+    F = ex.n_features
+    untrained = scoring.goal_set(cfg) != "trained"
+    success_vs_radius(output("figures", "fig17_success_vs_radius.png"), curves, list(cfg.eval.tools),
+                      f"success vs radius ({scoring.goal_set(cfg)}; planner solid with Wilson 95 % band)")
+    for t in cfg.eval.tools:
+        rows = [r for r in np.flatnonzero(a["tool"] == t) if r in outcomes["kept"]]
+        if not rows:
+            continue
+        name = f"fig22_untrained_start_{t}.png" if untrained else f"fig18_21_filmstrip_{t}.png"
+        filmstrip(output("figures", name), a["goal_image"][rows], fx.decode(ex, a["plan.prediction"][rows][..., :F]),
+                  np.stack([outcomes["kept"][r]["images"] for r in rows]), cfg.babble.sample_period_s,
+                  f"tool {t}: the planner's predicted frames against the executed ones")
+    dist = np.sqrt(((a["plan.samples"] - trained_nearest(a["plan.samples"], gen)) ** 2).mean((1, 2)))
+    examples = [{"label": f"{a['tool'][r]} goal {a['goal'][r]}", "planned": a["plan.samples"][r],
+                 "nearest": trained_nearest(a["plan.samples"][r:r + 1], gen)[0]}
+                for r in sorted(outcomes["kept"])[: 2 * cfg.eval.example_goals]]
+    trajectories(output("figures", "fig23_trajectories.png"), examples, dist,
+                 [j.name for j in cfg.scene.arm.joints if j.moving], cfg.babble.sample_period_s)
+    return float(np.median(dist))
+
+
+def trained_nearest(samples: np.ndarray, gen) -> np.ndarray:
+    """(B, T, J): for each generated joint trajectory, the nearest training trajectory (RMS)."""
+    train = known.training_rows(gen.tools)[1]  # (M, T, J)
+    d = ((samples[:, None] - train[None]) ** 2).mean((2, 3))  # (B, M)
+    return train[d.argmin(1)]

@@ -12,7 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
+from tba import artifacts, figures
 from tba.config import ConfigError
+from tba.evaluation import known as known_
+from tba.features import extractor as fx
 
 
 def load(path: str | Path, shape: tuple[int, int]) -> np.ndarray:
@@ -63,3 +66,40 @@ def check(raw: np.ndarray, shape: tuple[int, int], name: str = "goal image") -> 
 
 def digest(image: np.ndarray) -> str:
     return hashlib.sha256(np.ascontiguousarray(image).tobytes()).hexdigest()[:16]
+
+
+def plan_for(cfg, tr, kn: "known_.Known", image: np.ndarray, output) -> tuple[dict, dict]:
+    """The paper's planner towards `image` (H, W) from the first initial pose with the object at
+    its usual place (plus eval.object_offset), the motion executed; writes the motion
+    (tables/planned_motion.csv) and a figure (start | goal | predicted | executed) under
+    output(folder, name). Returns (arrays, metrics)."""
+    from tba.evaluation.methods import paper
+    from tba.model import teacher
+    from tba.sim import execute, goals
+
+    gc, ex, T = goals.goal_config(cfg, 1), tr.body.features.extractor, cfg.babble.samples
+    initial = np.array(gc.babble.initial_poses[0], np.float32)
+    xy = np.array(gc.scene.object.pos[:2], np.float32)
+    start = execute.execute(gc, [execute.Job(initial, np.repeat(initial[None], T, 0), xy, keep=True)])[0]
+    x0 = teacher.make(ex, {"images": start["images"][None], "joints": start["joints"][None],
+                           "joint_range": known_.joint_range(cfg)}, np.array([0])).numpy()[:, 0]
+    goal_f = fx.extract(ex, image[None])
+    planned = paper.plan_goals(cfg, tr.model, kn, cfg.tool.name, x0, goal_f, start["joints"][:1])
+    done = execute.execute(gc, [execute.Job(initial, planned["samples"][0], xy)])[0]
+    arrays = {"samples": planned["samples"][0], "loss": planned["loss"], "start_image": start["images"][0],
+              "goal_image": image, "final_image": done["final_image"], "final_px": done["final_px"],
+              "start_px": start["final_px"], "prediction": planned["prediction"][0]}
+    metrics = {"generate.plan_loss": float(planned["loss"][0]), "generate.rollout_steps": float(planned["steps"][0]),
+               "generate.seconds": float(planned["seconds"][0]),
+               "generate.executed_shift_px": float(np.linalg.norm(done["final_px"] - start["final_px"]))}
+    names = [j.name for j in cfg.scene.arm.joints if j.moving]
+    t_s = np.arange(T) * cfg.babble.sample_period_s
+    csv = "time_s," + ",".join(names) + "\n" + "".join(
+        f"{t:.2f}," + ",".join(f"{q:.5f}" for q in row) + "\n" for t, row in zip(t_s, arrays["samples"]))
+    artifacts.write_text(output("tables", "planned_motion.csv"), csv)
+    frames = np.stack([arrays["start_image"] / 255.0, image / 255.0,
+                       fx.decode(ex, planned["prediction"][0, -1, :goal_f.shape[1]]), arrays["final_image"] / 255.0])
+    figures.labelled_grid(output("figures", "goal_image_plan.png"), figures.to_uint8(frames)[None],
+                          [f"tool {cfg.tool.name}"], ["start", "goal image", "predicted final", "executed final"],
+                          "a plan from a goal image", zoom=6)
+    return arrays, metrics

@@ -186,3 +186,34 @@ def cem(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, motions: Callable
         better = pool_l[:, 0] < best_loss
         best[better], best_loss[better] = pool_x[better, 0], pool_l[better, 0]
     return best, best_loss, iterations * candidates * (q.shape[1] - 1)  # B N (T - 1) forward steps per iteration
+
+
+def plan_from_prefix(model: MTRNN, start: torch.Tensor, goal: torch.Tensor, observed: torch.Tensor, steps: int,
+                     iterations: int, lr: float, cs0: torch.Tensor, pb: torch.Tensor, loss_steps: int = 1,
+                     prior: Prior | None = None) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+    """Re-planning once frames 0..s of the motion have been seen: Cs(0) and PB by BPTT so that
+    the closed-loop rollout from x(0) reproduces the observed frames and ends at the goal:
+
+        min  1/(s io) sum_{t=1}^{s} |y(t) - x_obs(t)|^2 + 1/k sum_{t=T-k}^{T-1} |y_feat(t) - goal|^2  (+ prior)
+
+    so the context the rest of the motion is generated from agrees with what the world did.
+    start (B, io), goal (B, F), observed (B, s + 1, io) frames 0..s, cs0 (B, slow) and pb
+    (B, pb) where to start from. Returns (prediction (B, steps, io), cs0, pb, goal loss (B,))."""
+    s = observed.shape[1] - 1
+    if not 1 <= s < steps:
+        raise ValueError(f"{s} observed frames after the start: re-planning needs 1 .. {steps - 1}")
+    like = dict(device=start.device, dtype=start.dtype)
+    cs0, pb = cs0.to(**like).clone(), pb.to(**like).clone()
+    first, seen, goal = start[:, None, :], observed[:, 1:].to(**like), goal.to(**like)
+    opt = torch.optim.Adam([cs0, pb], lr=lr)
+    with only_training(model, [cs0, pb]):
+        for _ in range(iterations):
+            opt.zero_grad(set_to_none=True)
+            pred = model(first, cs0, pb, 1.0, steps)  # (B, steps, io)
+            loss = ((pred[:, :s] - seen) ** 2).mean(dim=(1, 2)) + goal_loss(pred, goal, loss_steps)
+            (loss if prior is None else loss + prior.penalty(cs0, pb)).sum().backward()
+            opt.step()
+    with torch.no_grad():
+        cs0, pb = cs0.detach(), pb.detach()
+        pred = model(first, cs0, pb, 1.0, steps)
+    return pred, cs0, pb, goal_loss(pred, goal, loss_steps)

@@ -19,7 +19,7 @@ import pandas as pd
 from scipy import stats as sps
 
 from tba.model import pb as pb_analysis
-from tba.stages.evaluate import metric_prefix  # how evaluate names a method's metrics
+from tba.evaluation.scoring import metric_prefix  # how evaluate names a method's metrics
 
 TOOLS = ("bare", "I", "T", "L", "J", "Y", "C")
 TRAINED, UNSEEN = ("bare", "I", "T"), ("L", "J", "Y", "C")

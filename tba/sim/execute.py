@@ -9,8 +9,9 @@ image. Jobs run in babbling's spawned worker processes, one simulator per scene 
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Optional
+from typing import Callable, Iterator, Optional
 
 import numpy as np
 
@@ -47,10 +48,13 @@ def _run(xml: str, scene, babble, jobs: list[Job]) -> list[dict]:
     return out
 
 
-def execute(cfg, jobs: list[Job], pool=None) -> list[dict]:
+def execute(cfg, jobs: list[Job], pool=None, label: str = "") -> list[dict]:
     """Run `jobs` with cfg.tool in cfg.scene; per job {final_px (2,), start_px, final_pos (3,),
-    final_image (H, W), joints (T, J)} and, for kept jobs, physics.run_setpoints' arrays."""
+    final_image (H, W), joints (T, J)} and, for kept jobs, physics.run_setpoints' arrays.
+    With a `label`, progress is shown as episodes finish (tba/progress.py)."""
     from omegaconf import OmegaConf
+
+    from tba import progress
 
     if not jobs:
         return []
@@ -59,10 +63,16 @@ def execute(cfg, jobs: list[Job], pool=None) -> list[dict]:
     babble = OmegaConf.create(OmegaConf.to_container(cfg.babble, resolve=True))
     chunk = max(1, cfg.babble.chunk)
     chunks = [jobs[s:s + chunk] for s in range(0, len(jobs), chunk)]
-    if pool is None:
-        return [r for c in chunks for r in _run(xml, scene, babble, c)]
-    futures = [pool.submit(_run, xml, scene, babble, c) for c in chunks]
-    return [r for f in futures for r in f.result()]
+    bar = progress.bar(len(jobs), label, unit="episode") if label else None
+    out = []
+    for c in chunks if pool is None else [pool.submit(_run, xml, scene, babble, c) for c in chunks]:
+        done = _run(xml, scene, babble, c) if pool is None else c.result()
+        out += done
+        if bar is not None:
+            bar.update(len(done))
+    if bar is not None:
+        bar.close()
+    return out
 
 
 def worker_pool(cfg, jobs: int) -> Optional[object]:
@@ -71,3 +81,21 @@ def worker_pool(cfg, jobs: int) -> Optional[object]:
     if workers <= 1 or jobs < 2 * max(1, cfg.babble.chunk):
         return None
     return sim_pool.make_pool(workers)
+
+
+@contextmanager
+def pool_on_demand(cfg) -> Iterator[Callable[[int], Optional[object]]]:
+    """Yields pool_for(jobs): the worker pool for about `jobs` jobs, made on the first call
+    (None: run in this process), so a run whose every outcome is cached starts no workers."""
+    made: list = []
+
+    def pool_for(jobs: int):
+        if not made:
+            made.append(worker_pool(cfg, jobs))
+        return made[0]
+
+    try:
+        yield pool_for
+    finally:
+        if made and made[0] is not None:
+            made[0].shutdown()

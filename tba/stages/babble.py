@@ -15,13 +15,13 @@ import mujoco
 import numpy as np
 from omegaconf import OmegaConf
 
-from tba import artifacts, cache, figures, progress, tracking
+from tba import artifacts, cache, progress, tracking
 from tba.config import select
 from tba.sim import babble as sim_babble
-from tba.sim import dataset, physics
+from tba.sim import dataset, physics, show
 from tba.sim import pool as sim_pool
 from tba.sim.scene import compile_scene
-from tba.stages import runner
+from tba.stages import graph, runner
 from tba.validate import validate
 
 STAGE = "babble"
@@ -49,7 +49,7 @@ def cache_payload(cfg) -> dict:
 
 
 def cache_key(cfg) -> str:
-    return cache.key(STAGE, dataset.VERSION, cache_payload(cfg), code=CODE)
+    return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, dataset.VERSION, cache_payload(cfg), code=CODE))
 
 
 def summarize(arrays: dict[str, np.ndarray]) -> dict[str, float]:
@@ -101,52 +101,6 @@ def progress_bar(label: str):
     return report
 
 
-def contact_sheet(path: Path, arrays: dict[str, np.ndarray], rows: int, period_s: float, title: str,
-                  cols: int = 6) -> Path:
-    """A labelled grid of frames: evenly spaced sequences down, evenly spaced samples across."""
-    images = arrays["images"]
-    n, t = images.shape[:2]
-    seqs = np.unique(np.linspace(0, n - 1, min(rows, n)).round().astype(int))
-    steps = np.unique(np.linspace(0, t - 1, min(cols, t)).round().astype(int))
-    return figures.labelled_grid(path, images[seqs][:, steps], [f"sequence {i}" for i in seqs],
-                                 [f"t = {k * period_s:.1f} s" for k in steps], title)
-
-
-def record(path: Path, cfg, arrays: dict[str, np.ndarray], meta: dict, run_id: str) -> Path:
-    """Rerun recording of a few sequences: camera frames with the object's pixel, joint
-    angles against their set-points, contact, and the arm, tool and object in 3-D."""
-    import rerun as rr
-
-    from tba.recording import close_recording, log_geoms, open_recording, scene_poser
-
-    model, data, pose = scene_poser(cfg)
-    names = meta["joint_names"]
-    n, t = arrays["joints"].shape[:2]
-    seqs = np.unique(np.linspace(0, n - 1, min(cfg.tracking.record_sequences, n)).round().astype(int))
-
-    rec = open_recording(path, run_id, f"babble {cfg.tool.name}")
-    try:
-        log_geoms(rec, model, data, static=True)
-        for i in seqs:
-            for k in range(t):
-                rec.set_time("frame", sequence=int(i) * t + k)
-                rec.set_time("time", duration=k * cfg.babble.sample_period_s)
-                if k == 0:
-                    rec.log("log", rr.TextLog(f"sequence {i} (initial pose {arrays['pose_index'][i]})"))
-                rec.log("camera/image", rr.Image(arrays["images"][i, k]))
-                rec.log("camera/object", rr.Points2D([arrays["object_px"][i, k]], radii=0.5))
-                for j, name in enumerate(names):
-                    rec.log(f"joints/{name}", rr.Scalars(float(arrays["joints"][i, k, j])))
-                    rec.log(f"targets/{name}", rr.Scalars(float(arrays["targets"][i, k, j])))
-                rec.log("contact", rr.Scalars(float(arrays["contact"][i, k])))
-                pose(arrays["joints"][i, k], arrays["object_pos"][i, k], arrays["object_quat"][i, k])
-                log_geoms(rec, model, data)
-                rec.log("scene/object_path", rr.LineStrips3D([arrays["object_pos"][i, :k + 1]], radii=0.003))
-    finally:
-        close_recording(rec)
-    return path
-
-
 def _simulate(cfg, st: runner.Stage, pool) -> tuple[dict, dict]:
     data = sim_babble.simulate(cfg, pool=pool, progress=progress_bar(f"babble {cfg.tool.name}"))
     seconds = float(data.pop("seconds"))
@@ -163,9 +117,9 @@ def _simulate(cfg, st: runner.Stage, pool) -> tuple[dict, dict]:
         "config": cache_payload(cfg),
     }
     tool = cfg.tool.name
-    contact_sheet(st.output("figures", f"contact_sheet_{tool}.png"), data, cfg.tracking.contact_sheet_sequences,
-                  cfg.babble.sample_period_s, f"babbling with tool {tool}: camera frames")
-    record(st.output("recordings", f"babble_{tool}.rrd"), cfg, data, meta, st.run.run_id)
+    show.contact_sheet(st.output("figures", f"contact_sheet_{tool}.png"), data, cfg.tracking.contact_sheet_sequences,
+                       cfg.babble.sample_period_s, f"babbling with tool {tool}: camera frames")
+    show.record(st.output("recordings", f"babble_{tool}.rrd"), cfg, data, meta, st.run.run_id)
     artifacts.write_text(st.output("dataset", "config.yaml"), OmegaConf.to_yaml(cfg, resolve=True))
     # how fast it was made stays out of the data set, so the same config gives the same bytes
     st.save_metrics({**summarize(data), **view(cfg), "babble.seconds": seconds, "babble.frames_per_s": n * t / seconds,
@@ -184,6 +138,7 @@ def load(cfg) -> Optional[BabbleResult]:
     return BabbleResult(path, arrays, meta, key, True, None)
 
 
+@graph.invocation
 def run(cfg, pool=None, quiet: bool = False, parent: Optional[str] = None) -> BabbleResult:
     validate(cfg)
     key = cache_key(cfg)

@@ -1,18 +1,12 @@
 """Stage `body`: the MTRNN body model learnt from bare-hand babbling (docs/method.md, "Body model").
 
-Runs or reuses the features stage (which runs or reuses babbling) and the body's own
-bare-hand babbling (mtrnn.body_motions=own: motions no tool's data set shares, so that PB
-is later fitted on motions the body never trained on, the bare hand's included), turns each
-sequence into a teacher sequence, and trains W, b and every training sequence's Cs(0) by
-BPTT on the training sequences of the one split (intersected with babble.select).
-
-Held-out score, the headline `body.heldout_mse`: with every weight fixed, Cs(0) is
-recognised from the first mtrnn.prefix_steps steps of each held-out sequence and the rest
-is predicted closed loop (feedback 1), as generation will run. Beside it: the same for
-holding the last prefix frame (the persistence baseline), and the older, optimistic
-numbers with Cs(0) fitted to the whole sequence (`*.full_fit_*`).
+Runs or reuses the features stage and the body's bare-hand babbling (its own motions with
+mtrnn.body_motions=own, which no tool's data set shares), and trains W, b and every training
+sequence's Cs(0) by BPTT on the training sequences of the one split (within babble.select).
+Held-out scores (tba/model/fidelity.py): the closed loop after a prefix of
+mtrnn.prefix_steps steps (`body.heldout_mse`) beside holding the prefix's last frame, and the
+forward model on held-out motions, joints given, in feature error and pixels.
 """
-
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -24,13 +18,13 @@ import torch
 
 from tba import cache, figures, recording, tracking
 from tba.config import BodyMotions, ConfigError, Motions, select
-from tba.features import readout
-from tba.model import checkpoint, fit, recognition, teacher
+from tba.model import checkpoint, fidelity, fit, recognition, teacher
 from tba.model.mtrnn import MTRNN, Sizes, forward_model
 from tba.sim.dataset import partition, split_sequences
 from tba.stages import babble as babble_stage
+from tba.stages import data as datasets
 from tba.stages import features as features_stage
-from tba.stages import runner
+from tba.stages import graph, runner
 from tba.validate import validate
 
 STAGE = "body"
@@ -63,12 +57,15 @@ def data_cfg(cfg):
     """The config of the body's bare-hand babbling: its own motions (mtrnn.body_motions=own),
     which no tool's data set shares, mtrnn.body_sequences of them where set, or the tools'
     bare-hand set (shared)."""
-    c = features_stage.tool_cfg(cfg, "bare")
-    if cfg.mtrnn.body_motions == BodyMotions.own:
-        c.babble.motions = Motions.body
-        if cfg.mtrnn.body_sequences is not None:
-            c.babble.sequences_per_pose = cfg.mtrnn.body_sequences // len(cfg.babble.initial_poses)
-    return c
+    def make():
+        c = datasets.tool_cfg(cfg, "bare").copy()
+        if cfg.mtrnn.body_motions == BodyMotions.own:
+            c.babble.motions = Motions.body
+            if cfg.mtrnn.body_sequences is not None:
+                c.babble.sequences_per_pose = cfg.mtrnn.body_sequences // len(cfg.babble.initial_poses)
+        return c
+
+    return graph.memo("body_data_cfg", cfg, make)
 
 
 def upstream(cfg) -> list[tuple[str, str]]:
@@ -76,16 +73,7 @@ def upstream(cfg) -> list[tuple[str, str]]:
 
 
 def cache_key(cfg) -> str:
-    return cache.key(STAGE, VERSION, select(cfg, KEY), upstream(cfg), CODE)
-
-
-def baselines(data: torch.Tensor, train: torch.Tensor, prefix: int) -> dict[str, float]:
-    """What the closed-loop prediction after the prefix must beat: holding the last prefix
-    frame, and the mean training sequence (each step's mean over training sequences)."""
-    future = data[:, prefix + 1:]  # (B, T - prefix - 1, io)
-    hold = ((future - data[:, prefix:prefix + 1]) ** 2).mean().item()
-    mean = ((future - train.mean(0, keepdim=True)[:, prefix + 1:]) ** 2).mean().item()
-    return {"body.baseline.hold_prefix_mse": hold, "body.baseline.mean_sequence_mse": mean}
+    return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, VERSION, select(cfg, KEY), upstream(cfg), CODE))
 
 
 def validation_split(train: np.ndarray, fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -94,32 +82,6 @@ def validation_split(train: np.ndarray, fraction: float, seed: int) -> tuple[np.
         return train, train[:0]
     keep, aside = split_sequences(len(train), fraction, seed)
     return train[keep], train[aside]
-
-
-def fidelity(cfg, model: MTRNN, x: torch.Tensor, train_x: torch.Tensor, cs0_train: torch.Tensor, reader,
-             px: np.ndarray, prefix: str, epochs: int) -> dict[str, float]:
-    """The forward model on sequences x (B, T, io) it never trained on: their joints given, the
-    features closed loop, Cs(0) recognised from the joints alone. Beside it: the same with Cs(0)
-    at the training mean, and the mean training sequence; in pixels (the readout of the final
-    predicted features against the true final object position px (B, T, 2)), beside the
-    object's start (it does not move) and the readout of the true final frame."""
-    m, s = cfg.mtrnn, model.sizes
-    F = s.features
-    zero = x.new_zeros(len(x), s.pb)
-    r = recognition.from_motion(model, x, epochs, m.pb_lr, label="recognition (joints, held out)")
-    mean_cs0 = cs0_train.mean(0, keepdim=True).expand(len(x), -1)
-    own, at_mean = recognition.forward_errors(model, x, r.cs0, zero), recognition.forward_errors(model, x, mean_cs0, zero)
-    mean_seq = (x[:, 1:, :F] - train_x[:, 1:, :F].mean(0, keepdim=True)) ** 2
-    with torch.no_grad():
-        final = model(x, r.cs0, zero, forward_model(s))[:, -1, :F].numpy()  # (B, F)
-    predicted_px = readout.predict(reader, final)
-    err = lambda a: float(np.median(np.linalg.norm(a - px[:, -1], axis=-1)))  # noqa: E731
-    return {f"{prefix}.feature_mse": own["all"], f"{prefix}.final_feature_mse": own["final"],
-            f"{prefix}.cs0_mean.feature_mse": at_mean["all"], f"{prefix}.cs0_mean.final_feature_mse": at_mean["final"],
-            f"{prefix}.baseline.mean_sequence_mse": mean_seq.mean().item(),
-            f"{prefix}.baseline.mean_sequence_final_mse": mean_seq[:, -1].mean().item(),
-            f"{prefix}.final_px": err(predicted_px), f"{prefix}.baseline.start_px": err(px[:, 0]),
-            f"{prefix}.readout_px": err(readout.predict(reader, x[:, -1, :F].numpy()))}
 
 
 def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor, np.ndarray, np.ndarray, list]:
@@ -154,8 +116,8 @@ def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor
     scored = [r for r in curve if "score" in r]
     metrics = {
         "body.heldout_mse": honest,
-        **baselines(held_x, train_x, m.prefix_steps),
-        **fidelity(cfg, model, held_x, train_x, cs0, reader, bare["object_px"][held], "body.fidelity",
+        **fidelity.baselines(held_x, train_x, m.prefix_steps),
+        **fidelity.fidelity(cfg, model, held_x, train_x, cs0, reader, bare["object_px"][held], "body.fidelity",
                    m.recognition_epochs),
         "body.heldout_mse.full_fit_open_loop": fit.mse(model, held_x, full.cs0, zero(len(held_x)), 0.0),
         "body.heldout_mse.full_fit_closed_loop": fit.mse(model, held_x, full.cs0, zero(len(held_x)), 1.0),
@@ -172,7 +134,8 @@ def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor
         best = min(scored, key=lambda r: r["score"])
         metrics.update({"body.selected_epoch": float(best["step"]), "body.selection_score": best["score"]})
     st.save_metrics(metrics)
-    curve_figure(st.output("figures", "body_learning_curve.png"), curve)
+    figures.learning_curve(st.output("figures", "body_learning_curve.png"),
+                           [([r["step"] for r in curve], [r["loss"] for r in curve], "epoch")], "training prediction MSE")
     recording.predictions(st.output("recordings", "body.rrd"), model, ex, held_x, full.cs0,
                           m.record_sequences, st.run.run_id)
     return model, cs0, train, held, curve
@@ -199,6 +162,7 @@ def _bare_data(cfg, feat, hit: bool, parent: str):
                                                                                    parent=parent)
 
 
+@graph.invocation
 def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
     validate(cfg)
     key = cache_key(cfg)
@@ -221,20 +185,16 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
         mt = st.metrics
         rrd = st.outputs / "recordings" / "body.rrd"
         print(runner.summary(st, f"body: MTRNN {model.sizes.n} nodes + {model.sizes.pb} PB on {len(train)} bare-hand "
-                                 f"sequences; held out, closed loop after a {cfg.mtrnn.prefix_steps}-step prefix: "
-                                 f"mse {mt['body.heldout_mse']:.5f} (holding the prefix's last frame "
-                                 f"{mt['body.baseline.hold_prefix_mse']:.5f}, the mean sequence "
-                                 f"{mt['body.baseline.mean_sequence_mse']:.5f})\n"
-                                 f"  forward model on held-out motions (joints given, Cs(0) from them): final object "
-                                 f"{mt['body.fidelity.final_px']:.2f} px (object stays {mt['body.fidelity.baseline.start_px']:.2f}, "
-                                 f"true final frame read {mt['body.fidelity.readout_px']:.2f}); feature mse "
-                                 f"{mt['body.fidelity.feature_mse']:.5f} (Cs(0) at the mean "
-                                 f"{mt['body.fidelity.cs0_mean.feature_mse']:.5f}, mean sequence "
-                                 f"{mt['body.fidelity.baseline.mean_sequence_mse']:.5f})",
+                                 f"sequences\n"
+                                 f"  held out, closed loop after a {cfg.mtrnn.prefix_steps}-step prefix: mse "
+                                 f"{mt['body.heldout_mse']:.5f}\n"
+                                 f"    (hold the prefix's last frame {mt['body.baseline.hold_prefix_mse']:.5f}, "
+                                 f"mean sequence {mt['body.baseline.mean_sequence_mse']:.5f})\n"
+                                 f"  held-out motions, joints given: final object {mt['body.fidelity.final_px']:.2f} px\n"
+                                 f"    (object stays {mt['body.fidelity.baseline.start_px']:.2f}, true final frame read "
+                                 f"{mt['body.fidelity.readout_px']:.2f})\n"
+                                 f"  ... feature mse {mt['body.fidelity.feature_mse']:.5f} (Cs(0) at the mean "
+                                 f"{mt['body.fidelity.cs0_mean.feature_mse']:.5f},\n"
+                                 f"    mean sequence {mt['body.fidelity.baseline.mean_sequence_mse']:.5f})",
                              {"checkpoint": st.main, "recording": f"{rrd}  (view: rerun {rrd})"}))
     return BodyResult(model, cs0, train, held, st.main, key, st.hit, st.run.run_id, st.metrics, feat, bare)
-
-
-def curve_figure(path: Path, curve: list[dict]) -> Path:
-    return figures.learning_curve(path, [([r["step"] for r in curve], [r["loss"] for r in curve], "epoch")],
-                                  "training prediction MSE")

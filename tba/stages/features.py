@@ -22,18 +22,17 @@ from typing import Optional
 import numpy as np
 import torch
 
-from tba import artifacts, cache, figures, tracking
+from tba import artifacts, cache, tracking
 from tba.config import ConfigError, Kind, select
 from tba.features import evaluate as fe
 from tba.features import extractor as fx
-from tba.features import readout
+from tba.features import readout, show
 from tba.features import train
-from tba.sim import pool as sim_pool
 from tba.sim import signal
 from tba.sim.dataset import partition
-from tba.sim.tools import load_tool
 from tba.stages import babble as babble_stage
-from tba.stages import runner
+from tba.stages import graph, runner
+from tba.stages.data import babble_all, load_data, tool_cfg
 from tba.validate import validate
 
 STAGE = "features"
@@ -59,14 +58,6 @@ class FeaturesResult:
     data: dict  # tool -> BabbleResult, trained and evaluated tools
 
 
-def tool_cfg(cfg, name: str, key: str = "tool"):
-    """cfg with `tool` set to tool `name` (cfg.tool itself when it is that tool, overrides kept)."""
-    c = cfg.copy()
-    if cfg.tool.name != name:
-        c.tool = load_tool(name, key)
-    return c
-
-
 def tools(cfg) -> tuple[list[str], list[str]]:
     """(trained tools, evaluated-only tools) in the order the config gives them."""
     trained = list(cfg.features.tools)
@@ -81,36 +72,14 @@ def cache_key(cfg) -> str:
     """The extractor's key: what trains it, never what it is evaluated on."""
     f = cfg.features
     fields = KEY_DNN + [f"features.{f.optimizer.value}"] if f.kind == Kind.dnn else KEY_SOM
-    return cache.key(EXTRACTOR, VERSION, select(cfg, fields), babble_keys(cfg, tools(cfg)[0]), CODE)
+    return graph.memo(EXTRACTOR, cfg, lambda: cache.key(EXTRACTOR, VERSION, select(cfg, fields),
+                                                        babble_keys(cfg, tools(cfg)[0]), CODE))
 
 
 def eval_key(cfg) -> str:
     trained, unseen = tools(cfg)
-    return cache.key(STAGE, VERSION, {}, [("extractor", cache_key(cfg))] + babble_keys(cfg, trained + unseen),
-                     EVAL_CODE)
-
-
-def babble_all(cfg, names: list[str], parent: Optional[str], key: str = "features.tools") -> dict:
-    """Run or reuse babbling for each tool, sharing one worker pool among those not cached."""
-    results, pool = {}, None
-    try:
-        for name in names:
-            c = tool_cfg(cfg, name, key)
-            entry = cache.entry(cfg.paths.cache, babble_stage.STAGE, babble_stage.cache_key(c))
-            if pool is None and not (entry / "dataset.npz").exists() and sim_pool.worker_count(c.babble) > 1:
-                pool = sim_pool.make_pool(sim_pool.worker_count(c.babble))
-            results[name] = babble_stage.run(c, pool=pool, quiet=True, parent=parent)
-    finally:
-        if pool is not None:
-            pool.shutdown()
-    return results
-
-
-def load_data(cfg, names: list[str], parent: Optional[str], key: str = "features.tools") -> dict:
-    """Each tool's cached data set, babbling (as nested runs) only those not in the cache."""
-    data = {t: babble_stage.load(tool_cfg(cfg, t, key)) for t in names}
-    missing = [t for t, r in data.items() if r is None]
-    return {**data, **babble_all(cfg, missing, parent, key)} if missing else data
+    return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, VERSION, {}, [("extractor", cache_key(cfg))]
+                                                    + babble_keys(cfg, trained + unseen), EVAL_CODE))
 
 
 def splits(cfg, data: dict) -> tuple[dict, dict]:
@@ -151,7 +120,7 @@ def extractor(cfg, data: dict, train_seqs: dict, heldout: dict) -> tuple[fx.Extr
     """The trained extractor and its learning curve: from its cache entry, or trained into it."""
     entry = cache.entry(cfg.paths.cache, EXTRACTOR, cache_key(cfg))
     path = entry / "extractor.npz"
-    with runner.entry_lock(entry):
+    with cache.lock(entry):
         if path.exists():
             return fx.load(path), json.loads((entry / "curve.json").read_text()), True
         artifacts.remove_stale_temporaries(entry)
@@ -176,6 +145,7 @@ def load(cfg) -> Optional[FeaturesResult]:
     return FeaturesResult(fx.load(path), path, cache_key(cfg), True, None, {}, data)
 
 
+@graph.invocation
 def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> FeaturesResult:
     validate(cfg)
     f = cfg.features
@@ -195,8 +165,8 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> FeaturesResul
             data_signal = signal.tool_signal(arrays)  # do the tools differ in this data at all?
             metrics.update(data_signal)
             artifacts.write_text(st.output("tables", "tool_signal.md"), signal.table(data_signal, trained + unseen))
-            metrics.update(_speed(ex, data[trained[0]].arrays["images"], curve, f))
-            _figures(st, ex, cfg, data, heldout, curve, label)
+            metrics.update(show.speed(ex, data[trained[0]].arrays["images"], curve, f))
+            show.draw(st.output, st.run.run_id, ex, cfg, data, heldout, curve, label)
             st.save_metrics(metrics)
             artifacts.write_text(st.main, json.dumps({"extractor": cache_key(cfg), "tools": trained + unseen}))
         st.publish()
@@ -213,78 +183,3 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> FeaturesResul
                                  f"probe {m['features.object_pos_error_px']:.2f} px",
                              {"extractor": path, "recording": f"{rrd}  (view: rerun {rrd})"}))
     return FeaturesResult(ex, path, cache_key(cfg), st.hit, st.run.run_id, st.metrics, data)
-
-
-def _speed(ex: fx.Extractor, images: np.ndarray, curve: list[dict], f) -> dict[str, float]:
-    import time
-
-    flat = images.reshape(-1, *ex.image_shape)
-    start = time.perf_counter()
-    fx.extract(ex, flat)
-    m = {"features.images_per_s": len(flat) / (time.perf_counter() - start),
-         "features.train_seconds": curve[-1]["seconds"], "features.train_epochs": curve[-1]["epochs"]}
-    if f.kind == Kind.dnn and f.optimizer == "hf":
-        m["features.seconds_per_iteration"] = curve[-1]["seconds"] / curve[-1]["step"]
-        m["features.hf_iterations"] = float(curve[-1]["step"])
-        for i, why in enumerate(train.CG_STOPS):  # why CG stopped, over the logged iterations
-            m[f"features.hf_cg_stop.{why}"] = float(np.mean([r["cg_stop"] == i for r in curve]))
-    return m
-
-
-def _figures(st: runner.Stage, ex: fx.Extractor, cfg, data: dict, heldout: dict, curve: list[dict],
-             label: str) -> None:
-    for t, seq in heldout.items():
-        imgs = data[t].arrays["images"][seq]
-        pick = imgs.reshape(-1, *ex.image_shape)[np.linspace(0, imgs.shape[0] * imgs.shape[1] - 1, 8).astype(int)]
-        figures.labelled_grid(st.output("figures", f"recon_{t}.png"), recon_tiles(ex, pick),
-                              ["held-out image", "reconstruction"], [f"frame {i + 1}" for i in range(len(pick))],
-                              f"{label} features, tool {t}: 8 held-out frames and their reconstructions")
-    if cfg.features.kind == Kind.som:
-        r, c = cfg.features.som.rows, cfg.features.som.cols
-        figures.labelled_grid(st.output("figures", "som_reference_vectors.png"), som_tiles(ex, r, c),
-                              [f"map row {i}" for i in range(r)], [f"map column {j}" for j in range(c)],
-                              "the SOM's reference vectors, laid out as the map", zoom=3)
-    curve_figure(st.output("figures", "learning_curve.png"), curve, label)
-    record(st.output("recordings", "features.rrd"), ex, data, heldout, cfg.features.record_sequences, st.run.run_id)
-
-
-def recon_tiles(ex: fx.Extractor, images: np.ndarray) -> np.ndarray:
-    """(2, N, H, W) uint8: originals over their reconstructions."""
-    return np.stack([images, figures.to_uint8(fx.reconstruct(ex, images))])
-
-
-def som_tiles(ex: fx.Extractor, rows: int, cols: int) -> np.ndarray:
-    """(rows, cols, H, W) uint8: the SOM's reference vectors as images, laid out as the map
-    (the paper's Figs 10-11)."""
-    return figures.to_uint8(ex.params.numpy().reshape(rows, cols, *ex.image_shape))
-
-
-def curve_figure(path: Path, curve: list[dict], label: str) -> Path:
-    held = [r["heldout_mse"] for r in curve]
-    return figures.learning_curve(path, [([r["seconds"] for r in curve], held, "wall-clock seconds"),
-                                         ([r["epochs"] for r in curve], held, "epochs (images seen / training set)")],
-                                  "held-out reconstruction MSE", label)
-
-
-def record(path: Path, ex: fx.Extractor, data: dict, heldout: dict, sequences: int, run_id: str) -> Path:
-    import rerun as rr
-
-    from tba.recording import close_recording, open_recording
-
-    rec = open_recording(path, run_id, "features")
-    try:
-        frame = 0
-        for t, seq in heldout.items():
-            images = data[t].arrays["images"]
-            for i in seq[:sequences]:
-                feats = fx.extract(ex, images[i])
-                recon = figures.to_uint8(fx.reconstruct(ex, images[i]))
-                for k in range(len(images[i])):
-                    rec.set_time("frame", sequence=frame)
-                    rec.log(f"{t}/image", rr.Image(images[i, k]))
-                    rec.log(f"{t}/reconstruction", rr.Image(recon[k]))
-                    rec.log(f"{t}/features", rr.BarChart(feats[k]))
-                    frame += 1
-    finally:
-        close_recording(rec)
-    return path

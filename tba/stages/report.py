@@ -13,14 +13,12 @@ a failed build leaves the previous report as it was.
 
 from __future__ import annotations
 
-import datetime as dt
 import os
 import shutil
 import tempfile
 from pathlib import Path
 from typing import Optional
 
-import numpy as np
 import pandas as pd
 
 from tba import artifacts, tracking
@@ -28,7 +26,8 @@ from tba.report import babble_amount as ba
 from tba.report import claims as cl
 from tba.report import figures as rf
 from tba.report import runs as rr
-from tba.report.text import md_table, store_name
+from tba.report.sections import Downloads, configs_yaml
+from tba.report.readme import readme
 from tba.validate import validate
 
 STAGE = "report"
@@ -43,121 +42,6 @@ IMAGES = [("fig10_12", "som", "figures/som_reference_vectors.png", "fig10_som_re
             for t in ("T", "L", "Y")],
           ("fig23", "dnn", "figures/fig23_trajectories.png", "fig23_trajectories.png")]
 
-
-class Downloads:
-    """MLflow artifacts fetched once each into a scratch folder."""
-
-    def __init__(self, uri: str, root: Path) -> None:
-        self.uri, self.root, self.got = uri, root, {}
-
-    def __call__(self, run_id: str, path: str) -> Path:
-        import mlflow
-
-        os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")
-        if (run_id, path) not in self.got:
-            dst = self.root / run_id
-            dst.mkdir(parents=True, exist_ok=True)
-            self.got[run_id, path] = Path(mlflow.artifacts.download_artifacts(
-                run_id=run_id, artifact_path=path, dst_path=str(dst), tracking_uri=self.uri))
-        return self.got[run_id, path]
-
-
-# --------------------------------------------------------------------------- markdown helpers
-def quantity_table(nums: pd.DataFrame, figure: str, pct: bool = False, select=None) -> str:
-    """A figure's numbers: mean (95 % interval) over seeds and the per-seed values, a column per extractor."""
-    f = nums[nums.figure == figure]
-    if select is not None and not f.empty:
-        f = f[f.quantity.map(select).astype(bool)]
-    rows = []
-    for q, g in f.groupby("quantity", sort=False):
-        row = {"quantity": q}
-        for feat, h in g.groupby("features", sort=False):
-            h = h.sort_values("seed")
-            per = " / ".join((f"{100 * v:.0f} %" if pct else f"{v:.4g}") for v in h.value)
-            row[feat.upper()] = f"{cl.fmt(h.set_index('seed').value, pct=pct, digits=4)}; seeds: {per}"
-        rows.append(row)
-    return md_table(pd.DataFrame(rows).fillna("-")) if rows else "_no runs_\n"
-
-
-def wilson_table(sel: rr.Selection, experiment: str, radii=(cl.SMALL_R, cl.LARGE_R)) -> str:
-    """Success per seed with its 95 % interval over goals: the cluster bootstrap over the goals'
-    motions (each recurs once per tool) where the run has it, else Wilson's (.lo/.hi)."""
-    rows = []
-    for m in cl.METHODS:
-        for r in radii:
-            row = {"method": m, "R (px)": r[1:]}
-            for _, run in sel.primary[sel.primary.experiment == experiment].sort_values(["features", "seed"]).iterrows():
-                k = f"metrics.{cl.metric_prefix(m)}.success.all.{r}"
-                if k in run and pd.notna(run[k]):
-                    lo, hi = (k + ".cluster_lo", k + ".cluster_hi") if pd.notna(run.get(k + ".cluster_lo")) else \
-                        (k + ".lo", k + ".hi")
-                    row[f"{run.features.upper()} seed {int(run.seed)}"] = \
-                        f"{100 * run[k]:.0f} % ({100 * run[lo]:.0f}-{100 * run[hi]:.0f})"
-            rows.append(row)
-    return md_table(pd.DataFrame(rows).fillna("-"))
-
-
-def runs_table(sel: rr.Selection, experiments: list[str]) -> str:
-    p = sel.primary[sel.primary.experiment.isin(experiments)].sort_values(["experiment", "features", "seed"])
-    if p.empty:
-        return "_no runs_\n"
-    return md_table(pd.DataFrame({"experiment": p.experiment, "features": p.features, "seed": p.seed.astype(int),
-                                  "run id": p.run_id, "commit": p.commit.str[:12],
-                                  "command line": p["tags.tba.overrides"].fillna("(composed, not a command line)"),
-                                  "minutes": (p.seconds / 60).round(1)}))
-
-
-def times_section(times: pd.DataFrame, seeds: list[int]) -> str:
-    if times.empty:
-        return "_no runs_\n"
-    cold = times[~times.cache_hit]
-    per = cold.pivot_table(index=["stage", "features"], columns="seed", values="seconds", aggfunc="sum").fillna(0)
-    per = (per / 60).round(1)
-    per.columns = [f"seed {c} (min)" for c in per.columns]
-    # CPU minutes (every process of the stage) beside the wall time: a busy machine's wall
-    # time grows, its CPU time does not
-    per["CPU, mean over seeds (min)"] = (cold.groupby(["stage", "features"]).cpu_seconds.sum(min_count=1)
-                                        / 60 / max(len(seeds), 1)).round(1)
-    stage_order = ["babble", "features", "body", "tools", "generate", "evaluate"]
-    per = per.reset_index().sort_values("stage", key=lambda s: s.map({n: i for i, n in enumerate(stage_order)}))
-    total = times.groupby("seed").job_seconds.sum() / 60
-    reuse = times[times.cache_hit].groupby("seed").seconds.sum() / 60
-    lines = [md_table(per),
-             "", "| seed | all jobs (min) | of which reusing cached stages (min) |", "|---|---|---|"]
-    lines += [f"| {s} | {total.get(s, np.nan):.1f} | {reuse.get(s, 0.0):.1f} |" for s in seeds]
-    lines.append(f"| all {len(seeds)} | {total.sum():.1f} | {reuse.sum():.1f} |")
-    if len(total):
-        one = total.iloc[0]
-        lines += ["", f"One seed (seed {total.index[0]}): {one:.0f} minutes against the target of 15: "
-                      f"{'met' if one <= 15 else 'missed'}. All {len(total)} seeds: {total.sum():.0f} minutes against "
-                      f"{15 * len(total)}: {'met' if total.sum() <= 15 * len(total) else 'missed'}."]
-    return "\n".join(lines) + "\n"
-
-
-# --------------------------------------------------------------------------- the report
-SECTIONS = [  # (experiments, title, what the paper's figure shows)
-    (["fig10_12"], "Figs 10-12: feature extraction, SOM vs DNN",
-     "SOM reference vectors (Fig. 10), DNN and SOM reconstructions of held-out images (Fig. 11, here of a trained "
-     "and an unseen tool), and reconstruction error and the moved object's position from the features, each beside "
-     "its trivial baseline (Fig. 12)."),
-    (["fig13", "fig14"], "Figs 13-14: PB space with all babbling vs contact-only babbling",
-     "PCA of the trained tools' PB (bare hand, I, T), from all babbling sequences (Fig. 13) and from those in which "
-     "hand or tool touched the object (Fig. 14). Silhouette: 1 separated clusters, 0 overlap; the shuffled-tools "
-     "silhouette is its chance level."),
-    (["fig15_16"], "Figs 15-16: PB of trained and recognised tools",
-     "PB of every sequence, trained tools fitted and unseen tools (L, J, Y, C) recognised with the weights fixed, "
-     "and the tools' centroids; the paper's variance table beside this project's."),
-    (["fig17"], "Fig. 17: success against radius",
-     "Share of goals whose object ends within R px of the goal's position, the planner beside its baselines "
-     "(no motion, random shooting with the learned model at 1x and 10x the planner's rollouts, the nearest training "
-     "motion, a simulator oracle, the goal's own motion replayed), DNN and SOM features side by side."),
-    (["fig18_22"], "Figs 18-22: example motions, and from an untrained start",
-     "Goal, predicted and executed frames for each tool (Figs 18-21, from fig17's DNN run), and goals whose object "
-     "starts 4 cm outside every start the training babbling used (Fig. 22)."),
-    (["fig23"], "Fig. 23: generated against training trajectories",
-     "Generated joint trajectories beside their nearest training trajectories and the distribution of that "
-     "distance."),
-]
 
 
 def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
@@ -222,92 +106,6 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
     artifacts.write_text(out / "stage_times.csv", times.to_csv(index=False))
     artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn, amount))
     return {"claims": claims, "numbers": nums, "figures": drawn}
-
-
-def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, times: pd.DataFrame,
-           drawn: dict[str, list[str]], amount: pd.DataFrame) -> str:
-    r = cfg.report
-    commits = ", ".join(sel.commits) or "none"
-    parts = [f"# Report `{r.name}`: Takahashi et al. (2015) reproduced\n",
-             f"Built by `tba stage=report` on {dt.date.today().isoformat()} from the MLflow store "
-             f"`{store_name(cfg.tracking.uri)}` (experiment `{cfg.tracking.experiment}`) alone: {len(sel.primary)} runs of "
-             f"commit {commits}, scale `{sel.scale}`, seeds {sel.seeds} (independent replicates of the whole "
-             f"pipeline, babbling included). Every number is the mean over seeds with its Student-t 95 % interval "
-             f"in brackets; success rates also carry, per seed, their 95 % interval over goals (clustered by motion). "
-             f"`numbers.csv` holds every number with the run id and the metric it came from, "
-             f"`configs.yaml` the configs of the runs (the values they share, then each run's own).\n"]
-    if len(sel.commits) > 1:
-        parts.append(f"**These runs are of several commits ({commits}), mixed on request.**\n")
-    if r.note:
-        parts.append(f"Note from whoever built this report: {r.note}\n")
-    parts += ["## The paper's claims here\n", md_table(claims[["figure", "claim", "paper", "here", "holds"]]), ""]
-    if sel.missing:
-        parts += ["## Missing runs\n", "These experiment x extractor x seed combinations have no finished run, so "
-                  "the numbers above omit them:\n", *[f"- {m}" for m in sel.missing], ""]
-    for exps, title, what in SECTIONS:
-        if not any(e in cfg.report.experiments for e in exps):
-            continue
-        parts += [f"## {title}\n", what + "\n"]
-        for e in exps:
-            parts += [f"![{name}](figures/{name})\n" for name in drawn.get(e, [])]
-        for e in exps:
-            if e in ("fig17", "fig18_22"):
-                parts += [f"**{e}**: success over all goals, mean over seeds (95 % interval)\n",
-                          quantity_table(nums, e, pct=True, select=lambda q: ".success.all." in q),
-                          "", f"**{e}**: per seed, 95 % interval over goals (a cluster bootstrap over the goals' motions, "
-                          f"which recur once per tool; Wilson's for runs made before it)\n", wilson_table(sel, e), ""]
-                if e == "fig17":
-                    parts += ["**fig17**: the planner per tool\n",
-                              quantity_table(nums, e, pct=True, select=lambda q: q.startswith("plan.success.")
-                                             and ".all." not in q), ""]
-            elif e == "fig15_16":
-                parts += [variance_table(nums), "", quantity_table(nums, e, select=lambda q: not q.startswith("variance")), ""]
-            else:
-                parts += [f"**{e}**\n", quantity_table(nums, e), ""]
-        c = claims[claims.figure.isin(exps)]
-        if len(c):
-            parts += ["Claims:\n", *[f"- {row.claim}: **{row.holds}** ({row.here})" for row in c.itertuples()], ""]
-        parts += ["Runs:\n", runs_table(sel, exps), ""]
-    if not amount.empty:
-        parts += ["## How much babbling the body needs (sweeps/babble_amount.yaml)\n",
-                  "The body learnt from each amount of bare-hand babbling, everything else fixed: the forward "
-                  "model's median final object error (joints given) on held-out body motions and on the goal "
-                  "episodes, each beside the object staying where it started, "
-                  "the paper's planner and the nearest training motion at 2 and 4 px, and the minutes the body and "
-                  "evaluate stages computed. Per run: `babble_amount.csv`.\n",
-                  "![babble_amount.png](figures/babble_amount.png)\n", md_table(ba.summary(amount)), ""]
-    parts += ["## Wall-clock time per stage\n",
-              "Minutes each stage spent computing (cache misses; a stage's own run less the runs nested in it), per "
-              "seed, and each seed's whole time (every job's run, cache hits included). Targets: one seed in at most 15 "
-              "minutes, three in 45, from a cold cache on 2 cores.\n", times_section(times, sel.seeds), ""]
-    if sel.notes:
-        parts += ["## Notes\n", *[f"- {n}" for n in sel.notes], ""]
-    return "\n".join(parts)
-
-
-def configs_yaml(sel: rr.Selection) -> str:
-    """The configs behind the report, from the runs' params (the flattened config): the
-    values every run shares once, then each run's own."""
-    import yaml
-
-    p = sel.primary
-    cols = sorted(c for c in p.columns if c.startswith("params.") and p[c].notna().any())
-    common = {c[len("params."):]: p[c].iloc[0] for c in cols if p[c].nunique(dropna=False) == 1}
-    own = {f"{r.experiment} {r.features} seed {int(r.seed)} ({r.run_id})":
-           {c[len("params."):]: r[c] for c in cols if c[len("params."):] not in common and pd.notna(r[c])}
-           for _, r in p.sort_values(["experiment", "features", "seed"]).iterrows()}
-    return yaml.safe_dump({"common": common, "per_run": own}, sort_keys=False, width=120)
-
-
-def variance_table(nums: pd.DataFrame) -> str:
-    rows = []
-    for t in cl.TOOLS:
-        v = nums[(nums.figure == "fig15_16") & (nums.quantity == f"variance.{t}")].sort_values("seed")
-        rows.append({"tool": t, "how": "trained" if t in cl.TRAINED else "recognised",
-                     "paper": f"{cl.PAPER_PB_VARIANCE[t]:.2f}",
-                     "here": cl.fmt(v.set_index("seed").value, digits=3),
-                     "per seed": " / ".join(f"{x:.3g}" for x in v.value)})
-    return md_table(pd.DataFrame(rows))
 
 
 def _swap_in(tmp: Path, dest: Path) -> None:

@@ -71,35 +71,18 @@ class Stage:
 
 
 @contextmanager
-def entry_lock(entry: Path) -> Iterator[None]:
-    """Hold the entry's lock: one process computes an entry, any other waits, then finds it
-    complete. A killed holder's lock is released by the operating system."""
-    from filelock import FileLock, Timeout
-
-    entry.mkdir(parents=True, exist_ok=True)
-    lock = FileLock(str(entry / ".lock"))
-    try:
-        lock.acquire(timeout=0)
-    except Timeout:
-        print(f"  waiting for another process to finish {entry}", flush=True)
-        lock.acquire()
-    try:
-        yield
-    finally:
-        lock.release()
-
-
-@contextmanager
 def begin(cfg, name: str, key: str, main: str, tool: Optional[str] = None, run_name: Optional[str] = None,
           parent: Optional[str] = None) -> Iterator[Stage]:
     """Find the entry of (stage, key), lock it, and open the stage's MLflow run (FAILED if it
     raises). Under the lock no other writer is alive, so leftover temporaries are stale."""
     entry = cache.entry(cfg.paths.cache, name, key)
-    with entry_lock(entry):
+    with cache.lock(entry):
         hit = (entry / main).exists()
         with tracking.stage_run(cfg, name, key, tool=tool, run_name=run_name, parent=parent, entry=entry) as sr:
             if not hit:
                 artifacts.remove_stale_temporaries(entry, recursive=True)
+                # a line when work starts, so a log shows which stage is busy (its progress follows)
+                print(f"{name}: computing{f' ({tool})' if tool else ''}, not in the cache ({name}/{key})", flush=True)
             tracking.set_tag(sr, "tba.cache_hit", str(hit).lower())
             yield Stage(name, key, entry, entry / main, hit, sr)
 

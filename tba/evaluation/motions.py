@@ -1,6 +1,5 @@
-"""The motions compared on a goal, besides the planner: babbling-style candidates (random
-shooting and the simulator oracle), the nearest training motion, no motion, and the goal's
-own motion replayed."""
+"""Candidate motions as the methods draw them: babbling-style motions (random shooting, the
+simulator oracle, the motion planner's CEM), their seeds, and nearest rows in feature space."""
 
 from __future__ import annotations
 
@@ -8,12 +7,10 @@ import numpy as np
 
 from tba.sim.trajectory import quintic
 
-METHODS = ("plan", "none", "nearest", "replay")  # + shoot / shootNx per budget, oracle
 
-
-def shoot_name(multiple: int) -> str:
-    """Random shooting at `multiple` times the planner's rollout-steps: shoot, shoot10x, ..."""
-    return "shoot" if multiple == 1 else f"shoot{multiple}x"
+def candidate_seeds(goal_seed: int, tool_index: int, episodes: np.ndarray) -> np.ndarray:
+    """(B, 4) one generator seed per goal for its babbling-style candidates (shooting, oracle, CEM)."""
+    return np.array([[goal_seed, 7, tool_index, int(e)] for e in episodes])
 
 
 def babbling_motions(babble, initial: np.ndarray, n: int, rng: np.random.Generator) -> np.ndarray:

@@ -1,0 +1,87 @@
+"""What the trained model knows, as the methods use it: the PB training rows' motions, their
+final frames' features and Cs(0), each tool's PB, and where training left Cs(0) and PB."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from tba.evaluation import motions
+from tba.features import extractor as fx
+from tba.model import plan as planner
+
+
+@dataclass
+class Known:
+    first_joints: np.ndarray  # (M, J) start pose of each training row
+    final_features: np.ndarray  # (M, F) its last frame's features
+    joints: np.ndarray  # (M, T, J) its recorded joints (rad)
+    cs0: np.ndarray  # (M, slow)
+    motion: np.ndarray  # (M,) its motion (babbling index: rows of several tools share one)
+    pb: dict  # tool -> (pb,) PB a goal of that tool starts from (its centroid)
+    pb_by_motion: dict  # tool -> {motion: (pb,)} the PB that tool's sequence of that motion has
+    prior: planner.Prior  # where training left Cs(0) and PB
+
+
+def joint_range(cfg) -> np.ndarray:
+    """(J, 2) the moving joints' ranges (rad): how joints are normalised into the model."""
+    return np.array([list(j.range) for j in cfg.scene.arm.joints if j.moving], np.float32)
+
+
+def training_rows(tr) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(row indices, recorded joints (M, T, J), final frames (M, H, W)) of the PB training rows
+    of a tools result `tr`."""
+    train = np.flatnonzero(tr.role == "train")
+    pick = lambda k, i: tr.data[str(tr.tool[i])].arrays[k][int(tr.seq[i])]  # noqa: E731
+    return train, np.stack([pick("joints", i) for i in train]), np.stack([pick("images", i)[-1] for i in train])
+
+
+def known(tr, prior_weight: float, recognised: dict) -> Known:
+    """What a tools result `tr` knows. A trained tool starts from its PB training centroid, an
+    unseen one from its recognised centroid, a tool the tools stage never saw from
+    `recognised[tool]` (tba.model.recognition.tool_pb)."""
+    train, joints, finals = training_rows(tr)
+    pb, by_motion = {}, {}
+    for t in dict.fromkeys(tr.tool):
+        rows = tr.tool == t
+        trained = rows & (tr.role == "train")
+        use = trained if trained.any() else rows
+        pb[t] = tr.pb[use].mean(0)
+        by_motion[t] = {int(k): v for k, v in zip(tr.seq[use], tr.pb[use])}
+    pb.update(recognised)
+    prior = planner.Prior.of(torch.from_numpy(tr.cs0[train]).float(), torch.from_numpy(tr.pb[train]).float(),
+                             prior_weight)
+    return Known(joints[:, 0], fx.extract(tr.body.features.extractor, finals), joints, tr.cs0[train], tr.seq[train],
+                 pb, by_motion, prior)
+
+
+def nearest_training(kn: Known, goal_f: np.ndarray, start_joints: np.ndarray, k: int = 1) -> np.ndarray:
+    """(B, k) the training rows whose final features are nearest each goal's, among those that
+    start where the goal does (within 0.01 rad) when any do."""
+    same_pose = np.abs(start_joints[:, None, :] - kn.first_joints[None, :, :]).max(-1) < 1e-2  # (B, M)
+    return motions.nearest(kn.final_features, goal_f, k, same_pose)
+
+
+def distinct_motions(kn: Known, ranked: np.ndarray, k: int) -> np.ndarray:
+    """(B, k) of each goal's ranked training rows (B, M), the first row of each of its k first
+    distinct motions (several tools' rows share a motion, and so its Cs(0)); repeated at the
+    end when there are fewer than k."""
+    out = np.empty((len(ranked), k), np.int64)
+    for g, rows in enumerate(ranked):
+        _, first = np.unique(kn.motion[rows], return_index=True)
+        pick = rows[np.sort(first)][:k]
+        out[g] = np.concatenate([pick, np.repeat(pick[-1:], k - len(pick))])
+    return out
+
+
+def restart_points(kn: Known, tool: str, goal_f: np.ndarray, start_joints: np.ndarray,
+                   k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Each goal's k restarts: (cs0 (k, B, slow), pb (k, B, pb)). Restart i starts from the i-th
+    nearest distinct training motion's Cs(0) and from the PB the goal's tool has on that motion
+    where it has one (else the tool's centroid): distinct motions, spread over the tool's PB."""
+    rows = distinct_motions(kn, nearest_training(kn, goal_f, start_joints, len(kn.motion)), k)  # (B, k)
+    own = kn.pb_by_motion.get(tool, {})
+    pb = np.stack([[own.get(int(kn.motion[r]), kn.pb[tool]) for r in g] for g in rows])  # (B, k, pb)
+    return kn.cs0[rows.T], pb.transpose(1, 0, 2)

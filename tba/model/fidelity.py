@@ -1,0 +1,48 @@
+"""How well a body model predicts what a motion does, beside what knowing nothing reaches
+(docs/method.md, "Body model"): the closed loop after a prefix against holding its last frame
+and the mean training sequence, and the forward model on held-out motions (joints given,
+features closed loop) in feature error and in pixels."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from tba.features import readout
+from tba.model import recognition
+from tba.model.mtrnn import MTRNN, forward_model
+
+
+def baselines(data: torch.Tensor, train: torch.Tensor, prefix: int) -> dict[str, float]:
+    """What the closed-loop prediction after the prefix must beat: holding the last prefix
+    frame, and the mean training sequence (each step's mean over training sequences)."""
+    future = data[:, prefix + 1:]  # (B, T - prefix - 1, io)
+    hold = ((future - data[:, prefix:prefix + 1]) ** 2).mean().item()
+    mean = ((future - train.mean(0, keepdim=True)[:, prefix + 1:]) ** 2).mean().item()
+    return {"body.baseline.hold_prefix_mse": hold, "body.baseline.mean_sequence_mse": mean}
+
+
+def fidelity(cfg, model: MTRNN, x: torch.Tensor, train_x: torch.Tensor, cs0_train: torch.Tensor, reader,
+             px: np.ndarray, prefix: str, epochs: int) -> dict[str, float]:
+    """The forward model on sequences x (B, T, io) it never trained on: their joints given, the
+    features closed loop, Cs(0) recognised from the joints alone. Beside it: the same with Cs(0)
+    at the training mean, and the mean training sequence; in pixels (the readout of the final
+    predicted features against the true final object position px (B, T, 2)), beside the
+    object's start (it does not move) and the readout of the true final frame."""
+    m, s = cfg.mtrnn, model.sizes
+    F = s.features
+    zero = x.new_zeros(len(x), s.pb)
+    r = recognition.from_motion(model, x, epochs, m.pb_lr, label="recognition (joints, held out)")
+    mean_cs0 = cs0_train.mean(0, keepdim=True).expand(len(x), -1)
+    own, at_mean = recognition.forward_errors(model, x, r.cs0, zero), recognition.forward_errors(model, x, mean_cs0, zero)
+    mean_seq = (x[:, 1:, :F] - train_x[:, 1:, :F].mean(0, keepdim=True)) ** 2
+    with torch.no_grad():
+        final = model(x, r.cs0, zero, forward_model(s))[:, -1, :F].numpy()  # (B, F)
+    predicted_px = readout.predict(reader, final)
+    err = lambda a: float(np.median(np.linalg.norm(a - px[:, -1], axis=-1)))  # noqa: E731
+    return {f"{prefix}.feature_mse": own["all"], f"{prefix}.final_feature_mse": own["final"],
+            f"{prefix}.cs0_mean.feature_mse": at_mean["all"], f"{prefix}.cs0_mean.final_feature_mse": at_mean["final"],
+            f"{prefix}.baseline.mean_sequence_mse": mean_seq.mean().item(),
+            f"{prefix}.baseline.mean_sequence_final_mse": mean_seq[:, -1].mean().item(),
+            f"{prefix}.final_px": err(predicted_px), f"{prefix}.baseline.start_px": err(px[:, 0]),
+            f"{prefix}.readout_px": err(readout.predict(reader, x[:, -1, :F].numpy()))}

@@ -1,0 +1,98 @@
+"""The report's README: the claims table first, then a section per figure with its images,
+numbers, claims and runs, the babbling-amount sweep where the store holds it, and stage times."""
+
+from __future__ import annotations
+
+import datetime as dt
+
+import pandas as pd
+
+from tba.report import babble_amount as ba
+from tba.report import runs as rr
+from tba.report.sections import quantity_table, runs_table, times_section, variance_table, wilson_table
+from tba.report.text import md_table, store_name
+
+SECTIONS = [  # (experiments, title, what the paper's figure shows)
+    (["fig10_12"], "Figs 10-12: feature extraction, SOM vs DNN",
+     "SOM reference vectors (Fig. 10), DNN and SOM reconstructions of held-out images (Fig. 11, here of a trained "
+     "and an unseen tool), and reconstruction error and the moved object's position from the features, each beside "
+     "its trivial baseline (Fig. 12)."),
+    (["fig13", "fig14"], "Figs 13-14: PB space with all babbling vs contact-only babbling",
+     "PCA of the trained tools' PB (bare hand, I, T), from all babbling sequences (Fig. 13) and from those in which "
+     "hand or tool touched the object (Fig. 14). Silhouette: 1 separated clusters, 0 overlap; the shuffled-tools "
+     "silhouette is its chance level."),
+    (["fig15_16"], "Figs 15-16: PB of trained and recognised tools",
+     "PB of every sequence, trained tools fitted and unseen tools (L, J, Y, C) recognised with the weights fixed, "
+     "and the tools' centroids; the paper's variance table beside this project's."),
+    (["fig17"], "Fig. 17: success against radius",
+     "Share of goals whose object ends within R px of the goal's position, the planner beside its baselines "
+     "(no motion, random shooting with the learned model at 1x and 10x the planner's rollouts, the nearest training "
+     "motion, a simulator oracle, the goal's own motion replayed), DNN and SOM features side by side."),
+    (["fig18_22"], "Figs 18-22: example motions, and from an untrained start",
+     "Goal, predicted and executed frames for each tool (Figs 18-21, from fig17's DNN run), and goals whose object "
+     "starts 4 cm outside every start the training babbling used (Fig. 22)."),
+    (["fig23"], "Fig. 23: generated against training trajectories",
+     "Generated joint trajectories beside their nearest training trajectories and the distribution of that "
+     "distance."),
+]
+
+
+def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, times: pd.DataFrame,
+           drawn: dict[str, list[str]], amount: pd.DataFrame) -> str:
+    r = cfg.report
+    commits = ", ".join(sel.commits) or "none"
+    parts = [f"# Report `{r.name}`: Takahashi et al. (2015) reproduced\n",
+             f"Built by `tba stage=report` on {dt.date.today().isoformat()} from the MLflow store "
+             f"`{store_name(cfg.tracking.uri)}` (experiment `{cfg.tracking.experiment}`) alone: {len(sel.primary)} runs of "
+             f"commit {commits}, scale `{sel.scale}`, seeds {sel.seeds} (independent replicates of the whole "
+             f"pipeline, babbling included). Every number is the mean over seeds with its Student-t 95 % interval "
+             f"in brackets; success rates also carry, per seed, their 95 % interval over goals (clustered by motion). "
+             f"`numbers.csv` holds every number with the run id and the metric it came from, "
+             f"`configs.yaml` the configs of the runs (the values they share, then each run's own).\n"]
+    if len(sel.commits) > 1:
+        parts.append(f"**These runs are of several commits ({commits}), mixed on request.**\n")
+    if r.note:
+        parts.append(f"Note from whoever built this report: {r.note}\n")
+    parts += ["## The paper's claims here\n", md_table(claims[["figure", "claim", "paper", "here", "holds"]]), ""]
+    if sel.missing:
+        parts += ["## Missing runs\n", "These experiment x extractor x seed combinations have no finished run, so "
+                  "the numbers above omit them:\n", *[f"- {m}" for m in sel.missing], ""]
+    for exps, title, what in SECTIONS:
+        if not any(e in cfg.report.experiments for e in exps):
+            continue
+        parts += [f"## {title}\n", what + "\n"]
+        for e in exps:
+            parts += [f"![{name}](figures/{name})\n" for name in drawn.get(e, [])]
+        for e in exps:
+            if e in ("fig17", "fig18_22"):
+                parts += [f"**{e}**: success over all goals, mean over seeds (95 % interval)\n",
+                          quantity_table(nums, e, pct=True, select=lambda q: ".success.all." in q),
+                          "", f"**{e}**: per seed, 95 % interval over goals (a cluster bootstrap over the goals' motions, "
+                          f"which recur once per tool; Wilson's for runs made before it)\n", wilson_table(sel, e), ""]
+                if e == "fig17":
+                    parts += ["**fig17**: the planner per tool\n",
+                              quantity_table(nums, e, pct=True, select=lambda q: q.startswith("plan.success.")
+                                             and ".all." not in q), ""]
+            elif e == "fig15_16":
+                parts += [variance_table(nums), "", quantity_table(nums, e, select=lambda q: not q.startswith("variance")), ""]
+            else:
+                parts += [f"**{e}**\n", quantity_table(nums, e), ""]
+        c = claims[claims.figure.isin(exps)]
+        if len(c):
+            parts += ["Claims:\n", *[f"- {row.claim}: **{row.holds}** ({row.here})" for row in c.itertuples()], ""]
+        parts += ["Runs:\n", runs_table(sel, exps), ""]
+    if not amount.empty:
+        parts += ["## How much babbling the body needs (sweeps/babble_amount.yaml)\n",
+                  "The body learnt from each amount of bare-hand babbling, everything else fixed: the forward "
+                  "model's median final object error (joints given) on held-out body motions and on the goal "
+                  "episodes, each beside the object staying where it started, "
+                  "the paper's planner and the nearest training motion at 2 and 4 px, and the minutes the body and "
+                  "evaluate stages computed. Per run: `babble_amount.csv`.\n",
+                  "![babble_amount.png](figures/babble_amount.png)\n", md_table(ba.summary(amount)), ""]
+    parts += ["## Wall-clock time per stage\n",
+              "Minutes each stage spent computing (cache misses; a stage's own run less the runs nested in it), per "
+              "seed, and each seed's whole time (every job's run, cache hits included). Targets: one seed in at most 15 "
+              "minutes, three in 45, from a cold cache on 2 cores.\n", times_section(times, sel.seeds), ""]
+    if sel.notes:
+        parts += ["## Notes\n", *[f"- {n}" for n in sel.notes], ""]
+    return "\n".join(parts)

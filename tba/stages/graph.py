@@ -1,0 +1,60 @@
+"""The pipeline as a declared graph: which stages' results each stage consumes, and each cache
+key and derived config computed once per invocation.
+
+A stage's key hashes its own config fields (its KEY), its code (CODE) and the keys of its
+upstream results (UPSTREAM below); a stage asks for an upstream key through the upstream's
+`cache_key`, which answers from this invocation's memo after the first time. An invocation is
+one outermost stage `run` (`@graph.invocation`): within it configs are not changed (stages
+derive new ones, through `memo` too), so a config object identifies its content, and the memo
+holds every config it saw, so no object id is reused while it lives.
+"""
+
+from __future__ import annotations
+
+import contextvars
+import functools
+from collections import Counter
+from typing import Callable, Optional
+
+# stage -> the stages whose results (and so cache keys) it consumes
+UPSTREAM = {
+    "babble": (),
+    "features": ("babble",),
+    "body": ("features", "babble"),
+    "tools": ("body", "babble"),
+    "generate": ("tools", "babble"),
+    "evaluate": ("generate",),
+    "report": (),  # reads MLflow, not the cache
+}
+
+_MEMO: contextvars.ContextVar[Optional[dict]] = contextvars.ContextVar("tba_graph_memo", default=None)
+computed: Counter = Counter()  # what was computed (not answered from the memo), by name: the tests count it
+
+
+def memo(name: str, cfg, compute: Callable[[], object], *args) -> object:
+    """compute() for (name, this config object, args), once per invocation (every time outside one)."""
+    table = _MEMO.get()
+    if table is None:
+        computed[name] += 1
+        return compute()
+    k = (name, id(cfg), args)
+    if k not in table:
+        computed[name] += 1
+        table[k] = (cfg, compute())  # the config is kept so its id stays its own
+    return table[k][1]
+
+
+def invocation(run: Callable) -> Callable:
+    """Decorate a stage's run: the outermost call opens the memo, nested calls share it."""
+
+    @functools.wraps(run)
+    def wrapped(*args, **kwargs):
+        if _MEMO.get() is not None:
+            return run(*args, **kwargs)
+        token = _MEMO.set({})
+        try:
+            return run(*args, **kwargs)
+        finally:
+            _MEMO.reset(token)
+
+    return wrapped

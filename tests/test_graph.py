@@ -1,0 +1,52 @@
+"""The stage graph (tba/stages/graph.py): keys memoised per invocation, and unchanged by the
+restructuring that introduced it."""
+
+from __future__ import annotations
+
+import pytest
+
+from tba.stages import babble, body, features, graph, tools
+
+from tests.conftest import compose_config
+
+# The keys of the tiny scale's upstream stages as computed before the stages were restructured
+# into the method registry and the graph (commit 505c9b4): the restructuring changed none of
+# their computations, so none of their cached results. One deliberate exception: the tools
+# stage's PB phases moved from its (unhashed) stage module into tba/model/pb_phases.py and
+# pb_space.py, which its key now hashes (was bb73a5bd4f508cff444c; same arrays). Update these
+# only with a change to what a stage computes, and say so in the commit.
+BEFORE = {"babble": "d55b7969cbf14bb4f4c6", "extractor": "e817f021085f67a81414", "features": "a7d143d61ac3443804ab",
+          "body": "f3d5b6d20e303971ba40", "tools": "8220e95a4dbc41cc75d3"}
+
+
+def test_upstream_keys_are_those_computed_before_the_restructuring():
+    cfg = compose_config("scale=tiny", "stage=tools")
+    got = {"babble": babble.cache_key(cfg), "extractor": features.cache_key(cfg), "features": features.eval_key(cfg),
+           "body": body.cache_key(cfg), "tools": tools.cache_key(cfg)}
+    assert got == BEFORE
+
+
+def test_within_an_invocation_a_key_is_computed_once_and_outside_every_time():
+    cfg = compose_config("scale=tiny", "stage=tools")
+    graph.computed.clear()
+    tools.cache_key(cfg), tools.cache_key(cfg)
+    outside = graph.computed["tools"]
+
+    @graph.invocation
+    def twice():
+        return tools.cache_key(cfg), tools.cache_key(cfg), body.cache_key(cfg)
+
+    graph.computed.clear()
+    a, b, _ = twice()
+    assert outside == 2 and a == b and graph.computed["tools"] == 1 and graph.computed["body"] == 1
+    # another config object is another config: computed again, even inside
+    graph.computed.clear()
+    other = compose_config("scale=tiny", "stage=tools", "mtrnn.pb_epochs=7")
+    assert graph.invocation(lambda: tools.cache_key(other))() != a
+
+
+@pytest.mark.parametrize("stage", sorted(graph.UPSTREAM))
+def test_every_stage_is_in_the_graph_and_its_upstream_are_stages(stage):
+    from tba.stages import STAGES
+
+    assert set(graph.UPSTREAM) == set(STAGES) and set(graph.UPSTREAM[stage]) <= set(STAGES)

@@ -1,0 +1,55 @@
+"""Output a person can follow in a log: progress lines off a terminal, stage lines as they
+happen, and tables that fit 100 columns."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+
+from tba import progress
+
+
+def test_off_a_terminal_a_long_loop_prints_a_line_every_tenth_and_a_short_one_nothing(monkeypatch, capsys):
+    now = [0.0]
+    monkeypatch.setattr(progress.time, "monotonic", lambda: now[0])
+    short = progress.Lines(100, "short", "step")
+    for _ in range(100):
+        now[0] += 0.05  # 5 s in all: under progress.QUIET_S
+        short.update()
+    short.close()
+    assert capsys.readouterr().out == ""
+    long = progress.Lines(1000, "body", "epoch")
+    for _ in range(1000):
+        now[0] += 0.1  # 100 s in all
+        long.update()
+    long.close()
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("  [body]") and "left" in lines[0] and "epochs)" in lines[0]
+    assert lines[-1].startswith("  [body] 100 % (1,000/1,000 epochs), 1m40s")
+    assert 9 <= len(lines) <= 11  # one per tenth after the quiet start, none repeated
+
+
+def test_off_a_terminal_a_slow_loop_prints_at_least_every_30_seconds(monkeypatch, capsys):
+    now = [0.0]
+    monkeypatch.setattr(progress.time, "monotonic", lambda: now[0])
+    slow = progress.Lines(1000, "babble", "sequence")
+    for _ in range(50):  # 5 % of the work in 250 s: no tenth is crossed
+        now[0] += 5.0
+        slow.update()
+    assert len(capsys.readouterr().out.splitlines()) >= 250 // 30 - 1
+
+
+def test_a_stage_writing_to_a_pipe_shows_its_lines_before_it_ends(tmp_path):
+    env = {**os.environ, "MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'mlflow.db'}",
+           "TBA_CACHE_DIR": str(tmp_path / "cache")}
+    proc = subprocess.Popen([sys.executable, "-m", "tba.cli", "stage=features", "scale=tiny", "babble.workers=1",
+                             f"hydra.run.dir={tmp_path / 'out'}"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                            stdin=subprocess.DEVNULL, text=True, env=env, cwd=tmp_path)
+    arrived = [(time.monotonic(), line) for line in proc.stdout]
+    end = time.monotonic()
+    assert proc.wait() == 0
+    first = next(t for t, line in arrived if line.startswith("features: computing"))
+    assert end - first > 2.0, arrived  # the stage's first line came while it still worked
+    assert any(line.startswith("babble: computing") for _, line in arrived)
