@@ -30,9 +30,11 @@ def run_stage(cfg: DictConfig):
 
 
 def _terminated(signum, frame) -> None:
-    # SIGTERM (scancel, a job's time limit, `kill`): unwind like Ctrl-C, so every open MLflow
-    # run is closed KILLED and every cache entry's lock released, instead of dying mid-write
-    raise KeyboardInterrupt(f"terminated by signal {signum}")
+    # SIGTERM (scancel, a job's time limit, `kill`): unwind, so that every open MLflow run is
+    # closed KILLED and every cache entry's lock released, instead of dying mid-write
+    from tba.tracking import Terminated
+
+    raise Terminated(f"terminated by signal {signum}")
 
 
 @hydra.main(config_path=CONF_DIR, config_name="config", version_base="1.3")

@@ -46,6 +46,12 @@ class StageRun:
     uri: str
 
 
+class Terminated(Exception):
+    """The process was told to stop (SIGTERM: scancel, a time limit, kill). An Exception, not a
+    BaseException, so that a launcher's job runner (submitit) records the job as failed rather
+    than waiting for a result; the stage's runs are closed KILLED."""
+
+
 def _retry(fn, *args, attempts: int = 8, **kwargs):
     """SQLite admits one writer: a second process briefly sees 'database is locked'."""
     from mlflow.exceptions import MlflowException
@@ -231,7 +237,7 @@ def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] =
         for i in range(0, len(params), 100):  # MLflow takes at most 100 params per batch
             _retry(client.log_batch, run_id, params=params[i:i + 100])
         yield sr
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, Terminated):
         _retry(client.set_terminated, run_id, "KILLED")
         raise
     except BaseException as err:
