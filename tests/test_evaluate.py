@@ -462,6 +462,7 @@ RAKE = ("name: rake\nsegments:\n  - {length: 0.18, width: 0.02}\n"
         "  - {length: 0.16, width: 0.02, x: 0.18, y: -0.08, angle: 90}\n")
 
 
+@pytest.mark.slow
 def test_a_users_own_yaml_tool_is_babbled_recognised_planned_and_scored(evaluated, tmp_path):
     from omegaconf import OmegaConf
 

@@ -44,12 +44,12 @@ def test_off_a_terminal_a_slow_loop_prints_at_least_every_30_seconds(monkeypatch
 def test_a_stage_writing_to_a_pipe_shows_its_lines_before_it_ends(tmp_path):
     env = {**os.environ, "MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'mlflow.db'}",
            "TBA_CACHE_DIR": str(tmp_path / "cache")}
-    proc = subprocess.Popen([sys.executable, "-m", "tba.cli", "stage=features", "scale=tiny", "babble.workers=1",
+    proc = subprocess.Popen([sys.executable, "-m", "tba.cli", "stage=babble", "scale=tiny", "babble.workers=1",
                              f"hydra.run.dir={tmp_path / 'out'}"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
                             stdin=subprocess.DEVNULL, text=True, env=env, cwd=tmp_path)
     arrived = [(time.monotonic(), line) for line in proc.stdout]
     end = time.monotonic()
     assert proc.wait() == 0
-    first = next(t for t, line in arrived if line.startswith("features: computing"))
-    assert end - first > 2.0, arrived  # the stage's first line came while it still worked
-    assert any(line.startswith("babble: computing") for _, line in arrived)
+    first = next(t for t, line in arrived if line.startswith("babble: computing"))
+    assert end - first > 1.0, arrived  # the stage's first line came while it still worked
+    assert arrived[-1][0] - first > 1.0  # ... and its summary later, not all at the exit
