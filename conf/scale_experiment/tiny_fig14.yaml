@@ -1,8 +1,9 @@
 # @package _global_
 # Fig. 14's contact-only babbling (babble.select=contact) at tiny scale: 2 sequences per pose
 # leave the body one contact sequence to train on and none to hold out, so this experiment
-# babbles 5 per pose and holds out 30 % at this scale.
+# babbles 8 per pose and holds out 30 % at this scale (seeds 0-2: 3-5 training and 2-4
+# held-out contact sequences for the body; 5 per pose left seed 0 none held out).
 babble:
-  sequences_per_pose: 5
+  sequences_per_pose: 8
 split:
   heldout_fraction: 0.3
