@@ -13,7 +13,6 @@ common:
   babble.sequences_per_pose: '75'
   babble.workers: '0'
   eval.example_goals: '3'
-  eval.goal_seed: '1000003'
   eval.goals_per_tool: '100'
   eval.headline_radii: '[2.0, 4.0]'
   eval.initial_poses: '[]'
@@ -58,11 +57,16 @@ common:
   features.time_budget_s: '0.0'
   features.tools: '[''bare'', ''I'', ''T'']'
   goal_image: None
+  mtrnn.body_batch: '0'
   mtrnn.body_epochs: '20000'
   mtrnn.body_motions: own
+  mtrnn.body_sequences: None
+  mtrnn.cs0_penalty: '0.0'
   mtrnn.fast: '60'
   mtrnn.feedback: '0.5'
-  mtrnn.lr: '0.001'
+  mtrnn.feedback_features: '1.0'
+  mtrnn.joint_weight: '8.0'
+  mtrnn.lr: '0.003'
   mtrnn.pb: '5'
   mtrnn.pb_epochs: '2000'
   mtrnn.pb_lr: '0.01'
@@ -71,18 +75,34 @@ common:
   mtrnn.recognition_epochs: '1000'
   mtrnn.recognize_tools: '[''L'', ''J'', ''Y'', ''C'']'
   mtrnn.record_sequences: '2'
+  mtrnn.select_every: '500'
+  mtrnn.select_recognition_epochs: '200'
   mtrnn.slow: '10'
-  mtrnn.tau_fast: '5.0'
-  mtrnn.tau_io: '2.0'
+  mtrnn.tau_fast: '1.0'
+  mtrnn.tau_io: '1.0'
   mtrnn.tau_slow: '70.0'
   mtrnn.tools_cs0: shared
-  paths.cache: /work/repro-runs/cache
+  mtrnn.validation_fraction: '0.1'
+  paths.cache: cache
   plan.batch: '100'
+  plan.candidates: '64'
+  plan.cem_iterations: '4'
+  plan.elite: '8'
   plan.iterations: '25'
   plan.loss_steps: '1'
   plan.lr: '0.05'
   plan.optimise: '[''cs0'', ''pb'']'
+  plan.prior: '0.1'
   plan.restarts: '4'
+  plan.space: cs0
+  report.allow_mixed_commits: 'False'
+  report.commit: None
+  report.experiments: '[''fig10_12'', ''fig13'', ''fig14'', ''fig15_16'', ''fig17'', ''fig18_22'', ''fig23'']'
+  report.name: generated
+  report.note: None
+  report.root: reports
+  report.scale: None
+  report.seeds: None
   scene.arm.armature: '0.02'
   scene.arm.damping: '0.5'
   scene.arm.forearm_length: '0.24'
@@ -138,10 +158,11 @@ common:
   tracking.contact_sheet_sequences: '8'
   tracking.experiment: tba
   tracking.record_sequences: '4'
-  tracking.uri: sqlite:////work/repro-runs/mlflow.db
+  tracking.uri: sqlite:///mlflow.db
 per_run:
-  fig10_12 dnn seed 0 (03b781f8c094462e9227f0649cbaae73):
+  fig10_12 dnn seed 0 (9ce91504def04831bf5ebfd0c739ac07):
     babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -152,8 +173,9 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 dnn seed 1 (13a255d2247149ee92e0da6d3ccf6e19):
+  fig10_12 dnn seed 1 (99ed8d56637345598554751b25661aa8):
     babble.select: all
+    eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -164,20 +186,9 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 dnn seed 2 (c66e8190f1d24fb9abb7e08d4cdbbe3d):
+  fig10_12 som seed 0 (32cf4e0a919341cca6fbaf2a4a66d206):
     babble.select: all
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig10_12
-    features.kind: dnn
-    features.seed: '2'
-    mtrnn.seed: '2'
-    seed: '2'
-    split.seed: '2'
-    stage: features
-  fig10_12 som seed 0 (8023c854530d4bb490a30c1b6628371a):
-    babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -188,8 +199,9 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 som seed 1 (4f4b0fb9b4194974a5994bfc087eb221):
+  fig10_12 som seed 1 (0e63bcf2f5134bd3ab273f0c7fef5fc3):
     babble.select: all
+    eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -200,20 +212,9 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 som seed 2 (f3a5ef995617437da08fa956a32a01fc):
+  fig13 dnn seed 0 (c0324dbd2baf46609e796bd917e37787):
     babble.select: all
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig10_12
-    features.kind: som
-    features.seed: '2'
-    mtrnn.seed: '2'
-    seed: '2'
-    split.seed: '2'
-    stage: features
-  fig13 dnn seed 0 (8953e0dfb4db49079840d4f75c2c3707):
-    babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -224,8 +225,9 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig13 dnn seed 1 (ce18cb9758ca4de6b8227973fddb2377):
+  fig13 dnn seed 1 (996e8900c3ad48dfab5c7eadfb110925):
     babble.select: all
+    eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -236,20 +238,9 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig13 dnn seed 2 (6eb33bdcefd341529a25be6a05c464bf):
-    babble.select: all
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig13
-    features.kind: dnn
-    features.seed: '2'
-    mtrnn.seed: '2'
-    seed: '2'
-    split.seed: '2'
-    stage: tools
-  fig14 dnn seed 0 (14a280a52b794e49a00188278da8cbb3):
+  fig14 dnn seed 0 (50dc3e1ba4bf4a7c926a5d554453bcb3):
     babble.select: contact
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -260,8 +251,9 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig14 dnn seed 1 (86ce7b7c9e284675a4ab025b92077a33):
+  fig14 dnn seed 1 (2286e884074148dcb82bf2b4621e9dcd):
     babble.select: contact
+    eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -272,20 +264,9 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig14 dnn seed 2 (aa6909c0f35a4cb9bb63af86e95a200c):
+  fig15_16 dnn seed 0 (4578984f989e45b8ad65004957d841a7):
     babble.select: contact
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig14
-    features.kind: dnn
-    features.seed: '2'
-    mtrnn.seed: '2'
-    seed: '2'
-    split.seed: '2'
-    stage: tools
-  fig15_16 dnn seed 0 (896c4f6f21dd46ab8d64e4e7e7ca8014):
-    babble.select: contact
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -296,8 +277,9 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig15_16 dnn seed 1 (3e7874a318314fe4920317342505c423):
+  fig15_16 dnn seed 1 (75a48d382f7a4ad38e874e17de77e4f4):
     babble.select: contact
+    eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -308,20 +290,9 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig15_16 dnn seed 2 (7ec641d72f844013b709cf411c5be940):
-    babble.select: contact
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig15_16
-    features.kind: dnn
-    features.seed: '2'
-    mtrnn.seed: '2'
-    seed: '2'
-    split.seed: '2'
-    stage: tools
-  fig17 dnn seed 0 (88041904cb1e4192b4f463f07d56a2ce):
+  fig17 dnn seed 0 (0c7492bddae34b58bf964cc20e6b8521):
     babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -332,8 +303,9 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 dnn seed 1 (0ec944d931924391b1c353254fb204f9):
+  fig17 dnn seed 1 (39afa01a87c7401483ca0f9090ba35e0):
     babble.select: all
+    eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -344,20 +316,9 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 dnn seed 2 (d8d909f89bd1478cad835bf269b30949):
+  fig17 som seed 0 (41895659961f447ca4d65da37ec3a1f2):
     babble.select: all
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig17
-    features.kind: dnn
-    features.seed: '2'
-    mtrnn.seed: '2'
-    seed: '2'
-    split.seed: '2'
-    stage: evaluate
-  fig17 som seed 0 (6c5ebc5b8cd2498799e478e5a70c6940):
-    babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -368,8 +329,9 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 som seed 1 (47eb741d9b3e4da2ad37d4d633631154):
+  fig17 som seed 1 (228e131e435d4c1482d37530b4d31168):
     babble.select: all
+    eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -380,20 +342,9 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 som seed 2 (b6dddb6ddad74120b315dac616b839d9):
+  fig18_22 dnn seed 0 (ab7ab84c5e7f42888b9429431e2e1952):
     babble.select: all
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig17
-    features.kind: som
-    features.seed: '2'
-    mtrnn.seed: '2'
-    seed: '2'
-    split.seed: '2'
-    stage: evaluate
-  fig18_22 dnn seed 0 (eb0a97b43a4a415597bcc7bd1935426c):
-    babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.18]'
     eval.object_spread: '[0.0, 0.0]'
     eval.tools: '[''T'', ''L'', ''Y'']'
@@ -404,8 +355,9 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig18_22 dnn seed 1 (ec544f767cf64ae0b34da44d99d11d0d):
+  fig18_22 dnn seed 1 (68a5b0dc19aa450bb782a4a68618735f):
     babble.select: all
+    eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.18]'
     eval.object_spread: '[0.0, 0.0]'
     eval.tools: '[''T'', ''L'', ''Y'']'
@@ -416,20 +368,9 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig18_22 dnn seed 2 (28d4d81cc5cf4f75acbd74be05185170):
+  fig23 dnn seed 0 (3918680aa09749fd808f2a3f754b30d9):
     babble.select: all
-    eval.object_offset: '[0.0, 0.18]'
-    eval.object_spread: '[0.0, 0.0]'
-    eval.tools: '[''T'', ''L'', ''Y'']'
-    experiment_name: fig18_22
-    features.kind: dnn
-    features.seed: '2'
-    mtrnn.seed: '2'
-    seed: '2'
-    split.seed: '2'
-    stage: evaluate
-  fig23 dnn seed 0 (e1999c63dccf4cd1a60d16a2d779bbad):
-    babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -440,8 +381,9 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig23 dnn seed 1 (4940af4f4f1e49249a9f459720ce2f98):
+  fig23 dnn seed 1 (e0d3d39f6c0047c39996aeeca3c7e389):
     babble.select: all
+    eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -451,16 +393,4 @@ per_run:
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
-    stage: evaluate
-  fig23 dnn seed 2 (959b16eb492d4615b27fa21cbaa81a3d):
-    babble.select: all
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig23
-    features.kind: dnn
-    features.seed: '2'
-    mtrnn.seed: '2'
-    seed: '2'
-    split.seed: '2'
     stage: evaluate
