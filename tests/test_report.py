@@ -109,7 +109,7 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
         assert len(ids) == len(SEEDS) * len(REQUIRED[fig]) and all(i in readme for i in ids)
     assert "## Wall-clock time per stage" in readme and "| features | dnn |" in readme
     configs = yaml.safe_load((folder / "configs.yaml").read_text())  # the configs behind the figures
-    assert configs["common"]["babble.sequences_per_pose"] == "5"
+    assert configs["common"]["babble.samples"] == "10"  # the tiny scale's, shared by every run
     assert len(configs["per_run"]) == nums.run_id.nunique()
     assert {c["experiment_name"] for c in configs["per_run"].values()} == set(REQUIRED)
     assert "Missing runs" not in readme
