@@ -9,11 +9,17 @@ STAMP  := $(VENV)/.installed
 run: $(STAMP)
 	$(BIN)/tba stage=evaluate scale=quick
 
+# Two pytest workers of one thread each: every test is one process's work, so two of them use
+# both cores, and one thread each keeps torch's thread pools from fighting over them
+# (default suite on 2 cores: 5 min 15 s in one process, 2 min 40 s this way; make test WORKERS=0: one process)
+WORKERS ?= 2
+PYTEST  := OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(if $(filter-out 0,$(WORKERS)),-n $(WORKERS) --dist loadfile)
+
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(PYTEST)
 
 test-slow: $(STAMP)
-	$(BIN)/python -m pytest -m slow
+	$(PYTEST) -m slow
 
 # sweeps through a real one-node SLURM cluster on this machine (root; installs Debian's SLURM if missing)
 test-slurm: $(STAMP)

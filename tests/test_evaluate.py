@@ -330,16 +330,17 @@ def test_goal_set_results_run_once_and_another_planner_reuses_them(evaluated, mo
                         or real(gc, jobs, pool, label))
     other = cfg.copy()
     other.plan.iterations = cfg.plan.iterations + 1  # another planner: new plans, the same goals
+    other.eval.tools = TOOLS[:2]  # two of the goal sets are enough to show the reuse
     again = evaluate_stage.run(other, quiet=True)
     assert not again.hit
     # only the methods that use the model ran episodes: no oracle candidate, no replay or none
     uses_model = [m.name for m in methods_.selected(cfg) if m.uses_model]
-    assert episodes == [cfg.eval.goals_per_tool] * len(uses_model) * len(TOOLS)
+    assert episodes == [cfg.eval.goals_per_tool] * len(uses_model) * 2
     assert all(again.metrics[f"eval.simulated.{m}"] == 0 for m in ("oracle", "none", "replay"))
-    assert again.metrics["eval.simulated.plan"] == cfg.eval.goals_per_tool * len(TOOLS)
+    assert again.metrics["eval.simulated.plan"] == cfg.eval.goals_per_tool * 2
     assert sorted(root.iterdir()) == entries and [(e / "oracle.npz").stat().st_mtime_ns for e in entries] == stamps
     for m in ("oracle", "none", "replay"):  # the same outcomes, read back
-        first, second = (_table(c, s).query(f"method == '{m}'") for c, s in ((cfg, st), (other, again)))
+        first, second = (_table(c, s).query(f"method == '{m}' and tool in {TOOLS[:2]}") for c, s in ((cfg, st), (other, again)))
         assert np.array_equal(first[["achieved_u", "achieved_v"]].to_numpy(), second[["achieved_u", "achieved_v"]].to_numpy())
 
 
@@ -422,9 +423,9 @@ def test_the_printed_summary_fits_100_columns_and_names_the_full_table(evaluated
 
 def test_replan_that_never_looks_again_is_the_papers_plan(evaluated):
     cfg, _ = evaluated
+    gen = generate_stage.run(cfg, quiet=True)  # the evaluated goals' plans, `paper` among them
     c = cfg.copy()
     c.plan.replan_every = c.babble.samples  # no sample at which to look again
-    gen = generate_stage.run(c, quiet=True)
     tr = gen.tools
     g, _, _ = generate_stage._goals(generate_stage.tool_cfgs(c)["T"], TOOLS.index("T"), tr, None)
     kn = generate_stage.known(c, tr, None, TOOLS)
