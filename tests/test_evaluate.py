@@ -394,6 +394,21 @@ def test_a_method_defined_in_a_test_file_runs_in_evaluate_beside_the_built_in_on
     assert len(mine) == 3  # scored in the simulator like any method: staying put is doing nothing
     assert np.allclose(mine.error_px.to_numpy(), table[table.method == "none"].error_px.to_numpy())
     assert "eval.stay.success.T.r2" in st.metrics and st.metrics["eval.simulated.stay"] == 3
+    # the recovery filmstrip exists exactly when a goal missed by the plan was reached by re-planning
+    plan, again = (table[table.method == m].set_index("goal").error_px for m in ("plan", "replan"))
+    recovered = ((plan > 2.0) & (again <= 2.0)).any()
+    assert (st.outputs / "figures" / "replan_recovery.png").exists() == recovered
+
+
+def test_the_recovered_goals_are_those_the_plan_missed_and_replan_reached_biggest_gain_first():
+    from tba.evaluation.figures import recovered
+
+    arrays = {"tool": np.array(["T", "T", "T", "L"]), "goal": np.array([0, 1, 2, 0])}
+    err = {"plan": [5.0, 1.0, 9.0, 3.0], "replan": [1.5, 0.5, 1.0, 2.5]}
+    table = pd.DataFrame([{"tool": t, "goal": g, "method": m, "error_px": err[m][i]}
+                          for m in err for i, (t, g) in enumerate(zip(arrays["tool"], arrays["goal"]))])
+    assert recovered(table, arrays, 2.0, 5) == [2, 0]  # goal 1 never missed, L goal 0 never reached
+    assert recovered(table, arrays, 2.0, 1) == [2]
 
 
 def test_a_cached_evaluate_computes_every_upstream_key_once(evaluated, monkeypatch):

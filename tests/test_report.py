@@ -199,3 +199,31 @@ def test_the_babble_amount_sweep_gets_its_table_and_figure_in_the_report(store, 
     readme = (folder / "README.md").read_text()
     assert "## How much babbling the body needs" in readme and "![babble_amount.png]" in readme
     assert str(tmp_path) not in readme  # the store is named without a machine path
+
+
+RAKE = ("name: rake\nsegments:\n  - {length: 0.18, width: 0.02}\n"
+        "  - {length: 0.16, width: 0.02, x: 0.18, y: -0.08, angle: 90}\n")
+
+
+def test_a_users_own_tool_gets_its_pb_and_success_in_the_report(store, tmp_path):
+    tmp, env, _ = store
+    db = tmp_path / "mlflow.db"
+    shutil.copyfile(tmp / "mlflow.db", db)
+    env2 = {**env, "MLFLOW_TRACKING_URI": f"sqlite:///{db}"}
+    (tmp_path / "mytools" / "tool").mkdir(parents=True)
+    (tmp_path / "mytools" / "tool" / "rake.yaml").write_text(RAKE)
+    # the README's command for a tool of one's own, on the reproduction's seed and scale
+    out = tba(tmp_path, env2, "stage=evaluate", "tool=rake", "eval.tools=[rake]", "eval.goals_per_tool=3",
+              "eval.methods=[plan,none]", f"hydra.searchpath=[file://{tmp_path / 'mytools'}]", *TINY, f"seed={SEEDS[0]}")
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert re.search(r"^rake\s", out.stdout, re.M), out.stdout[-2000:]  # its row in the printed summary
+    done = tba(tmp_path, env2, "stage=report", "report.name=own", f"report.root={tmp_path / 'reports'}")
+    assert done.returncode == 0, done.stderr[-3000:]
+    folder = tmp_path / "reports" / "own"
+    table = pd.read_csv(folder / "own_tools.csv")
+    assert list(table.tool) == ["rake"] and int(table.seed.iloc[0]) == SEEDS[0] and int(table.goals.iloc[0]) == 3
+    client = mlflow.MlflowClient(env2["MLFLOW_TRACKING_URI"])
+    metrics = client.get_run(table.run_id.iloc[0]).data.metrics
+    assert metrics["eval.success.rake.r4"] == pytest.approx(table["success r4"].iloc[0])
+    assert table.PB.iloc[0].startswith("(") and 0 <= table["worst shipped unseen r4"].iloc[0] <= 1
+    assert "## Tools of your own" in (folder / "README.md").read_text()

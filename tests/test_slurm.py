@@ -60,6 +60,17 @@ def babble_runs(uri: str, tools: set) -> list:
             and "tba.multirun" not in r.data.tags]
 
 
+def finished_jobs(cluster: Path, before: set, n: int, wait_s: float = 30.0) -> dict:
+    """The jobs finished since `before`, once n of them are: slurmctld writes a job's completion
+    record just after the job ends, which can be after the sweep has read the job's result."""
+    deadline = time.monotonic() + wait_s
+    while True:
+        jobs = {j: s for j, s in slurm_local.job_states(cluster).items() if j not in before}
+        if len(jobs) >= n or time.monotonic() > deadline:
+            return jobs
+        time.sleep(0.5)
+
+
 def test_the_cluster_script_refuses_clearly_where_slurm_is_missing(monkeypatch):
     monkeypatch.setattr(slurm_local.shutil, "which", lambda *a, **k: None)
     with pytest.raises(slurm_local.ClusterError, match="apt-get install -y slurm-wlm munge"):
@@ -71,7 +82,7 @@ def test_a_three_job_sweep_runs_through_slurm_into_one_server_and_one_cache(clus
     out = subprocess.run(sweep_cmd(tmp_path, "tool=bare,I,T"), cwd=tmp_path, env=env_of(cluster, mlflow_uri, tmp_path),
                          capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=600)
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-3000:]
-    jobs = {j: s for j, s in slurm_local.job_states(cluster).items() if j not in before}
+    jobs = finished_jobs(cluster, before, 3)
     assert len(jobs) == 3 and set(jobs.values()) == {"COMPLETED"}, jobs  # SLURM ran each job, none lost
     runs = babble_runs(mlflow_uri, {"bare", "I", "T"})
     assert sorted(r.data.tags["tba.tool"] for r in runs) == ["I", "T", "bare"]
@@ -84,18 +95,18 @@ def test_a_three_job_sweep_runs_through_slurm_into_one_server_and_one_cache(clus
 def test_a_job_cancelled_mid_run_is_closed_and_resubmitting_finishes_it_reusing_the_rest(cluster, mlflow_uri,
                                                                                          tmp_path):
     env = env_of(cluster, mlflow_uri, tmp_path)
-    args = ("tool=L,J", "babble.sequences_per_pose=40")  # long enough to be cancelled while it babbles
+    args = ("tool=L,J", "babble.sequences_per_pose=150")  # long enough (about 30 s) to be cancelled while it babbles
     proc = subprocess.Popen(sweep_cmd(tmp_path, *args), cwd=tmp_path, env=env, stdin=subprocess.DEVNULL,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline, running = time.monotonic() + 240, []
-    while time.monotonic() < deadline and len(running) < 2:
+    deadline, running, babbling = time.monotonic() + 240, [], []
+    while time.monotonic() < deadline and (len(running) < 2 or len(babbling) < 2):
         q = subprocess.run(["squeue", "-h", "-t", "R", "-o", "%i"], env=env, capture_output=True, text=True)
         running = q.stdout.split()
-        time.sleep(1.0)
-    assert len(running) == 2, "the two jobs never ran together"
-    time.sleep(8)  # into babbling: the job's MLflow run is open
-    subprocess.run(["scancel", running[0]], env=env, check=True)
-    assert proc.wait(timeout=600) != 0  # the sweep reports the lost job
+        babbling = [r for r in babble_runs(mlflow_uri, {"L", "J"}) if r.info.status == "RUNNING"]
+        time.sleep(0.5)
+    assert len(running) == 2 and len(babbling) == 2, "the two jobs never babbled together"
+    subprocess.run(["scancel", running[0]], env=env, check=True)  # mid-babbling: its MLflow run is open
+    assert proc.wait(timeout=600) != 0, slurm_local.job_states(cluster)  # the sweep reports the lost job
     first = babble_runs(mlflow_uri, {"L", "J"})
     assert first and all(r.info.status in ("FINISHED", "KILLED") for r in first), [r.info.status for r in first]
     assert any(r.info.status == "KILLED" for r in first)  # the cancelled one, closed as it died

@@ -62,3 +62,18 @@ def execute_methods(cfg, gen, methods: list, pool_for, worlds: dict) -> tuple[di
                 with cache.lock(entry):
                     artifacts.save_arrays(entry / "final.npz", {"final_px": final[m.name][todo]}, {"tool": t})
     return final, {"images": images, "kept": kept}, simulated
+
+
+def frames(gen, rows: list[int], names: list[str], pool_for) -> dict[str, np.ndarray]:
+    """{method: (len(rows), T, H, W) uint8}: the camera frames of each named method's motion for
+    these goal rows, executed again with every frame kept (for figures; a few episodes)."""
+    a = gen.arrays
+    out = {n: [None] * len(rows) for n in names}
+    for t in dict.fromkeys(a["tool"][rows]):
+        mine = [i for i, r in enumerate(rows) if a["tool"][r] == t]
+        for n in names:
+            jobs = [execute.Job(a["goal_joints"][rows[i], 0], a[f"{n}.samples"][rows[i]], a["object_xy"][rows[i]], True)
+                    for i in mine]
+            for i, o in zip(mine, execute.execute(gen.goal_cfgs[t], jobs, pool_for(len(jobs)), label=f"frames {t}: {n}")):
+                out[n][i] = o["images"]
+    return {n: np.stack(v) for n, v in out.items()}

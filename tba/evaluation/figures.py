@@ -66,6 +66,32 @@ def filmstrip(path: Path, goal: np.ndarray, predicted: np.ndarray, executed: np.
     return figures.labelled_grid(path, np.array(tiles), rows, cols, title)
 
 
+def recovered(table: pd.DataFrame, arrays: dict, radius: float, n: int) -> list[int]:
+    """Up to n goal rows of `arrays` (gen.arrays) that the first plan missed by more than
+    `radius` px and re-planning reached within it, the largest improvement first."""
+    a, b = (table[table.method == m].set_index(["tool", "goal"]).error_px for m in ("plan", "replan"))
+    both = pd.DataFrame({"plan": a, "replan": b}).dropna()
+    fixed = both[(both.plan > radius) & (both.replan <= radius)]
+    fixed = fixed.assign(gain=fixed.plan - fixed.replan).sort_values("gain", ascending=False)
+    order = {(t, int(g)): i for i, (t, g) in enumerate(zip(arrays["tool"], arrays["goal"]))}
+    return [order[t, int(g)] for t, g in fixed.index[:n]]
+
+
+def recovery(path: Path, goal: np.ndarray, planned: np.ndarray, replanned: np.ndarray, labels: list[str],
+             period_s: float, title: str, frames: int = 6) -> Path:
+    """Per goal, two rows: [goal image | the first plan executed blind] and [goal image | the
+    re-planned motion executed], at the same `frames` times. goal (G, H, W), planned and
+    replanned (G, T, H, W) uint8; labels name each goal (tool, goal, both errors)."""
+    T = planned.shape[1]
+    steps = np.unique(np.linspace(0, T - 1, frames).round().astype(int))
+    tiles, rows = [], []
+    for g in range(len(goal)):
+        tiles += [[goal[g]] + [planned[g, s] for s in steps], [goal[g]] + [replanned[g, s] for s in steps]]
+        rows += [f"{labels[g]}: plan", f"{labels[g]}: replan"]
+    cols = ["goal"] + [f"t = {s * period_s:.1f} s" for s in steps]
+    return figures.labelled_grid(path, np.array(tiles), rows, cols, title)
+
+
 def trajectories(path: Path, examples: list[dict], distances: np.ndarray, joint_names: list[str],
                  period: float) -> Path:
     """Left: example generated joint trajectories (solid) against the nearest training

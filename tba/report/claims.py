@@ -30,7 +30,8 @@ NOT_A_COPY_RAD = 0.05  # RMS joint distance (rad, ~3 deg) above which a generate
 SMALL_R, LARGE_R = "r2", "r4"  # the paper's two radii are lost; the design quotes R = 2 and 4 px
 # the tool pairs whose PB centroids the paper compares (Fig. 16)
 CLAIMED_PAIRS = (("bare", "I"), ("bare", "T"), ("I", "T"), ("L", "I"), ("L", "T"), ("C", "L"), ("J", "L"))
-METHODS = ("plan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay")
+METHODS = ("plan", "replan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay")
+REPLAN_GAIN = 0.15  # issue 19: re-planning at least 15 points above the paper's plan, paired p < 0.05
 CHAIN = ("features", "fidelity", "consistency")  # the links of the chain, in pixels (tba/evaluation/chain.py)
 
 Artifact = Callable[[str, str], Path]  # (run_id, artifact path) -> local file
@@ -121,7 +122,7 @@ def numbers(sel, artifact: Artifact) -> pd.DataFrame:
                         for t in TOOLS:
                             _metric(rows, e, f"plan.success.{t}.{r}", run, f"eval.success.{t}.{r}")
                     if m != "plan":
-                        for k in ("p", "p_holm"):  # raw and Holm-adjusted over the run's family
+                        for k in ("p", "p_holm", "diff", "diff_lo", "diff_hi"):  # p raw and Holm-adjusted
                             _metric(rows, e, f"compare.{m}.all.{r}.{k}", run, f"eval.compare.{m}.all.{r}.{k}")
             _metric(rows, e, "goals.all", run, "eval.goals.all")
             for link in CHAIN:
@@ -229,9 +230,18 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
     # Fig. 17: success against radius
     for r, paper, test in ((SMALL_R, "about 20-35 %", lambda s: s >= 0.20), (LARGE_R, "over 50 %", lambda s: s > 0.5)):
         plan = v("fig17", f"plan.success.all.{r}")
-        base = ", ".join(f"{m} {fmt(v('fig17', f'{m}.success.all.{r}'), pct=True)}" for m in METHODS[1:])
+        base = ", ".join(f"{m} {fmt(v('fig17', f'{m}.success.all.{r}'), pct=True)}" for m in METHODS[1:]
+                         if len(v("fig17", f"{m}.success.all.{r}")))
         c.append(_claim("fig17", f"success within R = {r[1:]} px", paper,
                         f"planner {fmt(plan, pct=True)} (baselines: {base})", _all(plan, test)))
+    for r in (SMALL_R, LARGE_R):  # beyond the paper: re-planning from what the camera sees (issue 19)
+        gain, p = -v("fig17", f"compare.replan.all.{r}.diff"), v("fig17", f"compare.replan.all.{r}.p_holm")
+        if len(gain):
+            c.append(_claim("fig17", f"re-planning beats the paper's blind plan by at least {100 * REPLAN_GAIN:.0f} "
+                                     f"points within R = {r[1:]} px (paired, Holm-adjusted p < 0.05)",
+                            "not in the paper", f"replan - plan {fmt(gain, pct=True)}; p per seed "
+                            f"{' '.join(f'{x:.2g}' for x in p)}",
+                            bool((gain >= REPLAN_GAIN).all() and (p.reindex(gain.index) < 0.05).all())))
     links = "; ".join(f"{k} {fmt(v('fig17', f'chain.{k}_px.all'))} px (baseline "
                       f"{fmt(v('fig17', f'chain.{k}_baseline_px.all'))})" for k in CHAIN)
     fid, start = v("fig17", "chain.fidelity_px.all"), v("fig17", "chain.fidelity_baseline_px.all")

@@ -8,8 +8,9 @@ import datetime as dt
 import pandas as pd
 
 from tba.report import babble_amount as ba
+from tba.report import own_tools
 from tba.report import runs as rr
-from tba.report.sections import quantity_table, runs_table, times_section, variance_table, wilson_table
+from tba.report.sections import paired_table, quantity_table, runs_table, times_section, variance_table, wilson_table
 from tba.report.text import md_table, store_name
 
 SECTIONS = [  # (experiments, title, what the paper's figure shows)
@@ -38,7 +39,7 @@ SECTIONS = [  # (experiments, title, what the paper's figure shows)
 
 
 def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, times: pd.DataFrame,
-           drawn: dict[str, list[str]], amount: pd.DataFrame) -> str:
+           drawn: dict[str, list[str]], amount: pd.DataFrame, own: pd.DataFrame) -> str:
     r = cfg.report
     commits = ", ".join(sel.commits) or "none"
     parts = [f"# Report `{r.name}`: Takahashi et al. (2015) reproduced\n",
@@ -73,6 +74,11 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
                     parts += ["**fig17**: the planner per tool\n",
                               quantity_table(nums, e, pct=True, select=lambda q: q.startswith("plan.success.")
                                              and ".all." not in q), ""]
+                    if (nums.quantity.str.startswith("compare.replan.") & (nums.figure == e)).any():
+                        parts += ["**fig17, beyond the paper**: re-planning from what the camera sees (`replan`) "
+                                  "against the paper's blind plan on the same goals (a cluster sign-flip test over "
+                                  "the goals' motions; Holm over the run's comparisons)\n",
+                                  paired_table(nums, e, "replan"), ""]
             elif e == "fig15_16":
                 parts += [variance_table(nums), "", quantity_table(nums, e, select=lambda q: not q.startswith("variance")), ""]
             else:
@@ -89,6 +95,7 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
                   "the paper's planner and the nearest training motion at 2 and 4 px, and the minutes the body and "
                   "evaluate stages computed. Per run: `babble_amount.csv`.\n",
                   "![babble_amount.png](figures/babble_amount.png)\n", md_table(ba.summary(amount)), ""]
+    parts += own_tools.section(own)
     parts += ["## Wall-clock time per stage\n",
               "Minutes each stage spent computing (cache misses; a stage's own run less the runs nested in it), per "
               "seed, and each seed's whole time (every job's run, cache hits included). Targets: one seed in at most 15 "

@@ -55,6 +55,9 @@ def wilson_table(sel: rr.Selection, experiment: str, radii=(cl.SMALL_R, cl.LARGE
     rows = []
     for m in cl.METHODS:
         for r in radii:
+            if not (sel.primary[sel.primary.experiment == experiment].get(f"metrics.{cl.metric_prefix(m)}.success.all.{r}",
+                                                                           pd.Series(dtype=float)).notna().any()):
+                continue  # a method these runs did not try
             row = {"method": m, "R (px)": r[1:]}
             for _, run in sel.primary[sel.primary.experiment == experiment].sort_values(["features", "seed"]).iterrows():
                 k = f"metrics.{cl.metric_prefix(m)}.success.all.{r}"
@@ -65,6 +68,23 @@ def wilson_table(sel: rr.Selection, experiment: str, radii=(cl.SMALL_R, cl.LARGE
                         f"{100 * run[k]:.0f} % ({100 * run[lo]:.0f}-{100 * run[hi]:.0f})"
             rows.append(row)
     return md_table(pd.DataFrame(rows).fillna("-"))
+
+
+def paired_table(nums: pd.DataFrame, experiment: str, method: str) -> str:
+    """`method` against the planner on the same goals, per seed and radius: the difference in
+    success (method - plan, points) with its cluster-bootstrap 95 % interval, raw and Holm p."""
+    f = nums[(nums.figure == experiment) & nums.quantity.str.startswith(f"compare.{method}.all.")]
+    if f.empty:
+        return "_no runs_\n"
+    f = f.assign(radius=f.quantity.str.split(".").str[3], stat=f.quantity.str.split(".").str[4])
+    rows = []
+    for (feat, seed, r), g in f.groupby(["features", "seed", "radius"], sort=True):
+        x = g.set_index("stat").value
+        rows.append({"features": feat.upper(), "seed": int(seed), "R (px)": r[1:],
+                     f"{method} - plan (points)": f"{-100 * x.get('diff', np.nan):+.0f} "
+                                                 f"({-100 * x.get('diff_hi', np.nan):+.0f}..{-100 * x.get('diff_lo', np.nan):+.0f})",
+                     "p": f"{x.get('p', np.nan):.2g}", "p (Holm)": f"{x.get('p_holm', np.nan):.2g}"})
+    return md_table(pd.DataFrame(rows))
 
 
 def runs_table(sel: rr.Selection, experiments: list[str]) -> str:

@@ -50,7 +50,9 @@ def _evaluate(cfg, st: runner.Stage, gen, methods: list) -> None:
     with execute.pool_on_demand(cfg) as pool_for:
         worlds = {t: babble_stage.cache_payload(gc) for t, gc in gen.goal_cfgs.items()}
         final, outcomes, simulated = execution.execute_methods(cfg, gen, methods, pool_for, worlds)
-    table = scoring.goal_table(cfg, gen, final, scale)
+        table = scoring.goal_table(cfg, gen, final, scale)
+        if "replan" in gen.methods:  # goals the first plan missed and re-planning reached, as filmstrips
+            _recovery(st.output("figures", "replan_recovery.png"), cfg, gen, table, pool_for)
     metrics, curves = scoring.success_metrics(cfg, table)
     metrics.update(scoring.paired_metrics(cfg, table))
     metrics.update(scoring.cost_metrics(table))
@@ -76,6 +78,21 @@ def _evaluate(cfg, st: runner.Stage, gen, methods: list) -> None:
     record(st.output("recordings", "evaluate.rrd"), cfg, gen, outcomes, st.run.run_id)
     st.save_metrics(st.metrics)
     artifacts.write_text(st.main, "done\n")
+
+
+def _recovery(path, cfg, gen, table, pool_for) -> None:
+    r = cfg.eval.headline_radii[0]
+    rows = eval_figures.recovered(table, gen.arrays, r, cfg.eval.example_goals)
+    if not rows:
+        return
+    seen = execution.frames(gen, rows, ["plan", "replan"], pool_for)
+    err = table.set_index(["method", "tool", "goal"]).error_px
+    a = gen.arrays
+    labels = [f"{a['tool'][i]} goal {a['goal'][i]} ({err['plan', a['tool'][i], a['goal'][i]]:.1f} -> "
+              f"{err['replan', a['tool'][i], a['goal'][i]]:.1f} px)" for i in rows]
+    eval_figures.recovery(path, a["goal_image"][rows], seen["plan"], seen["replan"], labels, cfg.babble.sample_period_s,
+                          f"the first plan missed by more than {r:g} px, re-planning every {cfg.plan.replan_every} "
+                          f"samples reached the goal")
 
 
 @graph.invocation

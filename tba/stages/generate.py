@@ -119,6 +119,7 @@ def _generate(cfg, tr, kn: known_.Known, methods: list, pool_for, parent: Option
         print(f"  generate {t}: {B} goals, {len(methods)} methods (planning loss {np.mean(row['plan.loss']):.5f})",
               flush=True)
         metrics[f"generate.goals.{t}"] = float(B)
+        metrics.update({f"generate.pb.{t}.{i}": float(v) for i, v in enumerate(kn.pb[t])})  # the PB it planned with
         for m in methods:
             if np.isfinite(row[f"{m.name}.loss"]).any():
                 metrics[f"generate.{m.name}_loss.{t}"] = float(np.nanmedian(row[f"{m.name}.loss"]))

@@ -25,6 +25,7 @@ from tba import artifacts, tracking
 from tba.report import babble_amount as ba
 from tba.report import claims as cl
 from tba.report import figures as rf
+from tba.report import own_tools
 from tba.report import runs as rr
 from tba.report.sections import Downloads, configs_yaml
 from tba.report.readme import readme
@@ -40,6 +41,7 @@ IMAGES = [("fig10_12", "som", "figures/som_reference_vectors.png", "fig10_som_re
             for t in cl.TOOLS],
           *[("fig18_22", "dnn", f"figures/fig22_untrained_start_{t}.png", f"fig22_untrained_start_{t}.png")
             for t in ("T", "L", "Y")],
+          ("fig17", "dnn", "figures/replan_recovery.png", "fig17_replan_recovery.png"),
           ("fig23", "dnn", "figures/fig23_trajectories.png", "fig23_trajectories.png")]
 
 
@@ -85,7 +87,8 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
     copied = []
     for e, feat, path, name in IMAGES:
         r = sel.run(e, feat, first)
-        if r is None:
+        if r is None or (name == "fig17_replan_recovery.png" and
+                         pd.isna(r.get("metrics.eval.replan.success.all.r2"))):  # replan not run, or none recovered
             continue
         try:
             shutil.copyfile(download(r.run_id, path), figs / name)
@@ -99,12 +102,15 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
     if not amount.empty:  # the babble_amount sweep, when the store holds it
         artifacts.write_text(out / "babble_amount.csv", amount.to_csv(index=False))
         ba.figure(figs / "babble_amount.png", amount)
+    own = own_tools.table(sel, nums)  # tools of the user's own, when their runs are in the store
+    if not own.empty:
+        artifacts.write_text(out / "own_tools.csv", own.to_csv(index=False))
     artifacts.write_text(out / "configs.yaml", configs_yaml(sel))
     artifacts.write_text(out / "numbers.csv", nums.to_csv(index=False))
     artifacts.write_text(out / "summary.csv", summ.to_csv(index=False))
     artifacts.write_text(out / "claims.csv", claims.to_csv(index=False))
     artifacts.write_text(out / "stage_times.csv", times.to_csv(index=False))
-    artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn, amount))
+    artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn, amount, own))
     return {"claims": claims, "numbers": nums, "figures": drawn}
 
 
