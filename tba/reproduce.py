@@ -13,6 +13,7 @@ report reads them.
 from __future__ import annotations
 
 import argparse
+import signal
 import subprocess
 import sys
 import time
@@ -27,9 +28,16 @@ SWEEPS = ("dnn_vs_som", "paper_dnn")
 
 def tba(*args: str) -> None:
     cmd = [sys.executable, "-m", "tba.cli", *args]
-    done = subprocess.run(cmd, stdin=subprocess.DEVNULL)
-    if done.returncode != 0:
-        raise SystemExit(f"[reproduce] failed (exit {done.returncode}): {' '.join(cmd[2:])}")
+    child = subprocess.Popen(cmd, stdin=subprocess.DEVNULL)
+    # a SIGTERM to the reproduction goes to its sweep, which closes its runs KILLED and stops;
+    # without this the sweep would go on alone after its parent died
+    previous = signal.signal(signal.SIGTERM, lambda signum, frame: child.send_signal(signum))
+    try:
+        code = child.wait()
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    if code != 0:
+        raise SystemExit(f"[reproduce] failed (exit {code}): {' '.join(cmd[2:])}")
 
 
 def main(argv: list[str] | None = None) -> None:

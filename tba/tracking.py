@@ -311,8 +311,16 @@ class MultirunParent(Callback):
     def on_job_end(self, config: DictConfig, job_return, **kwargs) -> None:
         from hydra.core.utils import JobStatus
 
-        if job_return.status == JobStatus.FAILED:
-            self._close("FAILED")
+        if job_return.status != JobStatus.FAILED:
+            return
+        terminated = isinstance(job_return._return_value, Terminated)
+        self._close("KILLED" if terminated else "FAILED")
+        # Hydra's own launcher goes on to the next job after a failed one; told to stop, the sweep
+        # stops (a launcher with jobs in other processes, SLURM's or joblib's, stops its own jobs)
+        if terminated and str(config.hydra.launcher.get("_target_", "")).endswith(".BasicLauncher"):
+            print(f"[sweep] stopped: {job_return._return_value}; the jobs after job "
+                  f"{int(config.hydra.job.num) + 1} were not started", flush=True)
+            raise SystemExit(143)
 
     def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
         self._close("FINISHED")

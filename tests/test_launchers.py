@@ -6,9 +6,11 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import socket
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import mlflow
@@ -122,3 +124,28 @@ def test_two_processes_computing_the_same_cache_entry_both_succeed_with_one_entr
     runs = stage_runs(uri, "babble")
     assert len(runs) == 2 and all(r.info.status == "FINISHED" for r in runs)
     assert sorted(r.data.tags["tba.cache_hit"] for r in runs) == ["false", "true"]  # one computed, one reused
+
+
+def test_a_sigterm_stops_a_local_sweep_and_closes_its_runs_killed(tmp_path):
+    uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
+    client = mlflow.MlflowClient(uri)
+    client.search_experiments()  # the schema, before the sweep and this test both write it
+    # 150 sequences per pose: the first job is still babbling when the signal comes
+    proc = subprocess.Popen(tba_cmd(tmp_path, "-m", "stage=babble", "tool=bare,T", "babble.workers=1",
+                                    "babble.sequences_per_pose=150"),
+                            cwd=tmp_path, env={**os.environ, "MLFLOW_TRACKING_URI": uri}, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, text=True)
+    # the first job's cache entry appears once its run is open; watched on disk, not in the SQLite
+    # store, which the sweep is writing
+    entries, deadline = tmp_path / "cache" / "babble", time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None and not (entries.is_dir() and any(entries.iterdir())):
+        time.sleep(0.2)
+    time.sleep(2.0)
+    assert proc.poll() is None, "the sweep ended before its first job babbled"
+    proc.send_signal(signal.SIGTERM)
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 143, out[-3000:]
+    assert "[sweep] stopped" in out and "job 2/2 started" not in out, out[-3000:]
+    runs = client.search_runs([client.get_experiment_by_name("tba").experiment_id])
+    assert {r.info.status for r in runs} == {"KILLED"}, [(r.info.run_name, r.info.status) for r in runs]
+    assert [r.data.tags["tba.tool"] for r in stage_runs(uri, "babble")] == ["bare"]
