@@ -52,6 +52,18 @@ class Terminated(Exception):
     than waiting for a result; the stage's runs are closed KILLED."""
 
 
+def terminated(err: BaseException | None) -> bool:
+    """Whether `err` is, or was raised while handling, a Terminated: a signal that lands inside
+    an MLflow call comes back wrapped in an MlflowException."""
+    seen = set()
+    while err is not None and id(err) not in seen:
+        if isinstance(err, (Terminated, KeyboardInterrupt)):
+            return True
+        seen.add(id(err))
+        err = err.__cause__ or err.__context__
+    return False
+
+
 def _retry(fn, *args, attempts: int = 8, **kwargs):
     """SQLite admits one writer: a second process briefly sees 'database is locked'."""
     from mlflow.exceptions import MlflowException
@@ -237,10 +249,10 @@ def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] =
         for i in range(0, len(params), 100):  # MLflow takes at most 100 params per batch
             _retry(client.log_batch, run_id, params=params[i:i + 100])
         yield sr
-    except (KeyboardInterrupt, Terminated):
-        _retry(client.set_terminated, run_id, "KILLED")
-        raise
     except BaseException as err:
+        if terminated(err):
+            _retry(client.set_terminated, run_id, "KILLED")
+            raise
         _retry(client.set_tag, run_id, "tba.error", f"{type(err).__name__}: {err}"[:5000])
         _retry(client.set_terminated, run_id, "FAILED")
         raise
@@ -313,11 +325,11 @@ class MultirunParent(Callback):
 
         if job_return.status != JobStatus.FAILED:
             return
-        terminated = isinstance(job_return._return_value, Terminated)
-        self._close("KILLED" if terminated else "FAILED")
+        stop = terminated(job_return._return_value)
+        self._close("KILLED" if stop else "FAILED")
         # Hydra's own launcher goes on to the next job after a failed one; told to stop, the sweep
         # stops (a launcher with jobs in other processes, SLURM's or joblib's, stops its own jobs)
-        if terminated and str(config.hydra.launcher.get("_target_", "")).endswith(".BasicLauncher"):
+        if stop and str(config.hydra.launcher.get("_target_", "")).endswith(".BasicLauncher"):
             print(f"[sweep] stopped: {job_return._return_value}; the jobs after job "
                   f"{int(config.hydra.job.num) + 1} were not started", flush=True)
             raise SystemExit(143)

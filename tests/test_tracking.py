@@ -111,3 +111,18 @@ def test_several_processes_on_one_fresh_sqlite_store_all_keep_their_runs(tmp_pat
     runs = client.search_runs([client.get_experiment_by_name("tba").experiment_id])
     assert sorted(r.data.tags["tba.tool"] for r in runs) == ["I", "T", "bare"]
     assert all(r.info.status == "FINISHED" and "babble.contact_fraction" in r.data.metrics for r in runs)
+
+
+def test_a_termination_wrapped_by_mlflow_still_counts_as_a_termination():
+    from mlflow.exceptions import MlflowException
+
+    from tba.tracking import Terminated, terminated
+
+    try:
+        try:
+            raise Terminated("terminated by signal 15")
+        except Exception as inner:  # what MLflow's SQL store does with any error inside a session
+            raise MlflowException(str(inner))
+    except MlflowException as wrapped:
+        assert terminated(wrapped)
+    assert not terminated(MlflowException("database is locked")) and not terminated(None)
