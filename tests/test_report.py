@@ -223,7 +223,7 @@ def test_a_users_own_tool_gets_its_pb_and_success_in_the_report(store, tmp_path)
     table = pd.read_csv(folder / "own_tools.csv")
     assert list(table.tool) == ["rake"] and int(table.seed.iloc[0]) == SEEDS[0] and int(table.goals.iloc[0]) == 3
     client = mlflow.MlflowClient(env2["MLFLOW_TRACKING_URI"])
-    metrics = client.get_run(table.run_id.iloc[0]).data.metrics
+    metrics = client.get_run(table["run id"].iloc[0]).data.metrics
     assert metrics["eval.success.rake.r4"] == pytest.approx(table["success r4"].iloc[0])
     assert table.PB.iloc[0].startswith("(") and 0 <= table["worst shipped unseen r4"].iloc[0] <= 1
     assert "## Tools of your own" in (folder / "README.md").read_text()
