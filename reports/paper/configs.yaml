@@ -13,14 +13,15 @@ common:
   babble.sequences_per_pose: '75'
   babble.workers: '0'
   eval.example_goals: '3'
+  eval.goal_seed: '1000003'
   eval.goals_per_tool: '100'
   eval.headline_radii: '[2.0, 4.0]'
   eval.initial_poses: '[]'
+  eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'']'
   eval.min_displacement_px: '2.0'
   eval.oracle_candidates: '32'
   eval.oracle_goals_per_tool: '20'
   eval.radii: '[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0]'
-  eval.shoot_budgets: '[1, 10]'
   features.adam.batch: '128'
   features.adam.epochs: '130'
   features.adam.lr: '0.001'
@@ -49,6 +50,7 @@ common:
   features.n_features: '25'
   features.optimizer: adam
   features.record_sequences: '2'
+  features.seed: '0'
   features.som.cols: '5'
   features.som.iterations: '30'
   features.som.rows: '5'
@@ -75,6 +77,7 @@ common:
   mtrnn.recognition_epochs: '1000'
   mtrnn.recognize_tools: '[''L'', ''J'', ''Y'', ''C'']'
   mtrnn.record_sequences: '2'
+  mtrnn.seed: '0'
   mtrnn.select_every: '500'
   mtrnn.select_recognition_epochs: '200'
   mtrnn.slow: '10'
@@ -93,6 +96,8 @@ common:
   plan.lr: '0.05'
   plan.optimise: '[''cs0'', ''pb'']'
   plan.prior: '0.1'
+  plan.replan_every: '5'
+  plan.replan_iterations: '25'
   plan.restarts: '4'
   plan.space: cs0
   report.allow_mixed_commits: 'False'
@@ -146,7 +151,9 @@ common:
   scene.physics.cone: elliptic
   scene.physics.integrator: implicitfast
   scene.physics.timestep: '0.002'
+  seed: '0'
   split.heldout_fraction: '0.1'
+  split.seed: '0'
   tool.gray: '0.0'
   tool.height: '0.04'
   tool.mass: '0.1'
@@ -160,237 +167,75 @@ common:
   tracking.record_sequences: '4'
   tracking.uri: sqlite:///mlflow.db
 per_run:
-  fig10_12 dnn seed 0 (9ce91504def04831bf5ebfd0c739ac07):
+  fig10_12 dnn seed 0 (05e735385bf04fc088c63e9a98cdd00e):
     babble.select: all
-    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: dnn
-    features.seed: '0'
-    mtrnn.seed: '0'
-    seed: '0'
-    split.seed: '0'
     stage: features
-  fig10_12 dnn seed 1 (99ed8d56637345598554751b25661aa8):
+  fig10_12 som seed 0 (048fca74e7ce4ce491ab6a49c195b444):
     babble.select: all
-    eval.goal_seed: '1000004'
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig10_12
-    features.kind: dnn
-    features.seed: '1'
-    mtrnn.seed: '1'
-    seed: '1'
-    split.seed: '1'
-    stage: features
-  fig10_12 som seed 0 (32cf4e0a919341cca6fbaf2a4a66d206):
-    babble.select: all
-    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: som
-    features.seed: '0'
-    mtrnn.seed: '0'
-    seed: '0'
-    split.seed: '0'
     stage: features
-  fig10_12 som seed 1 (0e63bcf2f5134bd3ab273f0c7fef5fc3):
+  fig13 dnn seed 0 (ecb9535558164e1b91f7659c11a6d7be):
     babble.select: all
-    eval.goal_seed: '1000004'
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig10_12
-    features.kind: som
-    features.seed: '1'
-    mtrnn.seed: '1'
-    seed: '1'
-    split.seed: '1'
-    stage: features
-  fig13 dnn seed 0 (c0324dbd2baf46609e796bd917e37787):
-    babble.select: all
-    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig13
     features.kind: dnn
-    features.seed: '0'
-    mtrnn.seed: '0'
-    seed: '0'
-    split.seed: '0'
     stage: tools
-  fig13 dnn seed 1 (996e8900c3ad48dfab5c7eadfb110925):
-    babble.select: all
-    eval.goal_seed: '1000004'
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig13
-    features.kind: dnn
-    features.seed: '1'
-    mtrnn.seed: '1'
-    seed: '1'
-    split.seed: '1'
-    stage: tools
-  fig14 dnn seed 0 (50dc3e1ba4bf4a7c926a5d554453bcb3):
+  fig14 dnn seed 0 (20117eabdf8d495a8e524bd5f1c7f6f3):
     babble.select: contact
-    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig14
     features.kind: dnn
-    features.seed: '0'
-    mtrnn.seed: '0'
-    seed: '0'
-    split.seed: '0'
     stage: tools
-  fig14 dnn seed 1 (2286e884074148dcb82bf2b4621e9dcd):
+  fig15_16 dnn seed 0 (45aecba130204504bc4466414a2a0db8):
     babble.select: contact
-    eval.goal_seed: '1000004'
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig14
-    features.kind: dnn
-    features.seed: '1'
-    mtrnn.seed: '1'
-    seed: '1'
-    split.seed: '1'
-    stage: tools
-  fig15_16 dnn seed 0 (4578984f989e45b8ad65004957d841a7):
-    babble.select: contact
-    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig15_16
     features.kind: dnn
-    features.seed: '0'
-    mtrnn.seed: '0'
-    seed: '0'
-    split.seed: '0'
     stage: tools
-  fig15_16 dnn seed 1 (75a48d382f7a4ad38e874e17de77e4f4):
-    babble.select: contact
-    eval.goal_seed: '1000004'
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig15_16
-    features.kind: dnn
-    features.seed: '1'
-    mtrnn.seed: '1'
-    seed: '1'
-    split.seed: '1'
-    stage: tools
-  fig17 dnn seed 0 (0c7492bddae34b58bf964cc20e6b8521):
+  fig17 dnn seed 0 (7cc9a399921f442cbb90e7f98946e361):
     babble.select: all
-    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: dnn
-    features.seed: '0'
-    mtrnn.seed: '0'
-    seed: '0'
-    split.seed: '0'
     stage: evaluate
-  fig17 dnn seed 1 (39afa01a87c7401483ca0f9090ba35e0):
+  fig17 som seed 0 (fb944312921d4fdfaeef8f7f37606f96):
     babble.select: all
-    eval.goal_seed: '1000004'
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig17
-    features.kind: dnn
-    features.seed: '1'
-    mtrnn.seed: '1'
-    seed: '1'
-    split.seed: '1'
-    stage: evaluate
-  fig17 som seed 0 (41895659961f447ca4d65da37ec3a1f2):
-    babble.select: all
-    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: som
-    features.seed: '0'
-    mtrnn.seed: '0'
-    seed: '0'
-    split.seed: '0'
     stage: evaluate
-  fig17 som seed 1 (228e131e435d4c1482d37530b4d31168):
+  fig18_22 dnn seed 0 (9cea8439832d42bda8c8743460efa6e7):
     babble.select: all
-    eval.goal_seed: '1000004'
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig17
-    features.kind: som
-    features.seed: '1'
-    mtrnn.seed: '1'
-    seed: '1'
-    split.seed: '1'
-    stage: evaluate
-  fig18_22 dnn seed 0 (ab7ab84c5e7f42888b9429431e2e1952):
-    babble.select: all
-    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.18]'
     eval.object_spread: '[0.0, 0.0]'
     eval.tools: '[''T'', ''L'', ''Y'']'
     experiment_name: fig18_22
     features.kind: dnn
-    features.seed: '0'
-    mtrnn.seed: '0'
-    seed: '0'
-    split.seed: '0'
     stage: evaluate
-  fig18_22 dnn seed 1 (68a5b0dc19aa450bb782a4a68618735f):
+  fig23 dnn seed 0 (55b98d7aaff7414cb967ed981e0cebbf):
     babble.select: all
-    eval.goal_seed: '1000004'
-    eval.object_offset: '[0.0, 0.18]'
-    eval.object_spread: '[0.0, 0.0]'
-    eval.tools: '[''T'', ''L'', ''Y'']'
-    experiment_name: fig18_22
-    features.kind: dnn
-    features.seed: '1'
-    mtrnn.seed: '1'
-    seed: '1'
-    split.seed: '1'
-    stage: evaluate
-  fig23 dnn seed 0 (3918680aa09749fd808f2a3f754b30d9):
-    babble.select: all
-    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig23
     features.kind: dnn
-    features.seed: '0'
-    mtrnn.seed: '0'
-    seed: '0'
-    split.seed: '0'
-    stage: evaluate
-  fig23 dnn seed 1 (e0d3d39f6c0047c39996aeeca3c7e389):
-    babble.select: all
-    eval.goal_seed: '1000004'
-    eval.object_offset: '[0.0, 0.0]'
-    eval.object_spread: None
-    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
-    experiment_name: fig23
-    features.kind: dnn
-    features.seed: '1'
-    mtrnn.seed: '1'
-    seed: '1'
-    split.seed: '1'
     stage: evaluate
