@@ -43,6 +43,10 @@ IMAGES = [("fig10_12", "som", "figures/som_reference_vectors.png", "fig10_som_re
             for t in ("T", "L", "Y")],
           ("fig17", "dnn", "figures/replan_recovery.png", "fig17_replan_recovery.png"),
           ("fig23", "dnn", "figures/fig23_trajectories.png", "fig23_trajectories.png")]
+# images only a run that tried a method draws: the metric the run must hold for the image to be
+# looked for (absent, the image is left out without a note; present and the image missing,
+# e.g. no goal recovered, the missing artifact is noted like any other)
+NEEDS = {"fig17_replan_recovery.png": "metrics.eval.replan.success.all.r2"}
 
 
 
@@ -87,8 +91,7 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
     copied = []
     for e, feat, path, name in IMAGES:
         r = sel.run(e, feat, first)
-        if r is None or (name == "fig17_replan_recovery.png" and
-                         pd.isna(r.get("metrics.eval.replan.success.all.r2"))):  # replan not run, or none recovered
+        if r is None or (name in NEEDS and pd.isna(r.get(NEEDS[name]))):
             continue
         try:
             shutil.copyfile(download(r.run_id, path), figs / name)
