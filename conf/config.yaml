@@ -1,6 +1,6 @@
 # tba's primary config. Every setting's default and meaning is in the schema (tba/config.py);
 # the groups below pick one option each: the scene, the tool in the hand, the feature
-# extractor (dnn | som) and the scale (tiny | quick | paper). Override anything on the
+# extractor (dnn | som | spatial) and the scale (tiny | quick | paper). Override anything on the
 # command line: `tba stage=babble tool=T seed=3`, `tba stage=tools features=som`.
 defaults:
   - tba_schema  # the structured schema: unknown keys and ill-typed values are errors

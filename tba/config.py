@@ -37,6 +37,7 @@ class Select(str, Enum):
 class Kind(str, Enum):
     dnn = "dnn"  # the sand-glass autoencoder
     som = "som"  # the self-organising map baseline
+    spatial = "spatial"  # a convolutional autoencoder whose code is keypoints (beyond the paper)
 
 
 class Optimizer(str, Enum):
@@ -60,6 +61,11 @@ class PlanSpace(str, Enum):
 
     motion = "motion"  # the motion itself: CEM over babbling's via-poses, outcomes from the forward model
     cs0 = "cs0"  # the paper's: BPTT on Cs(0) and PB through the closed loop, the motion generated from them
+
+
+class ToolsBody(str, Enum):
+    frozen = "frozen"  # the paper: W and b stay as the body learnt them; PB alone bends the model
+    tuned = "tuned"  # W and b are fine-tuned on the tools' sequences with PB (beyond the paper: what frozen costs)
 
 
 class BodyMotions(str, Enum):
@@ -247,11 +253,21 @@ class SOMConfig:
 
 
 @dataclass
+class SpatialConfig:
+    keypoints: int = 12  # K: features.n_features must be 2K, an (x, y) per keypoint (assumed)
+    channels: list[int] = field(default_factory=lambda: [16, 16])  # encoder convolutions (assumed)
+    sigma_px: float = 1.3  # the decoder's blob radius, pixels (assumed: the object is 3 px wide)
+    epochs: int = 12  # Adam epochs (paper scale: held-out error below the DNN's in ~2 min on 2 cores)
+    lr: float = 2e-3  # Adam's learning rate (assumed)
+    batch: int = 128  # images per mini-batch (assumed)
+
+
+@dataclass
 class FeaturesConfig:
-    kind: Kind = MISSING  # set by the group option: features=dnn | features=som
+    kind: Kind = MISSING  # set by the group option: features=dnn | features=som | features=spatial
     tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])  # images the extractor trains on
     eval_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # evaluated only (unseen)
-    n_features: int = 25  # paper: 25 image features
+    n_features: int = MISSING  # set by the group option: 25 (paper) for dnn and som, 2K for spatial
     hidden: list[int] = field(default_factory=lambda: [1000, 500, 250])  # DNN encoder widths (assumed)
     linear_code: bool = True  # DNN: a linear code layer, as in Martens (2010) (false: logistic)
     # DNN only. Adam by default: at paper scale HF reaches 2.2x Adam's held-out error in the
@@ -264,6 +280,7 @@ class FeaturesConfig:
     hf: HFConfig = field(default_factory=HFConfig)
     adam: AdamConfig = field(default_factory=AdamConfig)
     som: SOMConfig = field(default_factory=SOMConfig)
+    spatial: SpatialConfig = field(default_factory=SpatialConfig)
     record_sequences: int = 2  # held-out sequences per tool shown in the .rrd
 
 
@@ -280,6 +297,9 @@ class MTRNNConfig:
     tau_io: float = 1.0
     tau_fast: float = 1.0  # (assumed, as above)
     tau_slow: float = 70.0  # (assumed)
+    # the feature units predict their change, x_f(t) + sigma(u_f(t)) - 1/2, not their value
+    # (beyond the paper: an untrained forward model then predicts that nothing moves)
+    residual: bool = False
     # training feedback rate a of the joint units (0 <= a < 1, assumed), and of every IO unit
     # when feedback_features is null (the paper's training, `mtrnn=paper`); generation is closed loop
     feedback: float = 0.5
@@ -308,6 +328,9 @@ class MTRNNConfig:
     recognition_epochs: int = 1000  # recognition of Cs(0) / PB with every weight fixed
     prefix_steps: int = 5  # held-out scores: recognise from this many steps, predict the rest closed loop
     tools_cs0: ToolsCs0 = ToolsCs0.shared  # where a tool sequence's Cs(0) comes from
+    # the body's weights in the tools phase: frozen (the paper), or tuned on the tools'
+    # sequences at mtrnn.lr beside PB (measures what PB alone on a frozen body cannot carry)
+    tools_body: ToolsBody = ToolsBody.frozen
     # the body learns from its own bare-hand babbling (own), so that PB is fitted on motions it
     # never trained on for every tool, the bare hand included; or from the tools' bare-hand set (shared)
     body_motions: BodyMotions = BodyMotions.own

@@ -89,6 +89,9 @@ RANGES: dict[str, Range] = {
     "features.adam.lr": POSITIVE, "features.adam.batch": AT_LEAST_1, "features.adam.weight_decay": NON_NEGATIVE,
     "features.som.rows": AT_LEAST_1, "features.som.cols": AT_LEAST_1, "features.som.iterations": AT_LEAST_1,
     "features.som.sigma_start": NON_NEGATIVE, "features.som.sigma_end": POSITIVE,
+    "features.spatial.keypoints": AT_LEAST_1, "features.spatial.channels.*": AT_LEAST_1,
+    "features.spatial.sigma_px": POSITIVE, "features.spatial.epochs": AT_LEAST_1, "features.spatial.lr": POSITIVE,
+    "features.spatial.batch": AT_LEAST_1,
     # MTRNN
     "mtrnn.fast": AT_LEAST_1, "mtrnn.slow": AT_LEAST_1, "mtrnn.pb": AT_LEAST_1,
     "mtrnn.tau_io": Range(1.0), "mtrnn.tau_fast": Range(1.0), "mtrnn.tau_slow": Range(1.0),
@@ -195,6 +198,13 @@ def check_features(cfg) -> None:
     if f.kind == Kind.som and f.n_features != f.som.rows * f.som.cols:
         raise ConfigError(f"features.n_features={f.n_features} must equal features.som.rows * features.som.cols = "
                           f"{f.som.rows * f.som.cols} for a SOM (its features are the map's activations)")
+    if f.kind == Kind.spatial and f.n_features != 2 * f.spatial.keypoints:
+        raise ConfigError(f"features.n_features={f.n_features} must equal 2 * features.spatial.keypoints = "
+                          f"{2 * f.spatial.keypoints} for the spatial autoencoder (its features are an (x, y) "
+                          f"per keypoint)")
+    if f.kind == Kind.spatial and not len(f.spatial.channels):
+        raise ConfigError("features.spatial.channels=[] leaves the spatial autoencoder without convolutions: "
+                          "give their widths, e.g. features.spatial.channels=[16,16]")
     if f.kind == Kind.dnn and not len(f.hidden):
         raise ConfigError("features.hidden=[] leaves the autoencoder without hidden layers (a linear map, not "
                           "the paper's deep network): give its encoder widths, e.g. features.hidden=[1000,500,250]")

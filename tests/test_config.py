@@ -53,7 +53,7 @@ def test_every_schema_field_is_documented_where_it_is_declared():
 
 
 def test_every_number_in_the_config_has_an_allowed_range(make_cfg):
-    for overrides in ((), ("features=som",), ("tool=C",)):
+    for overrides in ((), ("features=som",), ("features=spatial",), ("tool=C",)):
         cfg = make_cfg(*overrides)
         missing = [k for k, _ in numeric_leaves(cfg) if rule_for(k) is None]
         assert not missing, f"add these keys to tba.validate.RANGES: {missing}"

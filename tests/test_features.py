@@ -255,3 +255,57 @@ def test_image_grids_name_their_rows_and_columns(tmp_path):
     bare = figures.grid(tiles)
     width, height = Image.open(path).size
     assert width > bare.shape[1] and height > bare.shape[0]  # room for the labels and the title
+
+
+def _planted_blobs(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """n 24x32 images of a white 3x3 square on a mid-gray desk, at random places: (images, (u, v) px)."""
+    rng = np.random.default_rng(seed)
+    px = rng.uniform([3, 3], [29, 21], size=(n, 2))
+    images = np.full((n, 24, 32), 100, np.uint8)
+    for im, (u, v) in zip(images, np.round(px).astype(int)):
+        im[v - 1:v + 2, u - 1:u + 2] = 255
+    return images, np.round(px)
+
+
+def test_the_spatial_autoencoders_keypoints_follow_a_planted_object(make_cfg):
+    from tba.features import train
+
+    cfg = make_cfg("features=spatial", "features.spatial.epochs=25", "features.spatial.keypoints=2",
+                   "features.n_features=4", "features.spatial.batch=32")
+    validate(cfg)
+    images, px = _planted_blobs(600, seed=0)
+    x = fx.as_pixels(images, (24, 32))
+    params, arch, curve = train.train_spatial(cfg.features, x[:500], x[500:], (24, 32))
+    assert curve[-1]["heldout_mse"] < 0.5 * curve[0]["heldout_mse"]
+    ex = fx.fit("spatial", params, [], 0.0, (24, 32), x[:500], arch=arch)
+    f = fx.extract(ex, images)
+    assert f.shape == (600, 4) and f.min() >= 0 and f.max() <= 1
+    # one keypoint sits on the square: a linear map of the features places it within a pixel
+    lin = np.c_[f[:500], np.ones(500)]
+    w = np.linalg.lstsq(lin, px[:500], rcond=None)[0]
+    err = np.linalg.norm(np.c_[f[500:], np.ones(100)] @ w - px[500:], axis=1)
+    usual = np.linalg.norm(px[500:] - px[:500].mean(0), axis=1)
+    assert np.median(err) < 1.0 < 0.2 * np.median(usual), (np.median(err), np.median(usual))
+    # the decoder redraws the square where the features say it is
+    back = fx.decode(ex, f[500:510])
+    peak = np.array([np.unravel_index(b.argmax(), b.shape)[::-1] for b in back])
+    assert np.abs(peak - px[500:510]).max() <= 1
+    assert np.allclose(back, fx.reconstruct(ex, images[500:510]), atol=1e-5)
+
+
+def test_the_spatial_features_stage_trains_saves_and_reloads_its_extractor(make_cfg, tmp_path):
+    cfg = make_cfg("stage=features", "features=spatial", "features.eval_tools=[L]")
+    result = stage.run(cfg, quiet=True)
+    ex = result.extractor
+    assert ex.kind == "spatial" and ex.n_features == 24 and ex.arch["keypoints"] == 12
+    images = result.data["L"].arrays["images"]
+    f = fx.extract(ex, images)
+    fx.save(tmp_path / "ex.npz", ex)
+    assert np.array_equal(fx.extract(fx.load(tmp_path / "ex.npz"), images), f)
+    dnn_key = stage.cache_key(make_cfg("stage=features", "features.eval_tools=[L]"))
+    assert result.cache_key != dnn_key
+    curve = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri).get_metric_history(result.run_id,
+                                                                                   "features.curve.heldout_mse")
+    assert len(curve) == cfg.features.spatial.epochs and curve[-1].value < curve[0].value
+    with pytest.raises(ConfigError, match=r"features.n_features=25 must equal 2 \* features.spatial.keypoints = 24"):
+        validate(make_cfg("features=spatial", "features.n_features=25"))

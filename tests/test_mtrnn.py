@@ -52,6 +52,29 @@ def test_forward_follows_the_leaky_integrator_equation_by_hand():
     assert np.allclose(out, np.array(expected), atol=1e-6)
 
 
+def test_residual_feature_units_predict_their_change_and_leave_the_joints_logistic():
+    import dataclasses
+
+    plain = MTRNN(TINY)
+    res = MTRNN(dataclasses.replace(TINY, residual=True))
+    res.load_state_dict(plain.state_dict())
+    teacher = torch.tensor([[[0.2, 0.7], [0.4, 0.1], [0.9, 0.3], [0.5, 0.5]]])  # (1, 4, io=2): feature, joint
+    cs0, pbv = torch.tensor([[0.6]]), torch.tensor([[0.3]])
+    with torch.no_grad():
+        y, r = plain(teacher, cs0, pbv, 0.0), res(teacher, cs0, pbv, 0.0)
+    # teacher forced, both read the same inputs: the joint unit is unchanged and the feature
+    # unit adds sigma(u) - 1/2 to the value it read
+    assert torch.allclose(r[..., 1], y[..., 1])
+    assert torch.allclose(r[0, :, 0], teacher[0, :3, 0] + y[0, :, 0] - 0.5, atol=1e-6)
+    assert not torch.allclose(r[..., 0], y[..., 0])
+    # with no drive the feature unit holds its value: an untrained model predicts that nothing moves
+    with torch.no_grad():
+        res.W.zero_()
+        res.b.zero_()
+    held = res(teacher, cs0, pbv, 1.0)
+    assert torch.allclose(held[0, :, 0], torch.full((3,), 0.2)) and torch.allclose(held[0, :, 1], torch.full((3,), 0.5))
+
+
 def test_with_zero_pb_weights_pb_has_no_effect_and_gradients_reach_cs0_and_pb():
     gen = torch.Generator().manual_seed(0)
     model = MTRNN(sizes(4, 6, 3, 2), gen)

@@ -192,6 +192,25 @@ def test_the_body_key_is_built_from_what_determines_the_body_only(make_cfg):
         assert body_stage.cache_key(make_cfg("stage=tools", own)) != base, own
 
 
+def test_a_tuned_tools_phase_fits_the_tools_better_and_stores_the_weights_it_changed(tiny_pipeline):
+    cfg, frozen = tiny_pipeline
+    body = body_stage.run(cfg, quiet=True)
+    stored, learnt = body.path.read_bytes(), body.model.W.detach().clone().numpy()
+    c = cfg.copy()
+    c.mtrnn.tools_body = "tuned"
+    tuned = tools_stage.run(c, quiet=True)
+    assert tuned.cache_key != frozen.cache_key
+    # W and b moved, the body's own entry did not; the tools entry keeps what the phase made
+    arrays, _ = artifacts.load_arrays(tuned.path, what="tools result")
+    assert not np.array_equal(arrays["W"], learnt) and np.array_equal(tuned.model.W.detach().numpy(), arrays["W"])
+    assert body.path.read_bytes() == stored and "W" not in artifacts.load_arrays(frozen.path, what="tools result")[0]
+    # weights that also learn fit the tools' training sequences better than PB alone
+    assert tuned.metrics["pb.train_mse"] < frozen.metrics["pb.train_mse"]
+    # a cache hit puts the tuned weights back into the model it hands on
+    again = tools_stage.run(c, quiet=True)
+    assert again.cache_hit and np.array_equal(again.model.W.detach().numpy(), arrays["W"])
+
+
 def test_each_tools_cs0_mode_gives_cs0_as_documented(tiny_pipeline):
     cfg, shared = tiny_pipeline  # the default: one Cs(0) per motion, shared by every tool's sequence of it
     assert cfg.mtrnn.tools_cs0 == "shared"

@@ -8,6 +8,8 @@ features:
     iterations: 40
   adam:
     epochs: 60
+  spatial:
+    epochs: 8
 mtrnn:
   body_epochs: 1500
   pb_epochs: 800

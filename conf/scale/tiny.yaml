@@ -15,6 +15,9 @@ features:
   adam:
     epochs: 3
     batch: 16
+  spatial:
+    epochs: 3
+    batch: 16
 mtrnn:
   body_epochs: 60
   pb_epochs: 60

@@ -1,4 +1,4 @@
-"""Feature extractor comparison: DNN vs SOM, and Hessian-free vs Adam, on the same images.
+"""Feature extractor comparison: DNN vs SOM vs the spatial autoencoder, and Hessian-free vs Adam, on the same images.
 
     python -m tba.bench.features                   # paper scale, its HF iterations and Adam epochs
     python -m tba.bench.features --budget-s 300    # 300 s per DNN optimiser instead
@@ -6,8 +6,8 @@
 
 Runs the real `features` stage (so every variant is also an MLflow run, and cached) for
 DNN/HF, DNN/Adam (same network, initialisation and data; the paper scale's budgets, 220 HF
-iterations and 130 Adam epochs, take about equal time on 2 cores) and SOMs of two sizes
-(5x5 and 8x8), then prints
+iterations and 130 Adam epochs, take about equal time on 2 cores), SOMs of two sizes
+(5x5 and 8x8) and the spatial autoencoder (beyond the paper), then prints
 1. per tool, held-out reconstruction MSE and the linear probe's object-position error (px);
 2. HF vs Adam: held-out MSE against wall-clock time and epochs, Adam's best, and when (if
    ever) HF reached it;
@@ -38,6 +38,7 @@ def variants(budget: float) -> dict[str, list[str]]:
         "DNN / Adam": ["features=dnn", "features.optimizer=adam", *dnn],
         "SOM 5x5": ["features=som"],
         "SOM 8x8": ["features=som", "features.som.rows=8", "features.som.cols=8", "features.n_features=64"],
+        "spatial": ["features=spatial"],
     }
 
 
@@ -118,7 +119,8 @@ def main() -> None:
         print(f"{label} below 0.8x the mean image's error ({0.8 * mean:.5f}): "
               + (f"at {t:.1f} s" if t is not None else "never"))
     print(f"\nfeature extraction: DNN {results['DNN / HF']['features.images_per_s']:.0f} images/s, "
-          f"SOM 5x5 {results['SOM 5x5']['features.images_per_s']:.0f} images/s")
+          f"SOM 5x5 {results['SOM 5x5']['features.images_per_s']:.0f}, spatial "
+          f"{results['spatial']['features.images_per_s']:.0f} images/s")
     print(f"HF: {results['DNN / HF']['features.seconds_per_iteration']:.2f} s per iteration "
           f"({hf[-1]['step']} iterations in {hf[-1]['seconds']:.0f} s)")
 

@@ -1,4 +1,5 @@
-"""Training loops for the feature extractors: the autoencoder with HF or Adam, and the SOM.
+"""Training loops for the feature extractors: the autoencoder with HF or Adam, the spatial
+autoencoder with Adam, and the SOM.
 
 Each returns the trained parameters and a learning curve, a list of rows
 {step, epochs, seconds, train_loss, heldout_mse}. `epochs` counts training images that went
@@ -14,7 +15,7 @@ from typing import Callable, Optional
 import torch
 
 from tba import progress
-from tba.features import autoencoder, hessian_free, som
+from tba.features import autoencoder, hessian_free, som, spatial
 
 Report = Callable[[dict], None]
 
@@ -111,6 +112,50 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
         raise ValueError(f"features.optimizer must be 'hf' or 'adam', got {fc.optimizer!r}")
     bar.close()
     return theta.cpu(), lay, curve
+
+
+def train_spatial(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, image_shape, report: Optional[Report] = None):
+    """Adam on the spatial autoencoder's cross-entropy. Returns (flat parameters (CPU), arch, curve)."""
+    gen = torch.Generator().manual_seed(fc.seed)
+    s = fc.spatial
+    if fc.n_features != 2 * s.keypoints:
+        raise ValueError(f"features.n_features={fc.n_features} must be 2 * features.spatial.keypoints")
+    a = spatial.arch(s.keypoints, list(s.channels), s.sigma_px, image_shape)
+    torch.manual_seed(fc.seed)  # the network's initial weights
+    dev = device()
+    net = spatial.build(a).to(dev).train()
+    train_x = train_x.to(dev)
+    probe_x = _eval_rows(heldout_x, 2000, gen).to(dev)
+    opt = torch.optim.Adam(net.parameters(), lr=s.lr)
+    n, curve, epochs, start = len(train_x), [], 0.0, time.perf_counter()
+    bar = progress.bar(s.epochs, "features spatial/adam", unit="epoch")
+    out_of_time = lambda: fc.time_budget_s > 0 and time.perf_counter() - start > fc.time_budget_s  # noqa: E731
+    for ep in range(1, s.epochs + 1):
+        total = 0.0
+        for b in torch.randperm(n, generator=gen).split(s.batch):
+            xb = train_x[b.to(dev)]
+            value = autoencoder.loss_from_logits(net(xb), xb)
+            opt.zero_grad(set_to_none=True)
+            value.backward()
+            opt.step()
+            total += value.item() * len(b)
+            epochs += len(b) / n
+            if out_of_time():
+                break
+        if ep % fc.eval_every == 0 or ep == s.epochs or out_of_time():
+            with torch.no_grad():
+                mse = float(((torch.sigmoid(net(probe_x)) - probe_x) ** 2).mean())
+            row = {"step": ep, "epochs": epochs, "seconds": time.perf_counter() - start, "train_loss": total / n,
+                   "heldout_mse": mse}
+            curve.append(row)
+            bar.update(ep - bar.n)
+            bar.set_postfix(heldout_mse=f"{mse:.5f}")
+            if report:
+                report(row)
+        if out_of_time():
+            break
+    bar.close()
+    return spatial.flat(net), a, curve
 
 
 def train_som(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Optional[Report] = None):

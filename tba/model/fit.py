@@ -54,7 +54,7 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
         report_every: int = 50, steps: Optional[int] = None, label: str = "BPTT",
         cs0_index: Optional[torch.Tensor] = None, weights: Optional[torch.Tensor] = None,
         cs0_penalty: float = 0.0, score: Optional[Callable[[], float]] = None, score_every: int = 0,
-        batch: int = 0, seed: int = 0) -> list[dict]:
+        batch: int = 0, seed: int = 0, body_lr: Optional[float] = None) -> list[dict]:
     """Adam on the tensors in `train` (full batch), minimising the (unit-`weights`ed) prediction
     error of the first `steps` predictions (default: all T - 1), plus `cs0_penalty` times the
     mean squared Cs(0) potential when Cs(0) is trained (a prior that keeps Cs(0) from storing
@@ -66,9 +66,12 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
     tensors end at their best-scoring values (model selection / early stopping). With
     0 < `batch` < B each epoch is one update on `batch` sequences drawn at random (seeded by
     `seed`), so an epoch costs the same however much data there is.
+    With `body_lr`, the body's weights among `train` (W, b) learn at that rate, the rest at `lr`.
     Returns the learning curve [{step, seconds, loss[, score]}].
     """
-    opt = torch.optim.Adam(train, lr=lr)
+    body = [t for t in train if any(t is p for p in model.body_parameters())] if body_lr else []
+    rest = [t for t in train if not any(t is p for p in body)]
+    opt = torch.optim.Adam([{"params": rest}] + ([{"params": body, "lr": body_lr}] if body else []), lr=lr)
     curve, start = [], time.perf_counter()
     penalise = cs0_penalty > 0 and any(cs0 is t for t in train)
     best, best_score = None, float("inf")

@@ -7,6 +7,9 @@ and PB nodes: per-sequence constants that feed the network through their own wei
 Forward step for neuron i (leaky integrator, logistic output):
     u_i(t) = (1 - 1/tau_i) u_i(t-1) + (1/tau_i) (sum_j w_ij x_j(t) + sum_k v_ik pb_k + b_i)
     y_i(t) = sigmoid(u_i(t))
+or, with residual features (mtrnn.residual, beyond the paper), a feature unit predicts its change:
+    y_f(t) = x_f(t) + sigmoid(u_f(t)) - 1/2
+so that "nothing moves" is what an untrained unit predicts, not a value it must learn to hold.
 The inputs x(t) are the IO input and the context outputs of the previous step:
     x_io(t) = (1 - a) teacher(t) + a y_io(t-1)      (a: feedback rate; a = 1 is closed loop)
     x_c(t)  = y_c(t-1)
@@ -38,6 +41,7 @@ class Sizes:
     tau_io: float
     tau_fast: float
     tau_slow: float
+    residual: bool = False  # feature units predict their change (y_f = x_f + sigma(u_f) - 1/2)
 
     @classmethod
     def from_config(cls, cfg) -> "Sizes":
@@ -127,6 +131,9 @@ class MTRNN(nn.Module):
             u = keep * u + inv_tau * (x @ W.T + drive)  # u(t) = (1 - 1/tau) u(t-1) + (1/tau)(W x + V pb + b)
             y = torch.sigmoid(u)  # y(t) = sigma(u(t))
             y_io = y[:, : s.io]
+            if s.residual:  # y_f(t) = x_f(t) + sigma(u_f(t)) - 1/2 on the feature units
+                F = s.features
+                y_io = torch.cat([x_io[:, :F] + y_io[:, :F] - 0.5, y_io[:, F:]], dim=1)
             outputs.append(y_io)
         return torch.stack(outputs, dim=1)  # (B, steps, io)
 

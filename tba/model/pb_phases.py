@@ -1,5 +1,5 @@
 """The paper's phases 2 and 3 on the tools' babbling (docs/method.md, "PB"): with W and b
-frozen, learn the PB weights V and each training sequence's PB (and Cs(0) where
+frozen (or, mtrnn.tools_body=tuned, fine-tuned beside PB), learn the PB weights V and each training sequence's PB (and Cs(0) where
 mtrnn.tools_cs0 says so); then, every weight fixed, recognise the PB (and Cs(0)) of the
 trained tools' held-out sequences and of every sequence of the unseen tools."""
 
@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from tba.config import ConfigError, ToolsCs0
+from tba.config import ConfigError, ToolsBody, ToolsCs0
 from tba.model import fit as fitting
 from tba.model import recognition, teacher
 from tba.model.mtrnn import MTRNN
@@ -103,10 +103,13 @@ def fit(cfg, model: MTRNN, ex, data: dict, bare_data: dict) -> Fitted:
     else:
         cs0_table, index = torch.zeros(int(tr.sum()), model.sizes.slow), None
     pb_train = torch.zeros(int(tr.sum()), model.sizes.pb)
+    tuned = m.tools_body == ToolsBody.tuned
     curve = fitting.fit(model, x[tr], cs0_table, pb_train,
-                        [model.V, pb_train] + ([] if "cs0" in train_plan else [cs0_table]),
+                        [model.V, pb_train] + ([] if "cs0" in train_plan else [cs0_table])
+                        + (model.body_parameters() if tuned else []),
                         fitting.training_feedback(m, model.sizes), m.pb_epochs, m.pb_lr, label="tools: PB",
-                        cs0_index=index, weights=fitting.loss_weights(m, model.sizes))
+                        cs0_index=index, weights=fitting.loss_weights(m, model.sizes),
+                        body_lr=m.lr if tuned else None)
     cs0 = torch.zeros(len(x), model.sizes.slow)
     pbv = torch.zeros(len(x), model.sizes.pb)
     cs0[tr] = (cs0_table if index is None else cs0_table[index]).detach()
@@ -133,7 +136,7 @@ def fit(cfg, model: MTRNN, ex, data: dict, bare_data: dict) -> Fitted:
         if sel is held:
             motion_cs0.update({int(k): c for k, c in zip(seq[sel], r.cs0)})
     for k, v in before.items():
-        if not torch.equal(v, getattr(model, k)):
+        if not tuned and not torch.equal(v, getattr(model, k)):
             raise RuntimeError(f"the tools phase changed body weight {k}: it must stay frozen")
     return Fitted(x, cs0, pbv, tool, seq, role, plan, curve)
 

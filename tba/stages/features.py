@@ -41,8 +41,10 @@ VERSION = 2
 KEY_DNN = ["features.kind", "features.tools", "features.n_features", "features.hidden", "features.linear_code",
            "features.optimizer", "features.init", "features.time_budget_s", "features.seed", "split"]  # + the optimizer's
 KEY_SOM = ["features.kind", "features.tools", "features.n_features", "features.seed", "features.som", "split"]
-CODE = ["tba.features.autoencoder", "tba.features.hessian_free", "tba.features.som", "tba.features.train",
-        "tba.features.extractor", "tba.sim.dataset"]
+KEY_SPATIAL = ["features.kind", "features.tools", "features.n_features", "features.time_budget_s", "features.seed",
+               "features.spatial", "split"]
+CODE = ["tba.features.autoencoder", "tba.features.hessian_free", "tba.features.som", "tba.features.spatial",
+        "tba.features.train", "tba.features.extractor", "tba.sim.dataset"]
 EVAL_CODE = ["tba.features.evaluate", "tba.features.probe", "tba.features.extractor", "tba.sim.dataset",
              "tba.sim.signal"]
 
@@ -71,7 +73,8 @@ def babble_keys(cfg, names: list[str]) -> list[tuple[str, str]]:
 def cache_key(cfg) -> str:
     """The extractor's key: what trains it, never what it is evaluated on."""
     f = cfg.features
-    fields = KEY_DNN + [f"features.{f.optimizer.value}"] if f.kind == Kind.dnn else KEY_SOM
+    fields = {Kind.dnn: KEY_DNN + [f"features.{f.optimizer.value}"], Kind.som: KEY_SOM,
+              Kind.spatial: KEY_SPATIAL}[f.kind]
     return graph.memo(EXTRACTOR, cfg, lambda: cache.key(EXTRACTOR, VERSION, select(cfg, fields),
                                                         babble_keys(cfg, tools(cfg)[0]), CODE))
 
@@ -112,6 +115,9 @@ def _train(cfg, train_x: torch.Tensor, held_x: torch.Tensor) -> tuple[fx.Extract
     if f.kind == Kind.dnn:
         theta, lay, curve = train.train_dnn(f, train_x, held_x)
         return fx.fit("dnn", theta, lay, 0.0, shape, train_x, f.linear_code), curve
+    if f.kind == Kind.spatial:
+        params, arch, curve = train.train_spatial(f, train_x, held_x, shape)
+        return fx.fit("spatial", params, [], 0.0, shape, train_x, arch=arch), curve
     w, tau, curve = train.train_som(f, train_x, held_x)
     return fx.fit("som", w, [], tau, shape, train_x), curve
 

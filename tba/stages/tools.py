@@ -33,7 +33,7 @@ from tba.validate import validate
 STAGE = "tools"
 VERSION = 2
 FORMAT = "tba.tools"
-KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.recognition_epochs", "mtrnn.feedback",
+KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.tools_body", "mtrnn.lr", "mtrnn.recognition_epochs", "mtrnn.feedback",
        "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools",
        "mtrnn.recognize_tools", "babble.select", "babble.select_min_px", "split"]
 CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.pb",
@@ -87,7 +87,8 @@ def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
     artifacts.write_text(st.output("tables", "pb_variance.md"), pb_space.variance_table(pbv, f.tool, f.role))
     recording.predictions(st.output("recordings", "tools.rrd"), model, ex, f.x, f.cs0, cfg.mtrnn.record_sequences,
                           st.run.run_id, f.pb, "tools")
-    return {"V": model.V.detach().numpy(), "pb": pbv, "cs0": f.cs0.numpy(), "tool": f.tool, "seq": f.seq,
+    tuned = {k: getattr(model, k).detach().numpy() for k in ("W", "b")} if cfg.mtrnn.tools_body == "tuned" else {}
+    return {"V": model.V.detach().numpy(), **tuned, "pb": pbv, "cs0": f.cs0.numpy(), "tool": f.tool, "seq": f.seq,
             "role": f.role, "curve_step": np.array([r["step"] for r in f.curve]),
             "curve_loss": np.array([r["loss"] for r in f.curve])}
 
@@ -129,8 +130,10 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
                     "select": cfg.babble.select.value, "cache_key": key,
                     "sizes": {"pb": body.model.sizes.pb, "slow": body.model.sizes.slow, "io": body.model.sizes.io}}
             artifacts.save_arrays(st.main, arrays, meta)
-        with torch.no_grad():
-            body.model.V.copy_(torch.from_numpy(arrays["V"]))
+        with torch.no_grad():  # W and b too where the tools phase tuned them
+            for k in ("V", "W", "b"):
+                if k in arrays:
+                    getattr(body.model, k).copy_(torch.from_numpy(arrays[k]))
         if not (st.outputs / "tables" / "pb.csv").exists():  # entries made before the table existed lack it
             artifacts.write_text(st.output("tables", "pb.csv"), pb_space.pb_table(arrays).to_csv(index=False))
         st.publish()
