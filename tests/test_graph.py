@@ -18,8 +18,8 @@ from tests.conftest import compose_config
 # extractor, residual feature units and the tuned tools phase entered the hashed modules
 # (extractor e817f021..., features a7d143d6..., body f3d5b6d2..., tools 8220e95a... before);
 # the defaults' arrays are bit-identical (extractor parameters, W, V, PB, Cs(0) at tiny scale).
-BEFORE = {"babble": "d55b7969cbf14bb4f4c6", "extractor": "3ac1be7b803fe1099554", "features": "9be45f4e12e0368b0ec3",
-          "body": "eccb44c686ad86ad6900", "tools": "f81fa5435d8ecdb89145"}
+BEFORE = {"babble": "d55b7969cbf14bb4f4c6", "extractor": "d1638b77001dd8161dfe", "features": "f15b446b8d87d4bfa59d",
+          "body": "78c3daa58cdb7944ad31", "tools": "a1bc502226e505892b7d"}
 
 
 def test_upstream_keys_are_those_computed_before_the_restructuring():

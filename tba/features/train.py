@@ -117,9 +117,7 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
 def train_spatial(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, image_shape, report: Optional[Report] = None):
     """Adam on the spatial autoencoder's cross-entropy. Returns (flat parameters (CPU), arch, curve)."""
     gen = torch.Generator().manual_seed(fc.seed)
-    s = fc.spatial
-    if fc.n_features != 2 * s.keypoints:
-        raise ValueError(f"features.n_features={fc.n_features} must be 2 * features.spatial.keypoints")
+    s = fc.spatial  # features.n_features = 2 * s.keypoints: checked by tba.validate.check_features
     a = spatial.arch(s.keypoints, list(s.channels), s.sigma_px, image_shape)
     torch.manual_seed(fc.seed)  # the network's initial weights
     dev = device()

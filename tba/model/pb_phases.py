@@ -1,7 +1,8 @@
 """The paper's phases 2 and 3 on the tools' babbling (docs/method.md, "PB"): with W and b
-frozen (or, mtrnn.tools_body=tuned, fine-tuned beside PB), learn the PB weights V and each training sequence's PB (and Cs(0) where
-mtrnn.tools_cs0 says so); then, every weight fixed, recognise the PB (and Cs(0)) of the
-trained tools' held-out sequences and of every sequence of the unseen tools."""
+frozen (or, mtrnn.tools_body=tuned, fine-tuned beside PB), learn the PB weights V and each
+training sequence's PB (and Cs(0) where mtrnn.tools_cs0 says so); then, every weight fixed,
+recognise the PB (and Cs(0)) of the trained tools' held-out sequences and of every sequence of
+the unseen tools."""
 
 from __future__ import annotations
 

@@ -30,8 +30,8 @@ from tba.validate import validate
 STAGE = "body"
 VERSION = 2
 KEY = ["mtrnn.fast", "mtrnn.slow", "mtrnn.pb", "mtrnn.tau_io", "mtrnn.tau_fast", "mtrnn.tau_slow", "mtrnn.residual",
-       "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.cs0_penalty", "mtrnn.validation_fraction",
-       "mtrnn.select_every", "mtrnn.select_recognition_epochs", "mtrnn.body_batch", "mtrnn.body_motions",
+       "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.cs0_penalty",
+       "mtrnn.validation_fraction", "mtrnn.select_every", "mtrnn.select_recognition_epochs", "mtrnn.body_batch", "mtrnn.body_motions",
        "mtrnn.lr", "mtrnn.body_epochs", "mtrnn.recognition_epochs", "mtrnn.pb_lr", "mtrnn.prefix_steps",
        "mtrnn.seed", "babble.select", "babble.select_min_px", "split"]
 CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.checkpoint",

@@ -19,7 +19,7 @@ import torch
 
 from tba import artifacts, cache, recording, tracking
 from tba.artifacts import ArtifactError, load_arrays
-from tba.config import select
+from tba.config import ToolsBody, select
 from tba.model import pb as pb_analysis
 from tba.model import pb_phases, pb_space
 from tba.model.mtrnn import MTRNN
@@ -33,8 +33,8 @@ from tba.validate import validate
 STAGE = "tools"
 VERSION = 2
 FORMAT = "tba.tools"
-KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.tools_body", "mtrnn.lr", "mtrnn.recognition_epochs", "mtrnn.feedback",
-       "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools",
+KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.tools_body", "mtrnn.lr", "mtrnn.recognition_epochs",
+       "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools",
        "mtrnn.recognize_tools", "babble.select", "babble.select_min_px", "split"]
 CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.pb",
         "tba.sim.dataset", "tba.model.pb_phases", "tba.model.pb_space"]
@@ -87,7 +87,8 @@ def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
     artifacts.write_text(st.output("tables", "pb_variance.md"), pb_space.variance_table(pbv, f.tool, f.role))
     recording.predictions(st.output("recordings", "tools.rrd"), model, ex, f.x, f.cs0, cfg.mtrnn.record_sequences,
                           st.run.run_id, f.pb, "tools")
-    tuned = {k: getattr(model, k).detach().numpy() for k in ("W", "b")} if cfg.mtrnn.tools_body == "tuned" else {}
+    tuned = ({k: getattr(model, k).detach().numpy() for k in ("W", "b")}
+             if cfg.mtrnn.tools_body == ToolsBody.tuned else {})
     return {"V": model.V.detach().numpy(), **tuned, "pb": pbv, "cs0": f.cs0.numpy(), "tool": f.tool, "seq": f.seq,
             "role": f.role, "curve_step": np.array([r["step"] for r in f.curve]),
             "curve_loss": np.array([r["loss"] for r in f.curve])}
