@@ -11,6 +11,7 @@ import torch
 
 from tba import artifacts, cache
 from tba.artifacts import ArtifactError
+from tba.model import decomposition, pb_phases, teacher
 from tba.model import pb as pb_analysis
 from tba.recording import entity_rows
 from tba.sim import dataset, physics
@@ -39,6 +40,17 @@ def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tiny_pipelin
     assert list(result.role[result.tool == "L"]) == ["unseen"] * 4
     assert sorted(result.role[result.tool == "T"]) == ["heldout"] + ["train"] * 3
     assert {"pb.train_mse", "pb.heldout_mse", "pb.recognition_mse.unseen"} <= set(m)
+    # what PB is asked to explain, before and after it is fitted: the shares of the trained
+    # tools' feature errors add up, on the 3 motions every trained tool babbled; the after-PB
+    # error is the one of the stored PB and Cs(0), recomputed here
+    for when in ("before", "after"):
+        assert sum(m[f"pb.residual.{when}.{p}_share"] for p in decomposition.PARTS) == pytest.approx(1.0)
+        assert m[f"pb.residual.{when}.motions"] == 3 and 0 <= m[f"pb.residual.{when}.tool_share.T"] <= 1
+    tr = result.role == "train"
+    x = torch.cat([teacher.make(result.body.features.extractor, result.data[t].arrays, result.seq[tr & (result.tool == t)])
+                   for t in ("bare", "I", "T")])
+    res = pb_phases.feature_residuals(cfg, result.model, x, torch.from_numpy(result.cs0[tr]), torch.from_numpy(result.pb[tr]))
+    assert m["pb.residual.after.mse"] == pytest.approx(float((res ** 2).mean()), rel=1e-5)
     figures = {a.path for a in client.list_artifacts(result.run_id, "figures")}
     assert "figures/pb_pca.png" in figures
     text = open(client.download_artifacts(result.run_id, "tables/pb_variance.md")).read()
@@ -204,6 +216,8 @@ def test_a_tuned_tools_phase_fits_the_tools_better_and_stores_the_weights_it_cha
     arrays, _ = artifacts.load_arrays(tuned.path, what="tools result")
     assert not np.array_equal(arrays["W"], learnt) and np.array_equal(tuned.model.W.detach().numpy(), arrays["W"])
     assert body.path.read_bytes() == stored and "W" not in artifacts.load_arrays(frozen.path, what="tools result")[0]
+    # what PB is asked to explain is measured on the body before tuning: the frozen run's numbers
+    assert tuned.metrics["pb.residual.before.mse"] == pytest.approx(frozen.metrics["pb.residual.before.mse"])
     # weights that also learn fit the tools' training sequences better than PB alone
     assert tuned.metrics["pb.train_mse"] < frozen.metrics["pb.train_mse"]
     # a cache hit puts the tuned weights back into the model it hands on

@@ -92,6 +92,9 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     client = mlflow.MlflowClient(store[1]["MLFLOW_TRACKING_URI"])
     from_metrics = nums[nums.source != "tables/pb.csv"]
     assert len(from_metrics) > 100 and set(nums.seed) == set(SEEDS)
+    # what PB is asked to explain, before and after, for all babbling (checked against MLflow below)
+    assert {"residual.before.tool_share", "residual.after.tool_share", "residual.before.tool_share_chance"} <= \
+        set(nums[nums.figure == "fig13"].quantity)
     for row in from_metrics.itertuples():
         assert client.get_run(row.run_id).data.metrics[row.source] == pytest.approx(row.value, rel=1e-12)
     # the summary is the mean over seeds of those numbers, and the claims table names every figure

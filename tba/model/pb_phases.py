@@ -13,7 +13,7 @@ import torch
 
 from tba.config import ConfigError, ToolsBody, ToolsCs0
 from tba.model import fit as fitting
-from tba.model import recognition, teacher
+from tba.model import decomposition, recognition, teacher
 from tba.model.mtrnn import MTRNN
 from tba.sim.dataset import partition
 
@@ -198,3 +198,30 @@ def new_tool_pb(cfg, model: MTRNN, ex, arrays: dict, name: str, seq: np.ndarray,
     r = recognition.recognise(model, x, m.recognition_epochs, m.pb_lr, fitting.training_feedback(m, model.sizes),
                               cs0=fixed, label=f"generate: PB of {name}")
     return r.pb.numpy().mean(0)
+
+
+def feature_residuals(cfg, model: MTRNN, x: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor) -> np.ndarray:
+    """(B, T - 1, F) the image-feature prediction errors of x (B, T, io) in the feedback PB is
+    fitted with: what is left for PB to explain."""
+    with torch.no_grad():
+        pred = model(x, cs0, pb, fitting.training_feedback(cfg.mtrnn, model.sizes))
+    return (pred - x[:, 1:])[..., :model.sizes.features].numpy()
+
+
+def explained(cfg, body: MTRNN, model: MTRNN, f: Fitted) -> dict[str, float]:
+    """pb.residual.before.* and pb.residual.after.*: the split (tba/model/decomposition.py) of
+    the trained tools' training sequences' feature errors, before PB (the body as the body
+    stage left it, PB at zero, Cs(0) recognised as phase 2 shares it) and after (the fitted
+    PB and Cs(0), on the weights phase 2 left)."""
+    m = cfg.mtrnn
+    tr = f.role == "train"
+    zero = torch.zeros(int(tr.sum()), body.sizes.pb)
+    kw = pick(f.plan, tr)
+    cs0 = kw.pop("cs0") if "cs0" in kw else None
+    r = recognition.recognise(body, f.x[tr], m.recognition_epochs, m.pb_lr, fitting.training_feedback(m, body.sizes),
+                              pb=zero, cs0=cs0, label="tools: Cs(0) with no PB", **kw)
+    out = {}
+    for name, res in (("before", feature_residuals(cfg, body, f.x[tr], r.cs0, zero)),
+                      ("after", feature_residuals(cfg, model, f.x[tr], f.cs0[tr], f.pb[tr]))):
+        out.update({f"pb.residual.{name}.{k}": v for k, v in decomposition.shares(res, f.tool[tr], f.seq[tr]).items()})
+    return out

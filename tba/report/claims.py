@@ -34,6 +34,12 @@ METHODS = ("plan", "replan", "paper", "none", "shoot", "shoot10x", "nearest", "o
 REPLAN_GAIN = 0.15  # issue 19: re-planning at least 15 points above the paper's plan, paired p < 0.05
 CHAIN = ("features", "fidelity", "consistency")  # the links of the chain, in pixels (tba/evaluation/chain.py)
 
+# the body's feature errors on the trained tools' training sequences, before and after PB:
+# their shares common to a tool and to a motion, beside the tool share's chance level
+RESIDUAL_SHARES = tuple(f"residual.{w}.{q}" for w in ("before", "after")
+                        for q in ("mse", "tool_share", "tool_share_chance", "motion_share", "rest_share",
+                                  *(f"tool_share.{t}" for t in TRAINED)))
+
 Artifact = Callable[[str, str], Path]  # (run_id, artifact path) -> local file
 
 
@@ -114,6 +120,8 @@ def numbers(sel, artifact: Artifact) -> pd.DataFrame:
                 _metric(rows, e, "silhouette.trained", run, "pb.silhouette.trained")
                 _derived(rows, e, "silhouette.shuffled", run, derived["silhouette.shuffled"], "tables/pb.csv")
                 _metric(rows, e, "same_motion_ratio.trained", run, "pb.same_motion_ratio.trained")
+                for q in RESIDUAL_SHARES:  # what PB is asked to explain (tba/model/decomposition.py)
+                    _metric(rows, e, q, run, f"pb.{q}")
         elif e in ("fig17", "fig18_22"):
             for m in METHODS:
                 for r in (SMALL_R, LARGE_R):

@@ -21,7 +21,10 @@ SECTIONS = [  # (experiments, title, what the paper's figure shows)
     (["fig13", "fig14"], "Figs 13-14: PB space with all babbling vs contact-only babbling",
      "PCA of the trained tools' PB (bare hand, I, T), from all babbling sequences (Fig. 13) and from those in which "
      "hand or tool touched the object (Fig. 14). Silhouette: 1 separated clusters, 0 overlap; the shuffled-tools "
-     "silhouette is its chance level."),
+     "silhouette is its chance level. `residual.before.*` / `.after.*`: the body's error on the trained tools' "
+     "training sequences before PB (PB at zero) and after, split into the share common to a tool, to a motion across "
+     "tools, and the rest (tba/model/decomposition.py); a tool share near its chance level gives PB no tool effect "
+     "to learn."),
     (["fig15_16"], "Figs 15-16: PB of trained and recognised tools",
      "PB of every sequence, trained tools fitted and unseen tools (L, J, Y, C) recognised with the weights fixed, "
      "and the tools' centroids; the paper's variance table beside this project's."),

@@ -5,11 +5,13 @@ and each training sequence's PB vector (and Cs(0) with mtrnn.tools_cs0=learn) on
 training sequences of mtrnn.pb_tools. Phase 3, recognition, with every weight fixed: the
 PB of the trained tools' held-out sequences and of every sequence of mtrnn.recognize_tools.
 Logs the PB space (PCA scatter by tool, centroids, per-tool variance table, silhouette of
-PB by tool on training, held-out and all sequences) and a Rerun recording of predictions.
+PB by tool on training, held-out and all sequences), what PB is asked to explain (the body's
+error split into tool, motion and rest, before and after PB) and a Rerun recording of predictions.
 """
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
@@ -37,7 +39,7 @@ KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.tools_body", 
        "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools",
        "mtrnn.recognize_tools", "babble.select", "babble.select_min_px", "split"]
 CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.pb",
-        "tba.sim.dataset", "tba.model.pb_phases", "tba.model.pb_space"]
+        "tba.sim.dataset", "tba.model.pb_phases", "tba.model.pb_space", "tba.model.decomposition"]
 
 
 @dataclass
@@ -75,10 +77,12 @@ def cache_key(cfg) -> str:
 
 def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
     model, ex = body.model, body.features.extractor
+    frozen = copy.deepcopy(model)  # the body before phase 2 (which tunes W and b with mtrnn.tools_body=tuned)
     f = pb_phases.fit(cfg, model, ex, data, body.features.data)
     pbv = f.pb.numpy()
     metrics = {**pb_space.analyse(pbv, f.tool, f.role, f.seq), **selection_shares(cfg, data)}
     metrics.update(pb_phases.scores(cfg, model, f))
+    metrics.update(pb_phases.explained(cfg, frozen, model, f))
     st.save_metrics(metrics)
     coords, _, explained = pb_analysis.pca(pbv)
     centroids = {t: s["centroid"] for t, s in pb_analysis.per_tool(coords, f.tool).items()}
