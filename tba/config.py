@@ -56,6 +56,11 @@ class ToolsCs0(str, Enum):
     learn = "learn"  # each sequence's own Cs(0), fitted next to its PB
 
 
+class ToolsPb(str, Enum):
+    sequence = "sequence"  # the paper: each training sequence its own PB, self-organising (or not) by tool
+    tool = "tool"  # one PB per trained tool, its sequences share it: PB can carry the tool and nothing else
+
+
 class PlanSpace(str, Enum):
     """What the goal-image planner searches."""
 
@@ -331,6 +336,10 @@ class MTRNNConfig:
     # the body's weights in the tools phase: frozen (the paper), or tuned on the tools'
     # sequences at mtrnn.lr beside PB (measures what PB alone on a frozen body cannot carry)
     tools_body: ToolsBody = ToolsBody.frozen
+    # what one PB vector belongs to in phase 2: each training sequence (the paper), or each
+    # trained tool (beyond the paper: per-sequence PB also stores how each motion went, which
+    # a planner then moves; recognition in phase 3 stays per sequence either way)
+    pb_per: ToolsPb = ToolsPb.sequence
     # the body learns from its own bare-hand babbling (own), so that PB is fitted on motions it
     # never trained on for every tool, the bare hand included; or from the tools' bare-hand set (shared)
     body_motions: BodyMotions = BodyMotions.own

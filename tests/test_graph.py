@@ -19,9 +19,12 @@ from tests.conftest import compose_config
 # (extractor e817f021..., features a7d143d6..., body f3d5b6d2..., tools 8220e95a... before);
 # the defaults' arrays are bit-identical (extractor parameters, W, V, PB, Cs(0) at tiny scale).
 # Then the tools stage's decomposition of what PB explains (tools a1bc5022... before; it only
-# adds metrics: the stored PB, V and Cs(0) are unchanged).
+# adds metrics: the stored PB, V and Cs(0) are unchanged). Then mtrnn.pb_per and the tools
+# stage's forward-model fidelity (body 78c3daa5..., tools 7a4965fd... before: the fit loop
+# learnt to index a shared PB table, the tools stage hashes fidelity.py and the readout; the
+# defaults' W, b, V, PB and Cs(0) are bit-identical at tiny scale and the body at paper scale).
 BEFORE = {"babble": "d55b7969cbf14bb4f4c6", "extractor": "d1638b77001dd8161dfe", "features": "f15b446b8d87d4bfa59d",
-          "body": "78c3daa58cdb7944ad31", "tools": "7a4965fd45f62e47dddd"}
+          "body": "17f13036669c08176aa7", "tools": "de53ca9ed095c4474005"}
 
 
 def test_upstream_keys_are_those_computed_before_the_restructuring():

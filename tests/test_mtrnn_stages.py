@@ -51,6 +51,16 @@ def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tiny_pipelin
                    for t in ("bare", "I", "T")])
     res = pb_phases.feature_residuals(cfg, result.model, x, torch.from_numpy(result.cs0[tr]), torch.from_numpy(result.pb[tr]))
     assert m["pb.residual.after.mse"] == pytest.approx(float((res ** 2).mean()), rel=1e-5)
+    # the forward model at each tool's PB is scored where the object moved as far as a goal's,
+    # beside "it stays", on exactly those recognised rows
+    rec = result.role != "train"
+    px = np.stack([result.data[t].arrays["object_px"][k] for t, k in zip(result.tool[rec], result.seq[rec])])
+    moved = np.linalg.norm(px[:, -1] - px[:, 0], axis=-1)
+    for name, sel in (("unseen", result.role[rec] == "unseen"), ("tool.L", result.tool[rec] == "L")):
+        sel = sel & (moved >= cfg.eval.min_displacement_px)
+        assert m[f"pb.fidelity.{name}.sequences"] == sel.sum() > 0
+        assert m[f"pb.fidelity.{name}.baseline.start_px"] == pytest.approx(float(np.median(moved[sel])))
+        assert np.isfinite(m[f"pb.fidelity.{name}.final_px"])
     figures = {a.path for a in client.list_artifacts(result.run_id, "figures")}
     assert "figures/pb_pca.png" in figures
     text = open(client.download_artifacts(result.run_id, "tables/pb_variance.md")).read()
@@ -223,6 +233,35 @@ def test_a_tuned_tools_phase_fits_the_tools_better_and_stores_the_weights_it_cha
     # a cache hit puts the tuned weights back into the model it hands on
     again = tools_stage.run(c, quiet=True)
     assert again.cache_hit and np.array_equal(again.model.W.detach().numpy(), arrays["W"])
+
+
+def test_pb_per_tool_gives_each_trained_tool_one_pb_and_scores_only_the_recognised_rows(tiny_pipeline):
+    cfg, per_sequence = tiny_pipeline
+    c = cfg.copy()
+    c.mtrnn.pb_per = "tool"
+    r = tools_stage.run(c, quiet=True)
+    assert r.cache_key != per_sequence.cache_key
+    tr = r.role == "train"
+    shared = {t: r.pb[tr & (r.tool == t)] for t in ("bare", "I", "T")}
+    for t, v in shared.items():  # one PB per trained tool, its training rows share it ...
+        assert np.array_equal(v, np.broadcast_to(v[0], v.shape)), t
+    assert len({v[0].tobytes() for v in shared.values()}) == 3  # ... and the tools' differ
+    # recognition stays per sequence: held-out rows get their own PB, not their tool's
+    held = r.role == "heldout"
+    assert not any(np.array_equal(p, shared[t][0]) for p, t in zip(r.pb[held], r.tool[held]))
+    # the training rows separate by construction: no score counts them
+    m = r.metrics
+    assert "pb.silhouette.trained" not in m and "pb.same_motion_ratio.trained" not in m
+    rec = r.role != "train"
+    assert m["pb.silhouette"] == pytest.approx(pb_analysis.silhouette(r.pb[rec], r.tool[rec]))
+    assert m["pb.centroid_distance.L.I"] == pytest.approx(
+        float(np.linalg.norm(r.pb[r.tool == "L"].mean(0) - shared["I"][0])))
+    n_held = int((held & (r.tool == "T")).sum())
+    text = open(mlflow.MlflowClient(tracking_uri=cfg.tracking.uri).download_artifacts(r.run_id, "tables/pb_variance.md")).read()
+    assert f"| T | trained | {n_held} |" in text  # the variance table counts the same rows
+    # a plan (and the forward-model score) starts a trained tool at its one PB, an unseen one at its centroid
+    start = pb_phases.tool_pb(pb_phases.Fitted(None, None, torch.from_numpy(r.pb), r.tool, r.seq, r.role, {}, [])).numpy()
+    assert np.allclose(start[r.tool == "I"], shared["I"][0]) and np.allclose(start[r.tool == "L"], r.pb[r.tool == "L"].mean(0))
 
 
 def test_each_tools_cs0_mode_gives_cs0_as_documented(tiny_pipeline):

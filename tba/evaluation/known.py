@@ -10,6 +10,7 @@ import torch
 
 from tba.evaluation import motions
 from tba.features import extractor as fx
+from tba.model import pb_space
 from tba.model import plan as planner
 
 
@@ -45,9 +46,7 @@ def known(tr, prior_weight: float, recognised: dict) -> Known:
     train, joints, finals = training_rows(tr)
     pb, by_motion = {}, {}
     for t in dict.fromkeys(tr.tool):
-        rows = tr.tool == t
-        trained = rows & (tr.role == "train")
-        use = trained if trained.any() else rows
+        use = pb_space.start_rows(tr.tool, tr.role, t)
         pb[t] = tr.pb[use].mean(0)
         by_motion[t] = {int(k): v for k, v in zip(tr.seq[use], tr.pb[use])}
     pb.update(recognised)

@@ -46,3 +46,31 @@ def fidelity(cfg, model: MTRNN, x: torch.Tensor, train_x: torch.Tensor, cs0_trai
             f"{prefix}.baseline.mean_sequence_final_mse": mean_seq[:, -1].mean().item(),
             f"{prefix}.final_px": err(predicted_px), f"{prefix}.baseline.start_px": err(px[:, 0]),
             f"{prefix}.readout_px": err(readout.predict(reader, x[:, -1, :F].numpy()))}
+
+
+def tool_fidelity(cfg, model: MTRNN, x: torch.Tensor, pb: torch.Tensor, groups: dict[str, np.ndarray], reader,
+                  px: np.ndarray, epochs: int) -> dict[str, float]:
+    """The forward model as planning uses it, on tools' sequences x (B, T, io) no PB was trained
+    on: joints given, features closed loop, each row at its tool's PB (B, pb), Cs(0) recognised
+    from the joints alone; in pixels (the readout of the final predicted features against the
+    true final object px (B, T, 2)), beside "the object stays where it started". Scored, as
+    goals are, on the rows whose object moved at least eval.min_displacement_px: per group
+    (name -> (B,) mask) pb.fidelity.<name>.final_px, .baseline.start_px and .sequences."""
+    moved = np.linalg.norm(px[:, -1] - px[:, 0], axis=-1) >= cfg.eval.min_displacement_px  # (B,)
+    keep = torch.from_numpy(moved)
+    if not moved.any():
+        return {}
+    x, pb, px = x[keep], pb[keep], px[moved]
+    r = recognition.from_motion(model, x, epochs, cfg.mtrnn.pb_lr, pb=pb, label="tools: Cs(0) from the joints")
+    with torch.no_grad():
+        final = model(x, r.cs0, pb, forward_model(model.sizes))[:, -1, :model.sizes.features].numpy()  # (B, F)
+    err = np.linalg.norm(readout.predict(reader, final) - px[:, -1], axis=-1)
+    stays = np.linalg.norm(px[:, 0] - px[:, -1], axis=-1)
+    out = {}
+    for name, sel in groups.items():
+        sel = sel[moved]
+        if sel.any():
+            out.update({f"pb.fidelity.{name}.final_px": float(np.median(err[sel])),
+                        f"pb.fidelity.{name}.baseline.start_px": float(np.median(stays[sel])),
+                        f"pb.fidelity.{name}.sequences": float(sel.sum())})
+    return out

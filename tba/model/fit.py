@@ -52,7 +52,8 @@ def only_training(model: MTRNN, train: list[torch.Tensor]) -> Iterator[None]:
 def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, train: list[torch.Tensor],
         feedback: float | torch.Tensor, epochs: int, lr: float, report: Optional[Callable[[dict], None]] = None,
         report_every: int = 50, steps: Optional[int] = None, label: str = "BPTT",
-        cs0_index: Optional[torch.Tensor] = None, weights: Optional[torch.Tensor] = None,
+        cs0_index: Optional[torch.Tensor] = None, pb_index: Optional[torch.Tensor] = None,
+        weights: Optional[torch.Tensor] = None,
         cs0_penalty: float = 0.0, score: Optional[Callable[[], float]] = None, score_every: int = 0,
         batch: int = 0, seed: int = 0, body_lr: Optional[float] = None) -> list[dict]:
     """Adam on the tensors in `train` (full batch), minimising the (unit-`weights`ed) prediction
@@ -61,7 +62,8 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
     each sequence's answer).
 
     teacher (B, T, io); pb (B, pb) and cs0 (B, slow), or with `cs0_index` (B,) cs0 (M, slow)
-    shared by the rows that index the same entry, are updated in place when listed.
+    shared by the rows that index the same entry (likewise pb (K, pb) with `pb_index`), are
+    updated in place when listed.
     With `score` (lower is better, e.g. a validation error) every `score_every` epochs, the
     tensors end at their best-scoring values (model selection / early stopping). With
     0 < `batch` < B each epoch is one update on `batch` sequences drawn at random (seeded by
@@ -82,11 +84,12 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
         for epoch in range(1, epochs + 1):
             opt.zero_grad(set_to_none=True)
             rows_cs0 = cs0 if cs0_index is None else cs0[cs0_index]  # (B, slow)
+            rows_pb = pb if pb_index is None else pb[pb_index]  # (B, pb)
             if 0 < batch < B:  # (batch,) the sequences of this update
                 pick = torch.randperm(B, generator=draw)[:batch].to(teacher.device)
-                x, rows_cs0, rows_pb = teacher[pick], rows_cs0[pick], pb[pick]
+                x, rows_cs0, rows_pb = teacher[pick], rows_cs0[pick], rows_pb[pick]
             else:
-                x, rows_pb = teacher, pb
+                x = teacher
             loss = prediction_loss(model(x, rows_cs0, rows_pb, feedback, steps), x, weights=weights)
             total = loss + cs0_penalty * (cs0 ** 2).mean() if penalise else loss  # L + lambda |Cs(0)|^2
             total.backward()

@@ -1,6 +1,7 @@
 """The paper's phases 2 and 3 on the tools' babbling (docs/method.md, "PB"): with W and b
 frozen (or, mtrnn.tools_body=tuned, fine-tuned beside PB), learn the PB weights V and each
-training sequence's PB (and Cs(0) where mtrnn.tools_cs0 says so); then, every weight fixed,
+training sequence's PB (or, mtrnn.pb_per=tool, each trained tool's) and Cs(0) where
+mtrnn.tools_cs0 says so; then, every weight fixed,
 recognise the PB (and Cs(0)) of the trained tools' held-out sequences and of every sequence of
 the unseen tools."""
 
@@ -11,9 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from tba.config import ConfigError, ToolsBody, ToolsCs0
+from tba.config import ConfigError, ToolsBody, ToolsCs0, ToolsPb
 from tba.model import fit as fitting
-from tba.model import decomposition, recognition, teacher
+from tba.model import decomposition, fidelity, pb_space, recognition, teacher
 from tba.model.mtrnn import MTRNN
 from tba.sim.dataset import partition
 
@@ -103,18 +104,22 @@ def fit(cfg, model: MTRNN, ex, data: dict, bare_data: dict) -> Fitted:
         cs0_table = torch.zeros(len(ids), model.sizes.slow)
     else:
         cs0_table, index = torch.zeros(int(tr.sum()), model.sizes.slow), None
-    pb_train = torch.zeros(int(tr.sum()), model.sizes.pb)
+    if m.pb_per == ToolsPb.tool:  # (K, pb) one PB per trained tool, its rows index it
+        names, pb_index = np.unique(tool[tr], return_inverse=True)
+        pb_train, pb_index = torch.zeros(len(names), model.sizes.pb), torch.from_numpy(pb_index)
+    else:
+        pb_train, pb_index = torch.zeros(int(tr.sum()), model.sizes.pb), None
     tuned = m.tools_body == ToolsBody.tuned
     curve = fitting.fit(model, x[tr], cs0_table, pb_train,
                         [model.V, pb_train] + ([] if "cs0" in train_plan else [cs0_table])
                         + (model.body_parameters() if tuned else []),
                         fitting.training_feedback(m, model.sizes), m.pb_epochs, m.pb_lr, label="tools: PB",
-                        cs0_index=index, weights=fitting.loss_weights(m, model.sizes),
+                        cs0_index=index, pb_index=pb_index, weights=fitting.loss_weights(m, model.sizes),
                         body_lr=m.lr if tuned else None)
     cs0 = torch.zeros(len(x), model.sizes.slow)
     pbv = torch.zeros(len(x), model.sizes.pb)
     cs0[tr] = (cs0_table if index is None else cs0_table[index]).detach()
-    pbv[tr] = pb_train.detach()
+    pbv[tr] = (pb_train if pb_index is None else pb_train[pb_index]).detach()
     # phase 3: recognition, every weight fixed. Held-out sequences of the trained tools
     # share Cs(0) by motion among themselves (shared); an unseen tool's sequence takes its
     # motion's Cs(0) from the trained tools where they have one
@@ -225,3 +230,25 @@ def explained(cfg, body: MTRNN, model: MTRNN, f: Fitted) -> dict[str, float]:
                       ("after", feature_residuals(cfg, model, f.x[tr], f.cs0[tr], f.pb[tr]))):
         out.update({f"pb.residual.{name}.{k}": v for k, v in decomposition.shares(res, f.tool[tr], f.seq[tr]).items()})
     return out
+
+
+def tool_pb(f: Fitted) -> torch.Tensor:
+    """(N, pb) the PB each row's tool starts a plan from (tba/evaluation/known.py): a trained
+    tool's training centroid, an unseen tool's recognised centroid."""
+    out = torch.empty_like(f.pb)
+    for t in dict.fromkeys(f.tool):
+        out[torch.from_numpy(f.tool == t)] = f.pb[torch.from_numpy(pb_space.start_rows(f.tool, f.role, t))].mean(0)
+    return out
+
+
+def forward_fidelity(cfg, model: MTRNN, f: Fitted, data: dict, reader) -> dict[str, float]:
+    """pb.fidelity.*: where the forward model, at its tool's PB, puts the object at the end of
+    the trained tools' held-out sequences and of the unseen tools' (tba/model/fidelity.py), per
+    role and per tool: the babbling's own check of the evaluation's fidelity link, on data no
+    goal set shares."""
+    rec = f.role != "train"
+    px = np.stack([data[t].arrays["object_px"][s] for t, s in zip(f.tool[rec], f.seq[rec])])  # (B, T, 2)
+    tool, role = f.tool[rec], f.role[rec]
+    groups = {"heldout": role == "heldout", "unseen": role == "unseen", **{f"tool.{t}": tool == t for t in dict.fromkeys(tool)}}
+    return fidelity.tool_fidelity(cfg, model, f.x[torch.from_numpy(rec)], tool_pb(f)[torch.from_numpy(rec)], groups,
+                                  reader, px, cfg.mtrnn.recognition_epochs)

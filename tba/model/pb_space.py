@@ -14,12 +14,22 @@ from tba.model import pb as pb_analysis
 ROLES = ("train", "heldout", "unseen")  # PB trained; recognised on a trained tool's held-out sequence; unseen tool
 
 
-def analyse(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray, seq: np.ndarray) -> dict:
+def scored_rows(role: np.ndarray, per_tool: bool) -> np.ndarray:
+    """(N,) the rows the PB space is scored on: all, or with one PB per trained tool
+    (mtrnn.pb_per=tool, which separates the training rows by construction) the recognised ones."""
+    return role != "train" if per_tool else np.ones(len(role), bool)
+
+
+def analyse(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray, seq: np.ndarray,
+            per_tool: bool = False) -> dict:
     """Silhouette of PB by tool over all sequences and per role; the same-motion PB distance
     between tools against the distance between motions; per-tool variance; the unseen
-    tools' centroids' distances to the trained tools'."""
-    m = {"pb.silhouette": pb_analysis.silhouette(pb_values, tool)}
-    for r in ("train", "heldout"):
+    tools' centroids' distances to the trained tools'. With `per_tool` (mtrnn.pb_per=tool)
+    the training rows share their tool's PB, which separates them by construction: they are
+    left out of the silhouettes, distances and variances: only recognised rows are scored."""
+    scored = scored_rows(role, per_tool)
+    m = {"pb.silhouette": pb_analysis.silhouette(pb_values[scored], tool[scored])}
+    for r in ("heldout",) if per_tool else ("train", "heldout"):
         sel = role == r
         name = "trained" if r == "train" else r
         if len(set(tool[sel])) > 1:
@@ -27,14 +37,25 @@ def analyse(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray, seq: np.n
             same, between = pb_analysis.motion_distances(pb_values[sel], tool[sel], seq[sel])
             m[f"pb.same_motion_distance.{name}"], m[f"pb.between_motion_distance.{name}"] = same, between
             m[f"pb.same_motion_ratio.{name}"] = same / between
-    stats = pb_analysis.per_tool(pb_values, tool)
+    stats = pb_analysis.per_tool(pb_values[scored], tool[scored])
     for t, s in stats.items():
         m[f"pb.variance.{t}"] = s["variance"]
     trained = [t for t in stats if (role[tool == t] != "unseen").all()]
+    # a trained tool's centre: its centroid, or with per_tool the one PB its training rows share
+    centre = {t: pb_values[(tool == t) & (role == "train")].mean(0) if per_tool else stats[t]["centroid"]
+              for t in trained}
     for u in (t for t in stats if t not in trained):
         for t in trained:
-            m[f"pb.centroid_distance.{u}.{t}"] = float(np.linalg.norm(stats[u]["centroid"] - stats[t]["centroid"]))
+            m[f"pb.centroid_distance.{u}.{t}"] = float(np.linalg.norm(stats[u]["centroid"] - centre[t]))
     return {k: v for k, v in m.items() if np.isfinite(v)}
+
+
+def start_rows(tool: np.ndarray, role: np.ndarray, name: str) -> np.ndarray:
+    """(N,) the rows whose PB a plan for tool `name` starts from (their centroid): a trained
+    tool's training rows, an unseen tool's recognised ones."""
+    rows = tool == name
+    trained = rows & (role == "train")
+    return trained if trained.any() else rows
 
 
 def scatter_figure(path: Path, coords: np.ndarray, tools: np.ndarray, role: np.ndarray,
@@ -73,8 +94,10 @@ def pb_table(arrays: dict):
     return table
 
 
-def variance_table(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray) -> str:
-    stats = pb_analysis.per_tool(pb_values, tool)
+def variance_table(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray, per_tool: bool = False) -> str:
+    """Each tool's PB count, variance and centroid, over the rows `analyse` scores."""
+    scored = scored_rows(role, per_tool)
+    stats = pb_analysis.per_tool(pb_values[scored], tool[scored])
     lines = ["| tool | how | sequences | PB variance | centroid |", "|---|---|---|---|---|"]
     for t, s in stats.items():
         how = "recognised" if (role[tool == t] == "unseen").all() else "trained"

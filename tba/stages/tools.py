@@ -21,7 +21,7 @@ import torch
 
 from tba import artifacts, cache, recording, tracking
 from tba.artifacts import ArtifactError, load_arrays
-from tba.config import ToolsBody, select
+from tba.config import ToolsBody, ToolsPb, select
 from tba.model import pb as pb_analysis
 from tba.model import pb_phases, pb_space
 from tba.model.mtrnn import MTRNN
@@ -29,17 +29,19 @@ from tba.sim import dataset
 from tba.stages import babble as babble_stage
 from tba.stages import body as body_stage
 from tba.stages import data as datasets
+from tba.stages import features as features_stage
 from tba.stages import graph, runner
 from tba.validate import validate
 
 STAGE = "tools"
 VERSION = 2
 FORMAT = "tba.tools"
-KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.tools_body", "mtrnn.lr", "mtrnn.recognition_epochs",
+KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.tools_body", "mtrnn.pb_per", "mtrnn.lr", "mtrnn.recognition_epochs",
        "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools",
        "mtrnn.recognize_tools", "babble.select", "babble.select_min_px", "split"]
 CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.pb",
-        "tba.sim.dataset", "tba.model.pb_phases", "tba.model.pb_space", "tba.model.decomposition"]
+        "tba.sim.dataset", "tba.model.pb_phases", "tba.model.pb_space", "tba.model.decomposition",
+        "tba.model.fidelity", "tba.features.readout"]
 
 
 @dataclass
@@ -80,15 +82,18 @@ def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
     frozen = copy.deepcopy(model)  # the body before phase 2 (which tunes W and b with mtrnn.tools_body=tuned)
     f = pb_phases.fit(cfg, model, ex, data, body.features.data)
     pbv = f.pb.numpy()
-    metrics = {**pb_space.analyse(pbv, f.tool, f.role, f.seq), **selection_shares(cfg, data)}
+    per_tool = cfg.mtrnn.pb_per == ToolsPb.tool
+    metrics = {**pb_space.analyse(pbv, f.tool, f.role, f.seq, per_tool),
+               **selection_shares(cfg, data)}
     metrics.update(pb_phases.scores(cfg, model, f))
     metrics.update(pb_phases.explained(cfg, frozen, model, f))
+    metrics.update(pb_phases.forward_fidelity(cfg, model, f, data, features_stage.pixel_readout(cfg, body.features)[0]))
     st.save_metrics(metrics)
     coords, _, explained = pb_analysis.pca(pbv)
     centroids = {t: s["centroid"] for t, s in pb_analysis.per_tool(coords, f.tool).items()}
     pb_space.scatter_figure(st.output("figures", "pb_pca.png"), coords, f.tool, f.role, centroids,
                             f"PB space (PCA {100 * explained.sum():.0f} % of variance), select={cfg.babble.select.value}")
-    artifacts.write_text(st.output("tables", "pb_variance.md"), pb_space.variance_table(pbv, f.tool, f.role))
+    artifacts.write_text(st.output("tables", "pb_variance.md"), pb_space.variance_table(pbv, f.tool, f.role, per_tool))
     recording.predictions(st.output("recordings", "tools.rrd"), model, ex, f.x, f.cs0, cfg.mtrnn.record_sequences,
                           st.run.run_id, f.pb, "tools")
     tuned = ({k: getattr(model, k).detach().numpy() for k in ("W", "b")}
@@ -149,9 +154,14 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> ToolsResult:
     if not quiet:
         m = st.metrics
         print(runner.summary(st, f"tools: PB of {', '.join(trained)} trained, {', '.join(unseen) or 'none'} recognised; "
-                                 f"PB silhouette by tool {m['pb.silhouette']:.3f} (trained sequences "
+                                 f"PB silhouette by tool {m.get('pb.silhouette', float('nan')):.3f} (trained sequences "
                                  f"{m.get('pb.silhouette.trained', float('nan')):.3f}, held out "
                                  f"{m.get('pb.silhouette.heldout', float('nan')):.3f})\n"
-                                 + pb_space.variance_table(result.pb, result.tool, result.role).rstrip(),
+                                 + pb_space.variance_table(result.pb, result.tool, result.role,
+                                                           cfg.mtrnn.pb_per == ToolsPb.tool).rstrip()
+                                 + "\nforward model at the tool's PB, final object where it moved (object stays): "
+                                 + ", ".join(f"{r} {m[f'pb.fidelity.{r}.final_px']:.2f} px "
+                                             f"({m[f'pb.fidelity.{r}.baseline.start_px']:.2f})"
+                                             for r in ("heldout", "unseen") if f"pb.fidelity.{r}.final_px" in m),
                              {"PB values": st.main, "figure": st.outputs / "figures" / "pb_pca.png"}))
     return result
