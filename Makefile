@@ -16,7 +16,7 @@ WORKERS ?= 2
 PYTEST  := OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(if $(filter-out 0,$(WORKERS)),-n $(WORKERS) --dist loadfile)
 
 test: $(STAMP)
-	$(PYTEST)
+	$(PYTEST) --durations=15
 
 test-slow: $(STAMP)
 	$(PYTEST) -m slow

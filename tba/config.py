@@ -343,6 +343,10 @@ class MTRNNConfig:
     # the body learns from its own bare-hand babbling (own), so that PB is fitted on motions it
     # never trained on for every tool, the bare hand included; or from the tools' bare-hand set (shared)
     body_motions: BodyMotions = BodyMotions.own
+    # which of its bare-hand sequences the body learns from: all of them, so that the paper's
+    # Fig. 13 / 14 contrast (babble.select) changes only what PB is fitted on and both
+    # conditions share one body; contact: the body learns from the purposeful ones too
+    body_select: Select = Select.all
     # how many bare-hand sequences the body babbles and learns from (body_motions=own), shared
     # evenly among the initial poses; null: babble.sequences_per_pose per pose (paper: 150)
     body_sequences: Optional[int] = None
@@ -449,6 +453,8 @@ class EvalConfig:
                                                         "replay"])
     oracle_candidates: int = 16  # simulator oracle: babbling-style motions tried in the simulator per goal
     oracle_goals_per_tool: int = 5  # ... on this many goals of each tool (the first ones)
+    outcome_candidates: int = 256  # methods outcome, outcome_px: babbling-style motions per goal (assumed)
+    outcome_trees: int = 300  # ... and the trees of their outcome model (tba/model/outcome.py; assumed)
     example_goals: int = 3  # goals per tool in the filmstrips, the trajectory figure and the recording
 
 

@@ -87,3 +87,6 @@ def test_the_pb_selection_sweep_runs_the_tools_stage_once_per_condition(tmp_path
     tools_runs = [r for r in runs if r.data.tags.get("tba.stage") == "tools" and "tba.multirun" not in r.data.tags]
     assert sorted(r.data.params["babble.select"] for r in tools_runs) == ["all", "contact"]
     assert all(r.info.status == "FINISHED" and "pb.silhouette" in r.data.metrics for r in tools_runs)
+    # both conditions bend one body (mtrnn.body_select=all): it is trained once
+    bodies = [r for r in runs if r.data.tags.get("tba.stage") == "body" and r.data.tags.get("tba.cache_hit") == "false"]
+    assert len(bodies) == 1

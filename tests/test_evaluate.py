@@ -31,7 +31,8 @@ def evaluated(tiny_pipeline):
     cfg.stage = "evaluate"
     cfg.eval.tools = TOOLS
     cfg.plan.space = "motion"  # both planners: the motion planner as `plan`, the paper's as `paper`
-    cfg.eval.methods = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay"]
+    cfg.eval.methods = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay", "outcome",
+                        "outcome_px"]
     st = evaluate_stage.run(cfg, quiet=True)
     return cfg, st
 
@@ -47,7 +48,7 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     run = client.get_run(st.run.run_id)
     assert run.info.status == "FINISHED"
     m = run.data.metrics
-    names = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"]
+    names = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle", "outcome", "outcome_px"]
     for tool in TOOLS + ["all"]:
         for method in names:
             p = scoring.metric_prefix(method)
@@ -64,6 +65,8 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     assert m["eval.success.all.r2.cluster_lo"] <= m["eval.success.all.r2"] <= m["eval.success.all.r2.cluster_hi"]
     assert "eval.compare.shoot.all.r2.p_rows" in m
     assert m["eval.cost.plan.rollout_steps_per_goal"] > 0 and m["eval.cost.none.rollout_steps_per_goal"] == 0
+    assert m["eval.cost.outcome.rollout_steps_per_goal"] == 0  # its model is the outcome model, not the MTRNN
+    assert run.data.tags["tba.method.outcome_px"] == "model,labels" and run.data.tags["tba.method.outcome"] == "model"
     # shooting at 1x spends the planner's rollout-steps, at 10x ten times as many (to a candidate)
     steps = cfg.babble.samples - 1
     assert abs(m["eval.cost.shoot.rollout_steps_per_goal"] - m["eval.cost.plan.rollout_steps_per_goal"]) < steps
@@ -81,7 +84,8 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
 def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
     cfg, st = evaluated
     table, m = _table(cfg, st), st.metrics
-    assert set(table.method) == {"plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle"}
+    assert set(table.method) == {"plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle", "outcome",
+                                 "outcome_px"}
     z = 1.959964  # the normal's 97.5 % point
     for (method, tool), g in table.groupby(["method", "tool"]):
         k = f"{scoring.metric_prefix(method)}.success.{tool}.r2"

@@ -137,9 +137,11 @@ def test_a_cache_hit_redoes_no_work_and_babbles_nothing(tiny_pipeline, monkeypat
     assert {a.path for a in client.list_artifacts(again.run_id, "figures")} == {"figures/pb_pca.png"}
 
 
-@pytest.mark.parametrize("select,body_motions", [("all", "shared"), ("contact", "shared"), ("contact", "own")])
-def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, select, body_motions):
+@pytest.mark.parametrize("select,body_motions,body_select", [("all", "shared", "all"), ("contact", "shared", "all"),
+                                                             ("contact", "own", "contact")])
+def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, select, body_motions, body_select):
     cfg = make_cfg("stage=tools", f"babble.select={select}", f"mtrnn.body_motions={body_motions}",
+                   f"mtrnn.body_select={body_select}",
                    "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]", "babble.sequences_per_pose=8",
                    "split.heldout_fraction=0.3", "mtrnn.pb_epochs=5", "mtrnn.body_epochs=5",
                    "mtrnn.recognition_epochs=5", "features.adam.epochs=1")
@@ -163,9 +165,13 @@ def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg
         trained = set().union(*(tr for tr, _ in stages.values()))
         held = set().union(*(he for _, he in stages.values()))
         assert trained and held and not trained & held, (t, stages)
-    if select == "contact":
-        kept = set(dataset.selected(body.data.arrays, cfg.babble))
-        assert set(body.train) | set(body.heldout) <= kept
+    # the body learns within its own selection (mtrnn.body_select), whatever PB is fitted on
+    kept = set(dataset.selected(body.data.arrays, body_stage.selection(cfg)))
+    learnt = set(body.train) | set(body.heldout)
+    assert learnt <= kept
+    # with contact-only PB and body_select=all the body learns from motions PB never sees
+    dropped = set(range(len(body.data.arrays["joints"]))) - set(dataset.selected(body.data.arrays, cfg.babble))
+    assert bool(learnt & dropped) == (select == "contact" and body_select == "all")
 
 
 def test_cache_keys_keep_the_order_of_tools_and_a_hit_checks_what_it_holds(tiny_pipeline, make_cfg):
@@ -205,10 +211,12 @@ def test_a_change_in_the_code_that_computes_a_stage_changes_its_key(make_cfg, mo
 
 def test_the_body_key_is_built_from_what_determines_the_body_only(make_cfg):
     base = body_stage.cache_key(make_cfg("stage=tools"))
-    for later in ("mtrnn.pb_epochs=7", "mtrnn.recognize_tools=[L]", "mtrnn.tools_cs0=learn", "tracking.record_sequences=1",
-                  "features.eval_tools=[C]", "mtrnn.record_sequences=0", "babble.workers=2"):
+    # babble.select is the Fig. 13 / 14 condition PB is fitted in: both conditions share one body
+    for later in ("babble.select=contact", "mtrnn.pb_epochs=7", "mtrnn.recognize_tools=[L]", "mtrnn.tools_cs0=learn",
+                  "tracking.record_sequences=1", "features.eval_tools=[C]", "mtrnn.record_sequences=0",
+                  "babble.workers=2"):
         assert body_stage.cache_key(make_cfg("stage=tools", later)) == base, later
-    for own in ("mtrnn.fast=7", "split.seed=3", "babble.select=contact", "seed=1", "features.adam.epochs=4",
+    for own in ("mtrnn.fast=7", "split.seed=3", "mtrnn.body_select=contact", "seed=1", "features.adam.epochs=4",
                 "mtrnn.joint_weight=2", "mtrnn.feedback_features=0.5", "mtrnn.body_sequences=8", "mtrnn.body_batch=2",
                 "mtrnn.select_every=10"):
         assert body_stage.cache_key(make_cfg("stage=tools", own)) != base, own

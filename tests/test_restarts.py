@@ -15,7 +15,8 @@ def _known() -> generate.Known:
     final = np.arange(7, dtype=np.float32)[:, None] * np.ones((1, 4), np.float32)  # row i's features: i
     cs0 = np.stack([np.full(2, m, np.float32) for m in motion])  # one Cs(0) per motion
     pb_T = {0: np.array([0.1, 0.0]), 1: np.array([0.2, 0.0]), 3: np.array([0.4, 0.0])}
-    return generate.Known(first_joints=np.zeros((7, 3)), final_features=final, joints=np.zeros((7, 5, 3)), cs0=cs0,
+    return generate.Known(first_joints=np.zeros((7, 3)), final_features=final, first_features=0 * final,
+                          row_pb=np.zeros((7, 2)), joints=np.zeros((7, 5, 3)), cs0=cs0,
                           motion=motion, pb={"T": np.array([9.0, 9.0])}, pb_by_motion={"T": pb_T},
                           prior=planner.Prior.of(torch.zeros(7, 2), torch.zeros(7, 2), 0.0))
 

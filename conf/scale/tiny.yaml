@@ -30,4 +30,6 @@ eval:
   goals_per_tool: 3
   oracle_candidates: 4
   oracle_goals_per_tool: 2
+  outcome_candidates: 8
+  outcome_trees: 10
   example_goals: 1

@@ -18,6 +18,8 @@ from tba.model import plan as planner
 class Known:
     first_joints: np.ndarray  # (M, J) start pose of each training row
     final_features: np.ndarray  # (M, F) its last frame's features
+    first_features: np.ndarray  # (M, F) its first frame's
+    row_pb: np.ndarray  # (M, pb) the PB it was fitted with
     joints: np.ndarray  # (M, T, J) its recorded joints (rad)
     cs0: np.ndarray  # (M, slow)
     motion: np.ndarray  # (M,) its motion (babbling index: rows of several tools share one)
@@ -31,19 +33,20 @@ def joint_range(cfg) -> np.ndarray:
     return np.array([list(j.range) for j in cfg.scene.arm.joints if j.moving], np.float32)
 
 
-def training_rows(tr) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(row indices, recorded joints (M, T, J), final frames (M, H, W)) of the PB training rows
-    of a tools result `tr`."""
+def training_rows(tr) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(row indices, recorded joints (M, T, J), final frames (M, H, W), first frames (M, H, W))
+    of the PB training rows of a tools result `tr`."""
     train = np.flatnonzero(tr.role == "train")
     pick = lambda k, i: tr.data[str(tr.tool[i])].arrays[k][int(tr.seq[i])]  # noqa: E731
-    return train, np.stack([pick("joints", i) for i in train]), np.stack([pick("images", i)[-1] for i in train])
+    frames = lambda t: np.stack([pick("images", i)[t] for i in train])  # noqa: E731
+    return train, np.stack([pick("joints", i) for i in train]), frames(-1), frames(0)
 
 
 def known(tr, prior_weight: float, recognised: dict) -> Known:
     """What a tools result `tr` knows. A trained tool starts from its PB training centroid, an
     unseen one from its recognised centroid, a tool the tools stage never saw from
     `recognised[tool]` (tba.model.recognition.tool_pb)."""
-    train, joints, finals = training_rows(tr)
+    train, joints, finals, firsts = training_rows(tr)
     pb, by_motion = {}, {}
     for t in dict.fromkeys(tr.tool):
         use = pb_space.start_rows(tr.tool, tr.role, t)
@@ -52,8 +55,9 @@ def known(tr, prior_weight: float, recognised: dict) -> Known:
     pb.update(recognised)
     prior = planner.Prior.of(torch.from_numpy(tr.cs0[train]).float(), torch.from_numpy(tr.pb[train]).float(),
                              prior_weight)
-    return Known(joints[:, 0], fx.extract(tr.body.features.extractor, finals), joints, tr.cs0[train], tr.seq[train],
-                 pb, by_motion, prior)
+    ex = tr.body.features.extractor
+    return Known(joints[:, 0], fx.extract(ex, finals), fx.extract(ex, firsts), tr.pb[train], joints, tr.cs0[train],
+                 tr.seq[train], pb, by_motion, prior)
 
 
 def nearest_training(kn: Known, goal_f: np.ndarray, start_joints: np.ndarray, k: int = 1) -> np.ndarray:

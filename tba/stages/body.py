@@ -2,7 +2,7 @@
 
 Runs or reuses the features stage and the body's bare-hand babbling (its own motions with
 mtrnn.body_motions=own, which no tool's data set shares), and trains W, b and every training
-sequence's Cs(0) by BPTT on the training sequences of the one split (within babble.select).
+sequence's Cs(0) by BPTT on the training sequences of the one split (within mtrnn.body_select).
 Held-out scores (tba/model/fidelity.py): the closed loop after a prefix of
 mtrnn.prefix_steps steps (`body.heldout_mse`) beside holding the prefix's last frame, and the
 forward model on held-out motions, joints given, in feature error and pixels.
@@ -72,8 +72,25 @@ def upstream(cfg) -> list[tuple[str, str]]:
     return [("features", features_stage.cache_key(cfg)), ("bare", babble_stage.cache_key(data_cfg(cfg)))]
 
 
+def selection(cfg):
+    """The babbling selection the body learns within: babble's, with mtrnn.body_select's rule."""
+    def make():
+        b = cfg.babble.copy()
+        b.select = cfg.mtrnn.body_select
+        return b
+
+    return graph.memo("body_selection", cfg, make)
+
+
 def cache_key(cfg) -> str:
-    return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, VERSION, select(cfg, KEY), upstream(cfg), CODE))
+    def compute():
+        payload = select(cfg, KEY)
+        # the selection the body learns within stands where babble.select stood before
+        # mtrnn.body_select existed: bodies made then keep their keys
+        payload["babble"]["select"] = selection(cfg).select
+        return cache.key(STAGE, VERSION, payload, upstream(cfg), CODE)
+
+    return graph.memo(STAGE, cfg, compute)
 
 
 def validation_split(train: np.ndarray, fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -86,10 +103,10 @@ def validation_split(train: np.ndarray, fraction: float, seed: int) -> tuple[np.
 
 def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor, np.ndarray, np.ndarray, list]:
     m, ex = cfg.mtrnn, feat.extractor
-    train, held = partition(bare, cfg.split, cfg.babble)
+    train, held = partition(bare, cfg.split, selection(cfg))
     train, aside = validation_split(train, m.validation_fraction if m.select_every else 0.0, m.seed)
     if len(train) < 1 or len(held) < 1:
-        raise ConfigError(f"babble.select={cfg.babble.select.value} leaves {len(train)} training and {len(held)} "
+        raise ConfigError(f"mtrnn.body_select={m.body_select.value} leaves {len(train)} training and {len(held)} "
                           f"held-out bare-hand sequences: babble more (babble.sequences_per_pose)")
     train_x, held_x = teacher.make(ex, bare, train), teacher.make(ex, bare, held)
     torch.manual_seed(m.seed)

@@ -11,6 +11,7 @@ the tool's first initial pose, and writes it (tables/planned_motion.csv).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
@@ -30,6 +31,7 @@ from tba.sim import babble as sim_babble
 from tba.sim import execute, goals
 from tba.stages import babble as babble_stage
 from tba.stages import data as datasets
+from tba.stages import features as features_stage
 from tba.stages import graph, runner
 from tba.stages import tools as tools_stage
 from tba.validate import validate
@@ -101,7 +103,9 @@ def _goals(tc, ti: int, tr, parent: Optional[str]) -> tuple[methods_.Goals, dict
 
 
 def _generate(cfg, tr, kn: known_.Known, methods: list, pool_for, parent: Optional[str]) -> tuple[dict, dict, dict]:
-    ctx = methods_.Context(cfg, tr.model, kn, plan_method.rollout_steps(cfg), pool_for, tr.body.features.extractor)
+    readout = functools.cache(lambda: features_stage.pixel_readout(cfg, tr.body.features))
+    ctx = methods_.Context(cfg, tr.model, kn, plan_method.rollout_steps(cfg), pool_for, tr.body.features.extractor,
+                           readout)
     rows: dict[str, list] = {}
     metrics, gcfgs = {}, {}
     for ti, (t, tc) in enumerate(tool_cfgs(cfg).items()):

@@ -34,11 +34,14 @@ class Method:
     uses_model: bool = True  # the learned body model (and so the extractor, the body and the planner settings)
     uses_simulator: bool = False  # tries motions in the simulator itself before it proposes one
     uses_goal_motion: bool = False  # reads the goal episode's own recorded motion
+    # reads the object's pixel through the pixel readout, which learnt it from the training
+    # frames' recorded object positions (labels no other learned part sees)
+    uses_labels: bool = False
     pattern: Optional[str] = None  # names it answers to (a regular expression); None: `name` alone
 
     def flags(self) -> str:
         used = [k for k, v in (("model", self.uses_model), ("simulator", self.uses_simulator),
-                               ("goal_motion", self.uses_goal_motion)) if v]
+                               ("goal_motion", self.uses_goal_motion), ("labels", self.uses_labels)) if v]
         return ",".join(used) or "nothing"
 
 
@@ -70,6 +73,9 @@ class Context:
     plan_steps: int  # the planner's rollout-steps per goal: random shooting's budget unit
     pool: Callable[[int], object]  # pool(jobs): the simulator's worker pool (tba.sim.execute.pool_on_demand)
     extractor: object = None  # the feature extractor (tba.features.extractor), for methods that look again
+    # readout(): (the pixel readout of the extractor's features, the object's usual place),
+    # fitted on first use (tba/features/readout.py)
+    readout: Optional[Callable[[], tuple]] = None
 
 
 def device() -> torch.device:
