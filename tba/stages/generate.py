@@ -72,7 +72,7 @@ def goal_cfg(cfg, arrays: dict):
 def cache_key(cfg) -> str:
     def compute():
         data = [(t, babble_stage.cache_key(goals.goal_config(c, 1))) for t, c in tool_cfgs(cfg).items()]
-        code = CODE + sorted({methods_.source_module(m) for m in methods_.selected(cfg)})
+        code = CODE + sorted({c for m in methods_.selected(cfg) for c in methods_.source_modules(m)})
         return cache.key(STAGE, VERSION, select(cfg, KEY), [("tools", tools_stage.cache_key(cfg))] + data, code)
 
     return graph.memo(STAGE, cfg, compute)

@@ -55,4 +55,5 @@ def propose_px(ctx: Context, g: Goals, name: str) -> dict:
     return propose(ctx, g, name, by_px=True)
 
 
-METHOD = Method("outcome", propose)
+CODE = ("tba.model.outcome", "tba.features.readout")
+METHOD = Method("outcome", propose, code=CODE)
