@@ -167,14 +167,15 @@ def compact_table(cfg, metrics: dict, methods_shown: list[str]) -> str:
     """What evaluate prints: per tool, the % of goals within each headline radius per method
     ("12/37": 12 % within 2 px, 37 % within 4 px), narrow enough for an 80-100 column log."""
     radii = [stats.radius_name(r) for r in cfg.eval.headline_radii]
-    width = max(5, *(len(m) for m in methods_shown), 3 * len(radii) + len(radii) - 1)
+    # each column as wide as its name or its widest cell ("100/100"), so ten methods still fit
+    width = {m: max(len(m), 3 * len(radii) + len(radii) - 1) for m in methods_shown}
 
     def cell(m: str, tool: str) -> str:
         got = [metrics.get(f"{metric_prefix(m)}.success.{tool}.{r}") for r in radii]
         return "/".join("-" if v is None else f"{100 * v:.0f}" for v in got)
 
-    lines = [f"{'tool':<5} {'goals':>5}  " + " ".join(f"{m:>{width}}" for m in methods_shown)]
+    lines = [f"{'tool':<5} {'goals':>5}  " + " ".join(f"{m:>{width[m]}}" for m in methods_shown)]
     for tool in [*cfg.eval.tools, "all"]:
         lines.append(f"{tool:<5} {int(metrics[f'eval.goals.{tool}']):>5}  "
-                     + " ".join(f"{cell(m, tool):>{width}}" for m in methods_shown))
+                     + " ".join(f"{cell(m, tool):>{width[m]}}" for m in methods_shown))
     return "\n".join(lines) + "\n"
