@@ -3,7 +3,7 @@
 Runs or reuses the features stage and the body's bare-hand babbling (its own motions with
 mtrnn.body_motions=own, which no tool's data set shares), and trains W, b and every training
 sequence's Cs(0) by BPTT on the training sequences of the one split (within mtrnn.body_select).
-Held-out scores (tba/model/fidelity.py): the closed loop after a prefix of
+Held-out scores (tba/model/body_scores.py): the closed loop after a prefix of
 mtrnn.prefix_steps steps (`body.heldout_mse`) beside holding the prefix's last frame, and the
 forward model on held-out motions, joints given, in feature error and pixels.
 """
@@ -18,8 +18,8 @@ import torch
 
 from tba import cache, figures, recording, tracking
 from tba.config import BodyMotions, ConfigError, Motions, select
-from tba.model import checkpoint, fidelity, fit, recognition, teacher
-from tba.model.mtrnn import MTRNN, Sizes, forward_model
+from tba.model import body_scores, checkpoint, fit, recognition, teacher
+from tba.model.mtrnn import MTRNN, Sizes
 from tba.sim.dataset import partition, split_sequences
 from tba.stages import babble as babble_stage
 from tba.stages import data as datasets
@@ -125,35 +125,18 @@ def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor
                     m.body_epochs, m.lr, label="body", weights=fit.loss_weights(m, s), cs0_penalty=m.cs0_penalty,
                     score=score, score_every=m.select_every, batch=m.body_batch, seed=m.seed)
     cs0 = cs0.detach()
-    full = recognition.recognise(model, held_x, m.recognition_epochs, m.pb_lr, feedback, with_pb=False,
-                                 label="recognition (held out)")
-    honest, _ = recognition.prefix_scores(model, held_x, m.recognition_epochs, m.pb_lr, feedback,
-                                          m.prefix_steps, with_pb=False)
     reader, _ = features_stage.pixel_readout(cfg, feat)
-    scored = [r for r in curve if "score" in r]
-    metrics = {
-        "body.heldout_mse": honest,
-        **fidelity.baselines(held_x, train_x, m.prefix_steps),
-        **fidelity.fidelity(cfg, model, held_x, train_x, cs0, reader, bare["object_px"][held], "body.fidelity",
-                   m.recognition_epochs),
-        "body.heldout_mse.full_fit_open_loop": fit.mse(model, held_x, full.cs0, zero(len(held_x)), 0.0),
-        "body.heldout_mse.full_fit_closed_loop": fit.mse(model, held_x, full.cs0, zero(len(held_x)), 1.0),
-        "body.train_mse": fit.mse(model, train_x, cs0, zero(len(train_x)), feedback),
-        "body.train_mse.open_loop": fit.mse(model, train_x, cs0, zero(len(train_x)), 0.0),
-        "body.train_mse.closed_loop": fit.mse(model, train_x, cs0, zero(len(train_x)), 1.0),
-        "body.train_mse.forward_model": fit.mse(model, train_x, cs0, zero(len(train_x)), forward_model(s)),
-        "body.train_seconds": curve[-1]["seconds"],
-        "body.sequences.train": float(len(train)),
-        "body.sequences.validation": float(len(aside)),
-        "body.sequences.heldout": float(len(held)),
-    }
-    if scored:
-        best = min(scored, key=lambda r: r["score"])
+    metrics, full_cs0 = body_scores.scores(cfg, model, train_x, held_x, cs0, feedback, reader,
+                                            bare["object_px"][held])
+    metrics.update({"body.train_seconds": curve[-1]["seconds"], "body.sequences.train": float(len(train)),
+                    "body.sequences.validation": float(len(aside)), "body.sequences.heldout": float(len(held))})
+    best = min((r for r in curve if "score" in r), key=lambda r: r["score"], default=None)
+    if best is not None:
         metrics.update({"body.selected_epoch": float(best["step"]), "body.selection_score": best["score"]})
     st.save_metrics(metrics)
     figures.learning_curve(st.output("figures", "body_learning_curve.png"),
                            [([r["step"] for r in curve], [r["loss"] for r in curve], "epoch")], "training prediction MSE")
-    recording.predictions(st.output("recordings", "body.rrd"), model, ex, held_x, full.cs0,
+    recording.predictions(st.output("recordings", "body.rrd"), model, ex, held_x, full_cs0,
                           m.record_sequences, st.run.run_id)
     return model, cs0, train, held, curve
 

@@ -65,8 +65,7 @@ def tool_cfgs(cfg) -> dict:
 
 def goal_cfg(cfg, arrays: dict):
     """The babbling config that made a goal set's episodes (their count per pose)."""
-    poses = len(cfg.eval.initial_poses) or len(cfg.babble.initial_poses)
-    return goals.goal_config(cfg, len(arrays["joints"]) // poses)
+    return goals.goal_config(cfg, len(arrays["joints"]) // (len(cfg.eval.initial_poses) or len(cfg.babble.initial_poses)))
 
 
 def cache_key(cfg) -> str:
@@ -152,8 +151,8 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> Generated:
             gcfgs = {t: goals.goal_config(tc, int(meta["per_pose"][t])) for t, tc in tool_cfgs(cfg).items()}
         else:
             with execute.pool_on_demand(cfg) as pool_for:
-                arrays, metrics, gcfgs = _generate(cfg, tr, known(cfg, tr, pid, list(cfg.eval.tools)), methods,
-                                                   pool_for, pid)
+                kn = known(cfg, tr, pid, list(cfg.eval.tools))
+                arrays, metrics, gcfgs = _generate(cfg, tr, kn, methods, pool_for, pid)
             st.save_metrics(metrics)
             meta = {"format": FORMAT, "version": VERSION, "cache_key": key, "methods": [m.name for m in methods],
                     "per_pose": {t: int(gc.babble.sequences_per_pose) for t, gc in gcfgs.items()}}
