@@ -25,6 +25,7 @@ TOOLS = ("bare", "I", "T", "L", "J", "Y", "C")
 TRAINED, UNSEEN = ("bare", "I", "T"), ("L", "J", "Y", "C")
 # Takahashi et al. (2015), section 5.3: PB variance of each tool after training / recognition
 PAPER_PB_VARIANCE = {"bare": 1.41, "I": 3.17, "T": 4.00, "L": 3.87, "J": 5.43, "Y": 6.89, "C": 3.32}
+VARIANCE_RHO = 0.7  # Spearman rho with the paper's PB variances at which their order counts as kept
 CLUSTERED = 0.25  # silhouette above which groups count as clusters (Kaufman & Rousseeuw: "weak structure")
 NOT_A_COPY_RAD = 0.05  # RMS joint distance (rad, ~3 deg) above which a generated trajectory is a new one
 SMALL_R, LARGE_R = "r2", "r4"  # the paper's two radii are lost; the design quotes R = 2 and 4 px
@@ -207,8 +208,8 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
                     _all(pd.concat([s_con - CLUSTERED, s_con - s_all.reindex(s_con.index)]), lambda d: d > 0)))
     # Figs 15-16: PB of trained and recognised tools
     var = {t: v("fig15_16", f"variance.{t}") for t in TOOLS}
-    trained_var = pd.concat([var[t] for t in TRAINED], axis=1).mean(1)
-    unseen_var = pd.concat([var[t] for t in UNSEEN], axis=1).mean(1)
+    trained_var = pd.concat([var[t] for t in TRAINED], axis=1).mean(axis=1)
+    unseen_var = pd.concat([var[t] for t in UNSEEN], axis=1).mean(axis=1)
     p_tr = np.mean([PAPER_PB_VARIANCE[t] for t in TRAINED])
     p_un = np.mean([PAPER_PB_VARIANCE[t] for t in UNSEEN])
     c.append(_claim("fig15_16", "recognised (unseen) tools' PB vary more than trained tools'",
@@ -216,19 +217,20 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
                     _all(unseen_var - trained_var, lambda d: d > 0)))
     varframe = pd.concat(var, axis=1)
     c.append(_claim("fig15_16", "the bare hand's PB varies least", "1.41 (others 3.17-6.89)",
-                    f"{fmt(var['bare'])} (others' mean {fmt(varframe.drop(columns='bare').mean(1))})",
+                    f"{fmt(var['bare'])} (others' mean {fmt(varframe.drop(columns='bare').mean(axis=1))})",
                     None if varframe.empty else bool((varframe.idxmin(axis=1) == "bare").all())))
     rho = pd.Series({s: sps.spearmanr([PAPER_PB_VARIANCE[t] for t in TOOLS], row[list(TOOLS)]).statistic
                      for s, row in varframe.iterrows()}) if not varframe.empty else pd.Series(dtype=float)
     c.append(_claim("fig15_16", "the tools' PB variances rank as the paper's", "Spearman rho 1 by definition",
                     f"Spearman rho with the paper's variances {fmt(rho, digits=2)}",
-                    _all(rho, lambda r: r > 0.5)))
+                    _all(rho, lambda r: r >= VARIANCE_RHO)))
     d = lambda a, b: v("fig15_16", f"centroid_distance.{min(a, b)}.{max(a, b)}")  # noqa: E731
-    trained_pairs = pd.concat({"bare-I": d("bare", "I"), "bare-T": d("bare", "T"), "I-T": d("I", "T")}, axis=1)
-    c.append(_claim("fig15_16", "bare hand and I have the most similar PB of the trained tools", "Fig. 16",
-                    f"centroid distance bare-I {fmt(d('bare', 'I'))}, bare-T {fmt(d('bare', 'T'))}, "
-                    f"I-T {fmt(d('I', 'T'))}",
-                    None if trained_pairs.empty else bool((trained_pairs.idxmin(axis=1) == "bare-I").all())))
+    # the paper: "the PB values of the bare hand and I-shaped tools are similar" (the bare hand's
+    # nearest trained tool is I; I-T, a pair without the bare hand, is shown and not compared)
+    c.append(_claim("fig15_16", "the bare hand's PB is nearest I's among the trained tools", "Fig. 16",
+                    f"centroid distance bare-I {fmt(d('bare', 'I'))}, bare-T {fmt(d('bare', 'T'))} "
+                    f"(I-T {fmt(d('I', 'T'))})",
+                    _all(d("bare", "I") - d("bare", "T"), lambda x: x < 0)))
     c.append(_claim("fig15_16", "L lies between I and T", "Fig. 16",
                     f"L-I {fmt(d('L', 'I'))}, L-T {fmt(d('L', 'T'))}, I-T {fmt(d('I', 'T'))}",
                     _all(pd.concat([d("L", "I") - d("I", "T"), d("L", "T") - d("I", "T")]), lambda x: x < 0)))
@@ -257,8 +259,8 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
                              "goals' own motions <= 1.5 px and <= half the object-stays baseline's)",
                     "not measured in the paper", f"chain medians: {links}",
                     _all(pd.concat([fid - 1.5, fid - 0.5 * start.reindex(fid.index)]), lambda x: x <= 0)))
-    tr = pd.concat([v("fig17", f"plan.success.{t}.{LARGE_R}") for t in TRAINED], axis=1).mean(1)
-    un = pd.concat([v("fig17", f"plan.success.{t}.{LARGE_R}") for t in UNSEEN], axis=1).mean(1)
+    tr = pd.concat([v("fig17", f"plan.success.{t}.{LARGE_R}") for t in TRAINED], axis=1).mean(axis=1)
+    un = pd.concat([v("fig17", f"plan.success.{t}.{LARGE_R}") for t in UNSEEN], axis=1).mean(axis=1)
     c.append(_claim("fig17", "untrained tools succeed as often as trained ones (within 5 points, R = 4 px)",
                     "over 50 % also for L, J, Y, C", f"unseen {fmt(un, pct=True)} vs trained {fmt(tr, pct=True)}",
                     _all(un - tr, lambda x: x >= -0.05)))
