@@ -21,6 +21,8 @@ common:
   eval.min_displacement_px: '2.0'
   eval.oracle_candidates: '32'
   eval.oracle_goals_per_tool: '20'
+  eval.outcome_candidates: '256'
+  eval.outcome_trees: '300'
   eval.radii: '[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0]'
   features.adam.batch: '128'
   features.adam.epochs: '130'
@@ -56,12 +58,19 @@ common:
   features.som.rows: '5'
   features.som.sigma_end: '0.5'
   features.som.sigma_start: '0.0'
+  features.spatial.batch: '128'
+  features.spatial.channels: '[16, 16]'
+  features.spatial.epochs: '12'
+  features.spatial.keypoints: '12'
+  features.spatial.lr: '0.002'
+  features.spatial.sigma_px: '1.3'
   features.time_budget_s: '0.0'
   features.tools: '[''bare'', ''I'', ''T'']'
   goal_image: None
   mtrnn.body_batch: '0'
   mtrnn.body_epochs: '20000'
   mtrnn.body_motions: own
+  mtrnn.body_select: all
   mtrnn.body_sequences: None
   mtrnn.cs0_penalty: '0.0'
   mtrnn.fast: '60'
@@ -72,11 +81,13 @@ common:
   mtrnn.pb: '5'
   mtrnn.pb_epochs: '2000'
   mtrnn.pb_lr: '0.01'
+  mtrnn.pb_per: sequence
   mtrnn.pb_tools: '[''bare'', ''I'', ''T'']'
   mtrnn.prefix_steps: '5'
   mtrnn.recognition_epochs: '1000'
   mtrnn.recognize_tools: '[''L'', ''J'', ''Y'', ''C'']'
   mtrnn.record_sequences: '2'
+  mtrnn.residual: 'False'
   mtrnn.seed: '0'
   mtrnn.select_every: '500'
   mtrnn.select_recognition_epochs: '200'
@@ -84,9 +95,10 @@ common:
   mtrnn.tau_fast: '1.0'
   mtrnn.tau_io: '1.0'
   mtrnn.tau_slow: '70.0'
+  mtrnn.tools_body: frozen
   mtrnn.tools_cs0: shared
   mtrnn.validation_fraction: '0.1'
-  paths.cache: cache
+  paths.cache: /work/p5/cache
   plan.batch: '100'
   plan.candidates: '64'
   plan.cem_iterations: '4'
@@ -165,9 +177,9 @@ common:
   tracking.contact_sheet_sequences: '8'
   tracking.experiment: tba
   tracking.record_sequences: '4'
-  tracking.uri: sqlite:///mlflow.db
+  tracking.uri: sqlite:////work/p5/mlflow.db
 per_run:
-  fig10_12 dnn seed 0 (05e735385bf04fc088c63e9a98cdd00e):
+  fig10_12 dnn seed 0 (35e793e82016446eb9c0cb1dc54978b0):
     babble.select: all
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
@@ -175,7 +187,7 @@ per_run:
     experiment_name: fig10_12
     features.kind: dnn
     stage: features
-  fig10_12 som seed 0 (048fca74e7ce4ce491ab6a49c195b444):
+  fig10_12 som seed 0 (efba78e1975a46d7abf2f109e4de6062):
     babble.select: all
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
@@ -183,7 +195,7 @@ per_run:
     experiment_name: fig10_12
     features.kind: som
     stage: features
-  fig13 dnn seed 0 (ecb9535558164e1b91f7659c11a6d7be):
+  fig13 dnn seed 0 (3669139f4f8b4c099e1c918c665fd959):
     babble.select: all
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
@@ -191,7 +203,7 @@ per_run:
     experiment_name: fig13
     features.kind: dnn
     stage: tools
-  fig14 dnn seed 0 (20117eabdf8d495a8e524bd5f1c7f6f3):
+  fig14 dnn seed 0 (267ca47c1089414aa0429ef51dbfa1e7):
     babble.select: contact
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
@@ -199,7 +211,7 @@ per_run:
     experiment_name: fig14
     features.kind: dnn
     stage: tools
-  fig15_16 dnn seed 0 (45aecba130204504bc4466414a2a0db8):
+  fig15_16 dnn seed 0 (81d64695190d44368271dd9d1c03ce79):
     babble.select: contact
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
@@ -207,7 +219,7 @@ per_run:
     experiment_name: fig15_16
     features.kind: dnn
     stage: tools
-  fig17 dnn seed 0 (7cc9a399921f442cbb90e7f98946e361):
+  fig17 dnn seed 0 (b2499976a37746428d820eb2f474f240):
     babble.select: all
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
@@ -215,7 +227,7 @@ per_run:
     experiment_name: fig17
     features.kind: dnn
     stage: evaluate
-  fig17 som seed 0 (fb944312921d4fdfaeef8f7f37606f96):
+  fig17 som seed 0 (a168df2bff914c949b46096d1cb4a988):
     babble.select: all
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
@@ -223,7 +235,7 @@ per_run:
     experiment_name: fig17
     features.kind: som
     stage: evaluate
-  fig18_22 dnn seed 0 (9cea8439832d42bda8c8743460efa6e7):
+  fig18_22 dnn seed 0 (f88baf0c049745fe8887f6779d827d58):
     babble.select: all
     eval.object_offset: '[0.0, 0.18]'
     eval.object_spread: '[0.0, 0.0]'
@@ -231,7 +243,7 @@ per_run:
     experiment_name: fig18_22
     features.kind: dnn
     stage: evaluate
-  fig23 dnn seed 0 (55b98d7aaff7414cb967ed981e0cebbf):
+  fig23 dnn seed 0 (30ddfdca895b42109624017e18da3777):
     babble.select: all
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
