@@ -88,6 +88,9 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
                 *(f"fig22_untrained_start_{t}.png" for t in ("T", "L", "Y"))}
     assert expected <= {Path(s).name for s in shown}
     assert all((folder / s).stat().st_size > 1000 for s in shown)
+    # the configs name the cache and the store as the README does, without this machine's paths
+    configs = (folder / "configs.yaml").read_text()
+    assert str(store[0]) not in configs and "paths.cache: cache" in configs and "tracking.uri: sqlite:mlflow.db" in configs
     nums = pd.read_csv(folder / "numbers.csv")
     client = mlflow.MlflowClient(store[1]["MLFLOW_TRACKING_URI"])
     from_metrics = nums[nums.source != "tables/pb.csv"]

@@ -98,7 +98,7 @@ common:
   mtrnn.tools_body: frozen
   mtrnn.tools_cs0: shared
   mtrnn.validation_fraction: '0.1'
-  paths.cache: /work/p5/cache
+  paths.cache: cache
   plan.batch: '100'
   plan.candidates: '64'
   plan.cem_iterations: '4'
@@ -177,7 +177,7 @@ common:
   tracking.contact_sheet_sequences: '8'
   tracking.experiment: tba
   tracking.record_sequences: '4'
-  tracking.uri: sqlite:////work/p5/mlflow.db
+  tracking.uri: sqlite:mlflow.db
 per_run:
   fig10_12 dnn seed 0 (35e793e82016446eb9c0cb1dc54978b0):
     babble.select: all

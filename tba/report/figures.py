@@ -117,7 +117,9 @@ def curves(primary: pd.DataFrame, experiment: str) -> pd.DataFrame:
                 method = m.group(2) or "plan"
                 rows.append({"features": run.features, "seed": int(run.seed), "method": method, "tool": m.group(3),
                              "radius": float(m.group(4)), "success": float(value)})
-    return pd.DataFrame(rows, columns=["features", "seed", "method", "tool", "radius", "success"])
+    keys = ["features", "seed", "method", "tool", "radius"]
+    # sorted: MLflow's metric columns come in no fixed order, and the CSV should not churn
+    return pd.DataFrame(rows, columns=[*keys, "success"]).sort_values(keys, ignore_index=True)
 
 
 def success_vs_radius(path: Path, curve: pd.DataFrame, title: str) -> Path:

@@ -12,7 +12,7 @@ import pandas as pd
 
 from tba.report import claims as cl
 from tba.report import runs as rr
-from tba.report.text import md_table
+from tba.report.text import md_table, store_name
 
 
 class Downloads:
@@ -124,6 +124,14 @@ def times_section(times: pd.DataFrame, seeds: list[int]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _portable(key: str, value):
+    """A param as a reader elsewhere can use it: where this machine kept its cache and its
+    store is named, not located (the store as the README names it, a path by its last part)."""
+    if key == "tracking.uri":
+        return store_name(str(value))
+    return Path(str(value)).name if key.startswith("paths.") else value
+
+
 def configs_yaml(sel: rr.Selection) -> str:
     """The configs behind the report, from the runs' params (the flattened config): the
     values every run shares once, then each run's own."""
@@ -131,9 +139,11 @@ def configs_yaml(sel: rr.Selection) -> str:
 
     p = sel.primary
     cols = sorted(c for c in p.columns if c.startswith("params.") and p[c].notna().any())
-    common = {c[len("params."):]: p[c].iloc[0] for c in cols if p[c].nunique(dropna=False) == 1}
+    common = {c[len("params."):]: _portable(c[len("params."):], p[c].iloc[0])
+              for c in cols if p[c].nunique(dropna=False) == 1}
     own = {f"{r.experiment} {r.features} seed {int(r.seed)} ({r.run_id})":
-           {c[len("params."):]: r[c] for c in cols if c[len("params."):] not in common and pd.notna(r[c])}
+           {c[len("params."):]: _portable(c[len("params."):], r[c])
+            for c in cols if c[len("params."):] not in common and pd.notna(r[c])}
            for _, r in p.sort_values(["experiment", "features", "seed"]).iterrows()}
     return yaml.safe_dump({"common": common, "per_run": own}, sort_keys=False, width=120)
 
