@@ -3,16 +3,18 @@
     python -m tba.reproduce                       # seeds 0,1,2 at paper scale, report 'paper'
     python -m tba.reproduce --seeds 0 scale=tiny  # any trailing overrides go to every job
 
-One seed is one pass through the sweeps of SWEEPS (the experiments of conf/experiment/):
+One seed is one pass through the jobs of SWEEPS (the experiments of conf/experiment/):
 the whole pipeline, babbling included, is replicated per seed, and within a seed every
-stage is computed once and reused from the cache. Progress is a line per job (the
-sweeps' own `[sweep]` lines) and per seed; the per-stage times land in MLflow, where the
-report reads them.
+stage is computed once and reused from the cache. A seed runs FIRST alone, then the two
+LANES side by side (`--lanes 1` runs them one after the other). Progress is a line per job
+(the sweeps' own `[sweep]` lines) and per seed; the per-stage wall and CPU times land in
+MLflow, where the report reads them.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import subprocess
 import sys
@@ -22,22 +24,59 @@ from pathlib import Path
 from tba.sweep import clock
 
 SWEEPS_DIR = Path(__file__).resolve().parent.parent / "sweeps"
-# dnn_vs_som first: it computes every upstream stage that paper_dnn then reuses
 SWEEPS = ("dnn_vs_som", "paper_dnn")
+# A job is (sweep, overrides narrowing it); tests/test_reproduce.py checks that FIRST and LANES
+# run every job of SWEEPS once. FIRST is the DNN extractor, alone: its large matrix products
+# use both cores. The rest is MTRNN work bound by per-step overhead, where a second thread
+# gains 7-20 % (measured, B = 150-600): two lanes of one thread each nearly double it. Lane
+# one holds the DNN body's chain, lane two the SOM's and then the PB experiments, which wait
+# on the DNN body's cache lock if lane one has not finished it.
+FIRST = (("dnn_vs_som", ("experiment=fig10_12", "features=dnn")),)
+LANES = (
+    (("dnn_vs_som", ("experiment=fig17", "features=dnn")), ("paper_dnn", ("experiment=fig18_22,fig23",))),
+    (("dnn_vs_som", ("experiment=fig10_12,fig17", "features=som")),
+     ("paper_dnn", ("experiment=fig13,fig14,fig15_16",))),
+)
 
 
-def tba(*args: str) -> None:
-    cmd = [sys.executable, "-m", "tba.cli", *args]
-    child = subprocess.Popen(cmd, stdin=subprocess.DEVNULL)
-    # a SIGTERM to the reproduction goes to its sweep, which closes its runs KILLED and stops;
-    # without this the sweep would go on alone after its parent died
-    previous = signal.signal(signal.SIGTERM, lambda signum, frame: child.send_signal(signum))
+def command(job: tuple[str, tuple[str, ...]], seed: int, overrides: list[str]) -> list[str]:
+    sweep, narrowing = job
+    return [sys.executable, "-m", "tba.cli", "-m", "--config-dir", str(SWEEPS_DIR), "--config-name", sweep,
+            *narrowing, f"seed={seed}", *overrides]
+
+
+def run_all(lanes: list[list[list[str]]], threads: int | None) -> None:
+    """Each lane's commands in order, the lanes side by side; the first failure stops the rest.
+    A SIGTERM to the reproduction goes to every running sweep, which closes its runs KILLED."""
+    env = dict(os.environ, **({"OMP_NUM_THREADS": str(threads)} if threads else {}))
+    todo = [list(lane) for lane in lanes]
+    running: dict[int, subprocess.Popen] = {}
+
+    def start(i: int) -> None:
+        running[i] = subprocess.Popen(todo[i].pop(0), stdin=subprocess.DEVNULL, env=env)
+
+    previous = signal.signal(signal.SIGTERM, lambda signum, frame: [c.send_signal(signum) for c in running.values()])
     try:
-        code = child.wait()
+        for i in range(len(todo)):
+            if todo[i]:
+                start(i)
+        while running:
+            for i, child in list(running.items()):
+                code = child.poll()
+                if code is None:
+                    continue
+                del running[i]
+                if code != 0:
+                    for other in running.values():
+                        other.send_signal(signal.SIGTERM)
+                    for other in running.values():
+                        other.wait()
+                    raise SystemExit(f"[reproduce] failed (exit {code}): {' '.join(child.args[2:])}")
+                if todo[i]:
+                    start(i)
+            time.sleep(0.5)
     finally:
         signal.signal(signal.SIGTERM, previous)
-    if code != 0:
-        raise SystemExit(f"[reproduce] failed (exit {code}): {' '.join(cmd[2:])}")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -45,20 +84,28 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seeds", default="0,1,2", help="comma-separated seeds (independent replicates)")
     ap.add_argument("--name", default="paper", help="the report: reports/NAME/")
     ap.add_argument("--no-report", action="store_true", help="run the experiments only")
+    ap.add_argument("--lanes", type=int, choices=(1, 2), default=2,
+                    help="2: after the DNN features, two jobs at a time of one thread each; 1: one job at a time")
     ap.add_argument("overrides", nargs="*", help="Hydra overrides for every job, e.g. scale=tiny")
     args = ap.parse_args(argv)
     seeds = [int(s) for s in args.seeds.split(",") if s.strip()]
     t0 = time.monotonic()
     for i, seed in enumerate(seeds):
         t_seed = time.monotonic()
-        for sweep in SWEEPS:
-            print(f"[reproduce] seed {seed} ({i + 1}/{len(seeds)}): sweep {sweep}", flush=True)
-            tba("-m", "--config-dir", str(SWEEPS_DIR), "--config-name", sweep, f"seed={seed}", *args.overrides)
+        print(f"[reproduce] seed {seed} ({i + 1}/{len(seeds)}): {len(FIRST)} job first, then {args.lanes} "
+              f"lane{'s' * (args.lanes > 1)}", flush=True)
+        run_all([[command(job, seed, args.overrides) for job in FIRST]], threads=None)
+        lanes = [[command(job, seed, args.overrides) for job in lane] for lane in LANES]
+        if args.lanes == 1:
+            run_all([sum(lanes, [])], threads=None)
+        else:
+            run_all(lanes, threads=1)
         print(f"[reproduce] seed {seed} done in {clock(time.monotonic() - t_seed)} "
               f"(total {clock(time.monotonic() - t0)})", flush=True)
     if not args.no_report:
         seed_list = "[" + ",".join(map(str, seeds)) + "]"
-        tba("stage=report", f"report.name={args.name}", f"report.seeds={seed_list}", *args.overrides)
+        run_all([[[sys.executable, "-m", "tba.cli", "stage=report", f"report.name={args.name}",
+                   f"report.seeds={seed_list}", *args.overrides]]], threads=None)
     print(f"[reproduce] done in {clock(time.monotonic() - t0)}", flush=True)
 
 

@@ -1,0 +1,45 @@
+"""`make reproduce`'s schedule: the job run first and the two lanes run every job of the
+sweep files once, so running side by side neither drops nor repeats an experiment."""
+
+from __future__ import annotations
+
+import itertools
+import sys
+import time
+from collections import Counter
+
+import pytest
+from omegaconf import OmegaConf
+
+from tba import reproduce
+
+
+def jobs(sweep: str, narrowing: tuple[str, ...] = ()) -> list[tuple[str, ...]]:
+    """The multirun's jobs as sorted key=value tuples, the narrowing replacing the sweep
+    file's value for its key as Hydra's BasicSweeper does."""
+    params = dict(OmegaConf.load(reproduce.SWEEPS_DIR / f"{sweep}.yaml").hydra.sweeper.params)
+    params.update(o.split("=", 1) for o in narrowing)
+    axes = [[f"{k}={v}" for v in str(vals).split(",")] for k, vals in sorted(params.items())]
+    return [tuple(job) for job in itertools.product(*axes)]
+
+
+def test_the_first_job_and_the_lanes_run_every_job_of_the_sweeps_exactly_once():
+    scheduled = Counter(job for sweep, narrowing in reproduce.FIRST + sum(reproduce.LANES, ())
+                        for job in jobs(sweep, narrowing))
+    expected = Counter(job for sweep in reproduce.SWEEPS for job in jobs(sweep))
+    assert scheduled == expected and set(scheduled.values()) == {1}
+
+
+def test_a_failing_lane_stops_the_other_and_names_the_command():
+    slow = [sys.executable, "-c", "import time; time.sleep(60)"]
+    failing = [sys.executable, "-c", "raise SystemExit(3)"]
+    t0 = time.monotonic()
+    with pytest.raises(SystemExit, match="exit 3"):
+        reproduce.run_all([[slow, slow], [failing, slow]], threads=1)
+    assert time.monotonic() - t0 < 30
+
+
+def test_the_commands_narrow_the_sweep_file_and_pass_the_seed_and_overrides_last():
+    cmd = reproduce.command(reproduce.LANES[0][0], 4, ["scale=tiny"])
+    assert cmd[cmd.index("--config-name") + 1] == "dnn_vs_som"
+    assert cmd[-2:] == ["seed=4", "scale=tiny"] and "experiment=fig17" in cmd and "-m" in cmd
