@@ -13,7 +13,6 @@ common:
   babble.sequences_per_pose: '75'
   babble.workers: '0'
   eval.example_goals: '3'
-  eval.goal_seed: '1000003'
   eval.goals_per_tool: '100'
   eval.headline_radii: '[2.0, 4.0]'
   eval.initial_poses: '[]'
@@ -52,7 +51,6 @@ common:
   features.n_features: '25'
   features.optimizer: adam
   features.record_sequences: '2'
-  features.seed: '0'
   features.som.cols: '5'
   features.som.iterations: '30'
   features.som.rows: '5'
@@ -88,7 +86,6 @@ common:
   mtrnn.recognize_tools: '[''L'', ''J'', ''Y'', ''C'']'
   mtrnn.record_sequences: '2'
   mtrnn.residual: 'False'
-  mtrnn.seed: '0'
   mtrnn.select_every: '500'
   mtrnn.select_recognition_epochs: '200'
   mtrnn.slow: '10'
@@ -163,9 +160,7 @@ common:
   scene.physics.cone: elliptic
   scene.physics.integrator: implicitfast
   scene.physics.timestep: '0.002'
-  seed: '0'
   split.heldout_fraction: '0.1'
-  split.seed: '0'
   tool.gray: '0.0'
   tool.height: '0.04'
   tool.mass: '0.1'
@@ -181,73 +176,352 @@ common:
 per_run:
   fig10_12 dnn seed 0 (35e793e82016446eb9c0cb1dc54978b0):
     babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: features
+  fig10_12 dnn seed 1 (a9c1fb2cd81640e1a8686164d4fd31ec):
+    babble.select: all
+    eval.goal_seed: '1000004'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: features
+  fig10_12 dnn seed 2 (e0304cb505bb4e5199f2c13ae6b999d1):
+    babble.select: all
+    eval.goal_seed: '1000005'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
     stage: features
   fig10_12 som seed 0 (efba78e1975a46d7abf2f109e4de6062):
     babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: som
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: features
+  fig10_12 som seed 1 (5f5fa535ea0f4cc8b1a4e36e3d64711a):
+    babble.select: all
+    eval.goal_seed: '1000004'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: som
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: features
+  fig10_12 som seed 2 (5919a59d3368447e8aed88ee140a75cc):
+    babble.select: all
+    eval.goal_seed: '1000005'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig10_12
+    features.kind: som
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
     stage: features
   fig13 dnn seed 0 (3669139f4f8b4c099e1c918c665fd959):
     babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig13
     features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: tools
+  fig13 dnn seed 1 (1d99df0b898e4795bbf10581f1bde21b):
+    babble.select: all
+    eval.goal_seed: '1000004'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig13
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: tools
+  fig13 dnn seed 2 (ce35e0f97c854ee981e2e12018ffce6c):
+    babble.select: all
+    eval.goal_seed: '1000005'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig13
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
     stage: tools
   fig14 dnn seed 0 (267ca47c1089414aa0429ef51dbfa1e7):
     babble.select: contact
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig14
     features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: tools
+  fig14 dnn seed 1 (9b6ba6b6cab3460fae76f396d2204100):
+    babble.select: contact
+    eval.goal_seed: '1000004'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig14
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: tools
+  fig14 dnn seed 2 (456a01064f0b47918a6397180aef89df):
+    babble.select: contact
+    eval.goal_seed: '1000005'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig14
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
     stage: tools
   fig15_16 dnn seed 0 (81d64695190d44368271dd9d1c03ce79):
     babble.select: contact
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig15_16
     features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: tools
+  fig15_16 dnn seed 1 (a723493edb4846d0a23fef1dfb3a236e):
+    babble.select: contact
+    eval.goal_seed: '1000004'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig15_16
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: tools
+  fig15_16 dnn seed 2 (8b7bfdefa7914ddf8ddc5dac30c43b35):
+    babble.select: contact
+    eval.goal_seed: '1000005'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig15_16
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
     stage: tools
   fig17 dnn seed 0 (b2499976a37746428d820eb2f474f240):
     babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: evaluate
+  fig17 dnn seed 1 (bc5c211849a647f39a28ec96c828308e):
+    babble.select: all
+    eval.goal_seed: '1000004'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: evaluate
+  fig17 dnn seed 2 (7d8837203f554f8f8ae7a5cac39638ef):
+    babble.select: all
+    eval.goal_seed: '1000005'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
     stage: evaluate
   fig17 som seed 0 (a168df2bff914c949b46096d1cb4a988):
     babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: som
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: evaluate
+  fig17 som seed 1 (883dac0307ca45b78bcf24bf16fb4099):
+    babble.select: all
+    eval.goal_seed: '1000004'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: som
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: evaluate
+  fig17 som seed 2 (d8a2faf42fcc4e549c0831cff00dd351):
+    babble.select: all
+    eval.goal_seed: '1000005'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17
+    features.kind: som
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
     stage: evaluate
   fig18_22 dnn seed 0 (f88baf0c049745fe8887f6779d827d58):
     babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.18]'
     eval.object_spread: '[0.0, 0.0]'
     eval.tools: '[''T'', ''L'', ''Y'']'
     experiment_name: fig18_22
     features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: evaluate
+  fig18_22 dnn seed 1 (d942f6ba54c848f4905f15b62154abe8):
+    babble.select: all
+    eval.goal_seed: '1000004'
+    eval.object_offset: '[0.0, 0.18]'
+    eval.object_spread: '[0.0, 0.0]'
+    eval.tools: '[''T'', ''L'', ''Y'']'
+    experiment_name: fig18_22
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: evaluate
+  fig18_22 dnn seed 2 (c9811578eff74c7f8b0f08fa7922092d):
+    babble.select: all
+    eval.goal_seed: '1000005'
+    eval.object_offset: '[0.0, 0.18]'
+    eval.object_spread: '[0.0, 0.0]'
+    eval.tools: '[''T'', ''L'', ''Y'']'
+    experiment_name: fig18_22
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
     stage: evaluate
   fig23 dnn seed 0 (30ddfdca895b42109624017e18da3777):
     babble.select: all
+    eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig23
     features.kind: dnn
+    features.seed: '0'
+    mtrnn.seed: '0'
+    seed: '0'
+    split.seed: '0'
+    stage: evaluate
+  fig23 dnn seed 1 (f93c7dc2f0d34a4db52d2fd8afb1ce2f):
+    babble.select: all
+    eval.goal_seed: '1000004'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig23
+    features.kind: dnn
+    features.seed: '1'
+    mtrnn.seed: '1'
+    seed: '1'
+    split.seed: '1'
+    stage: evaluate
+  fig23 dnn seed 2 (b4d6ab6adaa5404e908777f2397cec5e):
+    babble.select: all
+    eval.goal_seed: '1000005'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig23
+    features.kind: dnn
+    features.seed: '2'
+    mtrnn.seed: '2'
+    seed: '2'
+    split.seed: '2'
     stage: evaluate
