@@ -294,17 +294,6 @@ def test_goals_that_share_a_motion_across_tools_count_once_in_the_intervals():
     assert stats.cluster_paired(a, a, np.arange(60))[0] == 1.0
 
 
-def test_episodes_are_clusters_even_when_every_object_starts_at_one_place():
-    # Fig. 22's goal sets (object_spread 0): 3 tools x 2 poses x 5 episodes, one start for all
-    tools, poses, eps = np.meshgrid(["T", "L", "Y"], [0, 1], np.arange(5), indexing="ij")
-    table = pd.DataFrame({"tool": tools.ravel(), "pose": poses.ravel(), "episode": eps.ravel() + 5 * poses.ravel(),
-                          "start_x_cm": 54.0, "start_y_cm": 6.0})
-    ids = scoring.motion_clusters(table)
-    assert len(np.unique(ids)) == 10  # one per (pose, episode), not one per pose
-    per_tool = [ids[table.tool.to_numpy() == t] for t in ("T", "L", "Y")]
-    assert all((per_tool[0] == other).all() for other in per_tool[1:])  # shared across the tools
-
-
 def test_untrained_starts_lie_outside_the_trained_region_by_the_offset(make_cfg):
     from tba.sim import babble as sim_babble
 

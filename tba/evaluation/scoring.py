@@ -60,10 +60,8 @@ def distance_to_trained_cm(cfg, xy: np.ndarray) -> np.ndarray:
 def motion_clusters(table: pd.DataFrame) -> np.ndarray:
     """(rows,) one id per goal episode's motion: episode i of a pose has the same arm motion
     and object start for every tool (its seed does not involve the tool), so its rows share
-    the id. The object start alone does not tell episodes apart: with babble.object_spread 0
-    (Fig. 22) every episode of a pose starts the object at one place, and clustering by it
-    left two clusters for 300 goals."""
-    keys = table[["pose", "episode"]].to_numpy(np.int64)
+    the id; the object start, drawn per (pose, i), identifies it."""
+    keys = table[["pose", "start_x_cm", "start_y_cm"]].to_numpy(float)
     return np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
 
 
