@@ -16,6 +16,7 @@ from tba.evaluation import execution, goal_image, motions, scoring, stats
 from tba.evaluation import methods as methods_
 from tba.evaluation.methods import motion, oracle, paper
 from tba.recording import entity_rows
+from tba.sim import babble as sim_babble
 from tba.sim import execute, goals
 from tba.stages import babble as babble_stage
 from tba.stages import evaluate as evaluate_stage
@@ -98,6 +99,9 @@ def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
     assert (table[table.method == "oracle"].groupby("tool").size() == cfg.eval.oracle_goals_per_tool).all()
     plan = table[table.method == "plan"]
     assert np.allclose(plan.error_cm, plan.error_px * m["eval.cm_per_px"])
+    # a (pose, sequence) names one motion and object start for every tool, the bare hand's too
+    starts = plan.groupby(["pose", "in_pose"])[["start_x_cm", "start_y_cm"]].nunique()
+    assert (starts == 1).all().all() and plan.groupby(["pose", "in_pose"]).tool.nunique().max() == len(TOOLS)
 
 
 def test_doing_nothing_succeeds_exactly_on_goals_whose_object_moved_less_than_r(evaluated):
@@ -191,7 +195,6 @@ def test_replaying_a_goal_episode_from_its_samples_reaches_its_goal(make_cfg):
     cfg = make_cfg("tool=T", "babble.samples=30", "eval.goals_per_tool=8")
     arrays, idx = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
     gc = generate_stage.goal_cfg(cfg, arrays)
-    from tba.sim import babble as sim_babble
 
     starts = sim_babble.plan(gc)[2]
     jobs = [execute.Job(arrays["joints"][i, 0], arrays["joints"][i], starts[i]) for i in idx]
@@ -294,8 +297,32 @@ def test_goals_that_share_a_motion_across_tools_count_once_in_the_intervals():
     assert stats.cluster_paired(a, a, np.arange(60))[0] == 1.0
 
 
+def test_sequence_i_of_a_pose_is_the_same_motion_whatever_the_sequences_per_pose(make_cfg):
+    # the bare hand's goal set babbles twice the tools' sequences per pose: its episode numbers
+    # run ahead, its index within the pose names the same motion
+    few, many = make_cfg("tool=T", "babble.sequences_per_pose=3"), make_cfg("tool=bare", "babble.sequences_per_pose=6")
+    (p3, pose3, s3), (p6, pose6, s6) = sim_babble.plan(few), sim_babble.plan(many)
+    i3 = scoring.index_in_pose(np.arange(len(pose3)), pose3, 3)
+    i6 = scoring.index_in_pose(np.arange(len(pose6)), pose6, 6)
+    assert list(i3) == [0, 1, 2] * 2 and list(i6) == list(range(6)) * 2
+    for k in range(len(pose3)):
+        (j,) = np.flatnonzero((pose6 == pose3[k]) & (i6 == i3[k]))
+        assert j != k or pose3[k] == 0  # pose 1's sequences sit 3 places later among the 6 per pose
+        assert np.array_equal(p3[k], p6[j]) and np.array_equal(s3[k], s6[j])
+
+
+def test_a_motion_is_one_cluster_across_tools_even_when_every_object_starts_at_one_place():
+    # Fig. 22's goal sets (object_spread 0): 2 poses x 5 sequences, one object start for all,
+    # the bare hand's episode numbers 5 higher per pose (it babbled 10 per pose, the tools 5)
+    rows = [(t, p, i, i + p * (10 if t == "bare" else 5)) for t in ("T", "L", "bare") for p in (0, 1) for i in range(5)]
+    table = pd.DataFrame(rows, columns=["tool", "pose", "in_pose", "episode"]).assign(start_x_cm=54.0, start_y_cm=6.0)
+    ids = scoring.motion_clusters(table)
+    assert len(np.unique(ids)) == 10  # one per (pose, sequence), not one per pose nor per episode number
+    per_tool = [ids[table.tool.to_numpy() == t] for t in ("T", "L", "bare")]
+    assert all((per_tool[0] == other).all() for other in per_tool[1:])  # shared across the tools
+
+
 def test_untrained_starts_lie_outside_the_trained_region_by_the_offset(make_cfg):
-    from tba.sim import babble as sim_babble
 
     far = make_cfg("eval.object_offset=[0.0,0.18]", "eval.object_spread=[0.0,0.0]")
     starts = sim_babble.plan(goals.goal_config(far, 2))[2]

@@ -23,10 +23,20 @@ def goal_set(cfg) -> str:
     return "trained" if not parts else "untrained " + " ".join(parts)
 
 
+def index_in_pose(sequence: np.ndarray, pose_index: np.ndarray, sequences_per_pose) -> np.ndarray:
+    """Each babbled sequence's index i within its initial pose: tba/sim/babble.py's plan() lays
+    sequences out pose by pose, and (seed, pose, i) alone draws a sequence's motion and object
+    start, so sequence i of a pose is one motion in every data set of a seed, whatever its
+    sequences_per_pose."""
+    return np.asarray(sequence) - np.asarray(pose_index, np.int64) * np.asarray(sequences_per_pose)
+
+
 def goal_table(cfg, gen, final: dict, cm_per_px: float) -> pd.DataFrame:
     """One row per (goal, method) the method attempted: everything a report needs to recompute every rate."""
     a = gen.arrays
     set_name = goal_set(cfg)
+    per_pose = np.array([gen.goal_cfgs[t].babble.sequences_per_pose for t in a["tool"]])
+    in_pose = index_in_pose(a["episode"], a["pose"], per_pose)
     frames = []
     for m in gen.methods:
         px = final[m]
@@ -34,7 +44,7 @@ def goal_table(cfg, gen, final: dict, cm_per_px: float) -> pd.DataFrame:
         err = np.linalg.norm(px - a["goal_px"], axis=-1)
         frames.append(pd.DataFrame({
             "tool": a["tool"], "goal_set": set_name, "goal": a["goal"], "episode": a["episode"], "pose": a["pose"],
-            "method": m,
+            "in_pose": in_pose, "method": m,
             "start_u": a["start_px"][:, 0], "start_v": a["start_px"][:, 1],
             "goal_u": a["goal_px"][:, 0], "goal_v": a["goal_px"][:, 1],
             "achieved_u": px[:, 0], "achieved_v": px[:, 1],
@@ -58,10 +68,11 @@ def distance_to_trained_cm(cfg, xy: np.ndarray) -> np.ndarray:
 
 
 def motion_clusters(table: pd.DataFrame) -> np.ndarray:
-    """(rows,) one id per goal episode's motion: episode i of a pose has the same arm motion
-    and object start for every tool (its seed does not involve the tool), so its rows share
-    the id; the object start, drawn per (pose, i), identifies it."""
-    keys = table[["pose", "start_x_cm", "start_y_cm"]].to_numpy(float)
+    """(rows,) one id per goal episode's motion: sequence i of a pose has the same arm motion
+    and object start for every tool (index_in_pose), so its rows share the id.
+    Not the episode number (a goal set babbled with more sequences per pose, as the bare hand's
+    often is, numbers them ahead of the others), nor the object start (Fig. 22 starts every goal at one place)."""
+    keys = table[["pose", "in_pose"]].to_numpy(np.int64)
     return np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
 
 
