@@ -25,6 +25,7 @@ from tba.sweep import clock
 
 SWEEPS_DIR = Path(__file__).resolve().parent.parent / "sweeps"
 SWEEPS = ("dnn_vs_som", "paper_dnn")
+TBA = [sys.executable, "-m", "tba.cli"]  # this interpreter's tba, whatever PATH holds
 # A job is (sweep, overrides narrowing it); tests/test_reproduce.py checks that FIRST and LANES
 # run every job of SWEEPS once. FIRST is the DNN extractor, alone: its large matrix products
 # use both cores. The rest is MTRNN work bound by per-step overhead, where a second thread
@@ -41,7 +42,7 @@ LANES = (
 
 def command(job: tuple[str, tuple[str, ...]], seed: int, overrides: list[str]) -> list[str]:
     sweep, narrowing = job
-    return [sys.executable, "-m", "tba.cli", "-m", "--config-dir", str(SWEEPS_DIR), "--config-name", sweep,
+    return [*TBA, "-m", "--config-dir", str(SWEEPS_DIR), "--config-name", sweep,
             *narrowing, f"seed={seed}", *overrides]
 
 
@@ -104,7 +105,7 @@ def main(argv: list[str] | None = None) -> None:
               f"(total {clock(time.monotonic() - t0)})", flush=True)
     if not args.no_report:
         seed_list = "[" + ",".join(map(str, seeds)) + "]"
-        run_all([[[sys.executable, "-m", "tba.cli", "stage=report", f"report.name={args.name}",
+        run_all([[[*TBA, "stage=report", f"report.name={args.name}",
                    f"report.seeds={seed_list}", *args.overrides]]], threads=None)
     print(f"[reproduce] done in {clock(time.monotonic() - t0)}", flush=True)
 

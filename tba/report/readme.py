@@ -100,9 +100,11 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
                   "![babble_amount.png](figures/babble_amount.png)\n", md_table(ba.summary(amount)), ""]
     parts += own_tools.section(own)
     parts += ["## Wall-clock time per stage\n",
-              "Minutes each stage spent computing (cache misses; a stage's own run less the runs nested in it), per "
-              "seed, and each seed's whole time (every job's run, cache hits included). Targets: one seed in at most 15 "
-              "minutes, three in 45, from a cold cache on 2 cores.\n", times_section(times, sel.seeds), ""]
+              "Minutes each stage spent computing, per seed: every stage entry the seed's jobs used, once, with the "
+              "time of the run that computed it (its own run less the runs nested in it), also where these jobs "
+              "found it in the cache and another run (of another job or commit) had computed it; and the jobs' own "
+              "run times. Targets: one seed in at most 15 minutes, three in 45, from a cold cache on 2 cores.\n",
+              times_section(times, sel.seeds), ""]
     if sel.notes:
         parts += ["## Notes\n", *[f"- {n}" for n in sel.notes], ""]
     return "\n".join(parts)

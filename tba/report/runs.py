@@ -49,8 +49,8 @@ def search(client, experiment: str) -> pd.DataFrame:
     if df.empty:
         return df
     for col in ("tags.tba.experiment", "tags.tba.stage", "tags.tba.features", "tags.tba.seed", "tags.tba.scale",
-                "tags.tba.git_commit", "tags.tba.cache_hit", "tags.mlflow.parentRunId", "tags.tba.overrides",
-                "params.stage"):
+                "tags.tba.git_commit", "tags.tba.cache_hit", "tags.tba.cache_key", "tags.mlflow.parentRunId",
+                "tags.tba.overrides", "params.stage"):
         if col not in df:
             df[col] = None
     df["experiment"] = df["tags.tba.experiment"]
@@ -130,20 +130,37 @@ def descendants(runs: pd.DataFrame, run_id: str, children: dict[str, list[str]])
 
 
 def stage_times(sel: Selection) -> pd.DataFrame:
-    """Seconds each stage computed (cache misses: its own run's time less its nested runs'),
-    per seed; and each seed's whole time (the sum of its jobs' runs)."""
+    """Per seed, one row per stage entry its jobs used (stage, cache key): the seconds and CPU
+    seconds the run that computed it took (its own run less its nested runs'), whichever job or
+    commit that run belonged to, so a report over runs that reused a cache still shows what a
+    cold cache costs; `reused` when none of these jobs computed it. Job rows (stage "job") hold
+    each job's own run time."""
     runs = sel.runs
     child_time = runs.groupby("tags.mlflow.parentRunId").seconds.sum()
     child_cpu = runs.groupby("tags.mlflow.parentRunId").cpu_seconds.sum(min_count=1)
     children = runs.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
-    rows = []
-    for _, p in sel.primary.iterrows():
-        job = pd.concat([runs[runs.run_id == p.run_id], descendants(runs, p.run_id, children)])
+    cold = runs[(runs["tags.tba.cache_hit"] != "true") & (runs.status == "FINISHED")].sort_values("start_time")
+    computed_by = {(r["tags.tba.stage"], r["tags.tba.cache_key"]): r for _, r in cold.iterrows()}  # the newest
+
+    def own(r) -> tuple[float, float]:
+        return (max(r.seconds - child_time.get(r.run_id, 0.0), 0.0),
+                max(r.cpu_seconds - np.nan_to_num(child_cpu.get(r.run_id, 0.0)), 0.0))
+
+    jobs = {p.run_id: (p, pd.concat([runs[runs.run_id == p.run_id], descendants(runs, p.run_id, children)]))
+            for _, p in sel.primary.iterrows()}
+    ours = set().union(*(set(job.run_id) for _, job in jobs.values())) if jobs else set()
+    rows, seen = [], set()
+    for p, job in jobs.values():
+        rows.append({"seed": int(p.seed), "job": f"{p.experiment} {p.features}", "stage": "job", "features": p.features,
+                     "reused": False, "seconds": p.seconds, "cpu_seconds": p.cpu_seconds, "run_id": p.run_id})
         for _, r in job.iterrows():
-            own = r.seconds - child_time.get(r.run_id, 0.0)
-            own_cpu = r.cpu_seconds - np.nan_to_num(child_cpu.get(r.run_id, 0.0))
-            rows.append({"seed": int(p.seed), "job": f"{p.experiment} {p.features}", "stage": r["tags.tba.stage"],
-                         "features": r.features, "cache_hit": r["tags.tba.cache_hit"] == "true",
-                         "seconds": max(own, 0.0), "cpu_seconds": max(own_cpu, 0.0),
-                         "job_seconds": p.seconds if r.run_id == p.run_id else 0.0})
+            entry = (int(p.seed), r["tags.tba.stage"], r["tags.tba.cache_key"])
+            maker = computed_by.get(entry[1:])
+            if entry in seen or maker is None:  # counted, or computed by no finished run in the store
+                continue
+            seen.add(entry)
+            seconds, cpu = own(maker)
+            rows.append({"seed": entry[0], "job": f"{p.experiment} {p.features}", "stage": entry[1],
+                         "features": r.features, "reused": maker.run_id not in ours, "seconds": seconds,
+                         "cpu_seconds": cpu, "run_id": maker.run_id})
     return pd.DataFrame(rows)

@@ -100,27 +100,32 @@ def runs_table(sel: rr.Selection, experiments: list[str]) -> str:
 def times_section(times: pd.DataFrame, seeds: list[int]) -> str:
     if times.empty:
         return "_no runs_\n"
-    cold = times[~times.cache_hit]
-    per = cold.pivot_table(index=["stage", "features"], columns="seed", values="seconds", aggfunc="sum").fillna(0)
+    stages = times[times.stage != "job"]
+    per = stages.pivot_table(index=["stage", "features"], columns="seed", values="seconds", aggfunc="sum").fillna(0)
     per = (per / 60).round(1)
     per.columns = [f"seed {c} (min)" for c in per.columns]
     # CPU minutes (every process of the stage) beside the wall time: a busy machine's wall
     # time grows, its CPU time does not
-    per["CPU, mean over seeds (min)"] = (cold.groupby(["stage", "features"]).cpu_seconds.sum(min_count=1)
+    per["CPU, mean over seeds (min)"] = (stages.groupby(["stage", "features"]).cpu_seconds.sum(min_count=1)
                                         / 60 / max(len(seeds), 1)).round(1)
     stage_order = ["babble", "features", "body", "tools", "generate", "evaluate"]
     per = per.reset_index().sort_values("stage", key=lambda s: s.map({n: i for i, n in enumerate(stage_order)}))
-    total = times.groupby("seed").job_seconds.sum() / 60
-    reuse = times[times.cache_hit].groupby("seed").seconds.sum() / 60
-    lines = [md_table(per),
-             "", "| seed | all jobs (min) | of which reusing cached stages (min) |", "|---|---|---|"]
-    lines += [f"| {s} | {total.get(s, np.nan):.1f} | {reuse.get(s, 0.0):.1f} |" for s in seeds]
-    lines.append(f"| all {len(seeds)} | {total.sum():.1f} | {reuse.sum():.1f} |")
-    if len(total):
-        one = total.iloc[0]
-        lines += ["", f"One seed (seed {total.index[0]}): {one:.0f} minutes against the target of 15: "
-                      f"{'met' if one <= 15 else 'missed'}. All {len(total)} seeds: {total.sum():.0f} minutes against "
-                      f"{15 * len(total)}: {'met' if total.sum() <= 15 * len(total) else 'missed'}."]
+    work = stages.groupby("seed").seconds.sum() / 60
+    elsewhere = stages[stages.reused].groupby("seed").seconds.sum() / 60
+    jobs = times[times.stage == "job"].groupby("seed").seconds.sum() / 60
+    lines = [md_table(per), "",
+             "| seed | every stage, computed once (min) | of it computed by runs outside this report (min) "
+             "| this report's jobs (min) |", "|---|---|---|---|"]
+    lines += [f"| {s} | {work.get(s, np.nan):.1f} | {elsewhere.get(s, 0.0):.1f} | {jobs.get(s, np.nan):.1f} |"
+              for s in seeds]
+    lines.append(f"| all {len(seeds)} | {work.sum():.1f} | {elsewhere.sum():.1f} | {jobs.sum():.1f} |")
+    if len(work):
+        one = work.iloc[0]
+        lines += ["", f"One seed (seed {work.index[0]}): {one:.0f} minutes of stage work against the target of 15: "
+                      f"{'met' if one <= 15 else 'missed'}. All {len(work)} seeds: {work.sum():.0f} minutes against "
+                      f"{15 * len(work)}: {'met' if work.sum() <= 15 * len(work) else 'missed'}. (Stage work is "
+                      "summed; `make reproduce` runs two lanes side by side, so its wall time is less: its log "
+                      "prints each seed's.)"]
     return "\n".join(lines) + "\n"
 
 
