@@ -31,6 +31,11 @@ def selection():
         # job 2 (fig13): a tools run over the same body, found in the cache
         _run("tl", "tools", "t", 90, experiment="fig13"),
         _run("tl-body", "body", "y", 5, parent="tl", hit=True),
+        # ... and features found in the cache, which logs no run for the babbling under them: the
+        # earlier run that computed them (over a babbling of its own) says what they cost
+        _run("tl-features", "features", "f", 3, parent="tl", hit=True),
+        _run("old-features", "features", "f", 200),
+        _run("old-features-babble", "babble", "b2", 120, parent="old-features"),
     ])
     primary = runs[runs.experiment.notna()].reset_index(drop=True)
     return rr.Selection(primary, runs, [0], ["abc"], "paper")
@@ -39,16 +44,18 @@ def selection():
 def test_each_stage_entry_counts_once_with_the_time_of_the_run_that_computed_it(selection):
     times = rr.stage_times(selection)
     stages = times[times.stage != "job"].set_index("stage")
-    assert sorted(stages.index) == ["babble", "body", "evaluate", "tools"]  # body once; g: no finished maker
+    # body once; g: no finished run computed it
+    assert sorted(stages.index) == ["babble", "babble", "body", "evaluate", "features", "tools"]
     assert stages.loc["body", "seconds"] == pytest.approx(400)  # its own 410 s less the nested babble hit's 10
     assert stages.loc["evaluate", "seconds"] == pytest.approx(560 - 410 - 50)
-    assert stages.loc["babble", "seconds"] == pytest.approx(300) and stages.loc["babble", "reused"]
-    assert stages.loc["tools", "seconds"] == pytest.approx(90 - 5)
+    assert sorted(stages.loc["babble", "seconds"]) == pytest.approx([120, 300]) and stages.loc["babble", "reused"].all()
+    assert stages.loc["features", "seconds"] == pytest.approx(80) and stages.loc["features", "reused"]
+    assert stages.loc["tools", "seconds"] == pytest.approx(90 - 5 - 3)
     assert not stages.loc[["body", "evaluate", "tools"], "reused"].any()
     assert stages.loc["body", "cpu_seconds"] == pytest.approx(2 * 410 - 2 * 10)
     jobs = times[times.stage == "job"]
     assert sorted(jobs.seconds) == [90, 560]
     text = times_section(times, [0])
-    work = (300 + 400 + 100 + 85) / 60
-    assert f"| 0 | {work:.1f} | {300 / 60:.1f} | {(560 + 90) / 60:.1f} |" in text
-    assert f"One seed (seed 0): {work:.0f} minutes of stage work" in text and "missed" not in text
+    work = (300 + 400 + 100 + 82 + 80 + 120) / 60
+    assert f"| 0 | {work:.1f} | {(300 + 80 + 120) / 60:.1f} | {(560 + 90) / 60:.1f} |" in text
+    assert f"One seed (seed 0): {work:.0f} minutes of stage work against the target of 15: missed" in text

@@ -146,14 +146,30 @@ def stage_times(sel: Selection) -> pd.DataFrame:
         return (max(r.seconds - child_time.get(r.run_id, 0.0), 0.0),
                 max(r.cpu_seconds - np.nan_to_num(child_cpu.get(r.run_id, 0.0)), 0.0))
 
-    jobs = {p.run_id: (p, pd.concat([runs[runs.run_id == p.run_id], descendants(runs, p.run_id, children)]))
-            for _, p in sel.primary.iterrows()}
-    ours = set().union(*(set(job.run_id) for _, job in jobs.values())) if jobs else set()
+    by_id = runs.set_index("run_id", drop=False)
+
+    def used(run_id: str) -> list:
+        """A job's runs and, where a stage was a cache hit, the runs of the one that computed it
+        (a hit logs no runs for the stages under it)."""
+        out, todo, seen = [], [run_id], set()
+        while todo:
+            r = by_id.loc[todo.pop()]
+            if r.run_id in seen:
+                continue
+            seen.add(r.run_id)
+            out.append(r)
+            todo.extend(children.get(r.run_id, []))
+            maker = computed_by.get((r["tags.tba.stage"], r["tags.tba.cache_key"]))
+            if r["tags.tba.cache_hit"] == "true" and maker is not None:
+                todo.append(maker.run_id)
+        return out
+
+    ours = set(sel.primary.run_id).union(*(set(descendants(runs, r, children).run_id) for r in sel.primary.run_id))
     rows, seen = [], set()
-    for p, job in jobs.values():
+    for _, p in sel.primary.iterrows():
         rows.append({"seed": int(p.seed), "job": f"{p.experiment} {p.features}", "stage": "job", "features": p.features,
                      "reused": False, "seconds": p.seconds, "cpu_seconds": p.cpu_seconds, "run_id": p.run_id})
-        for _, r in job.iterrows():
+        for r in used(p.run_id):
             entry = (int(p.seed), r["tags.tba.stage"], r["tags.tba.cache_key"])
             maker = computed_by.get(entry[1:])
             if entry in seen or maker is None:  # counted, or computed by no finished run in the store
