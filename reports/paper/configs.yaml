@@ -174,7 +174,7 @@ common:
   tracking.record_sequences: '4'
   tracking.uri: sqlite:mlflow.db
 per_run:
-  fig10_12 dnn seed 0 (35e793e82016446eb9c0cb1dc54978b0):
+  fig10_12 dnn seed 0 (8730ae5b5b78420c8afdaa54a9ccd15e):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
@@ -187,7 +187,7 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 dnn seed 1 (a9c1fb2cd81640e1a8686164d4fd31ec):
+  fig10_12 dnn seed 1 (0e6817a66bef4a038a0ad3a3a0595fb1):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
@@ -200,7 +200,7 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 dnn seed 2 (e0304cb505bb4e5199f2c13ae6b999d1):
+  fig10_12 dnn seed 2 (57ac209b4572434783403fbf445f1819):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.object_offset: '[0.0, 0.0]'
@@ -213,7 +213,7 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: features
-  fig10_12 som seed 0 (efba78e1975a46d7abf2f109e4de6062):
+  fig10_12 som seed 0 (6ccbaea8aad84f1f8657f10da340e353):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
@@ -226,7 +226,7 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 som seed 1 (5f5fa535ea0f4cc8b1a4e36e3d64711a):
+  fig10_12 som seed 1 (20e208d1bbd84121b1b23d2b401014e8):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
@@ -239,7 +239,7 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 som seed 2 (5919a59d3368447e8aed88ee140a75cc):
+  fig10_12 som seed 2 (2df0bfba526a420ea7f4b87912862567):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.object_offset: '[0.0, 0.0]'
@@ -252,7 +252,7 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: features
-  fig13 dnn seed 0 (3669139f4f8b4c099e1c918c665fd959):
+  fig13 dnn seed 0 (b62739ee28ef4cbf9ccd53835008ef02):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
@@ -265,7 +265,7 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig13 dnn seed 1 (1d99df0b898e4795bbf10581f1bde21b):
+  fig13 dnn seed 1 (7c1e3b444bc94459ac052da404ab2c17):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
@@ -278,7 +278,7 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig13 dnn seed 2 (ce35e0f97c854ee981e2e12018ffce6c):
+  fig13 dnn seed 2 (183fbf80e5f04d53b438651bf720a011):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.object_offset: '[0.0, 0.0]'
@@ -291,7 +291,7 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig14 dnn seed 0 (267ca47c1089414aa0429ef51dbfa1e7):
+  fig14 dnn seed 0 (b04f5bc24ff9419f8d21cabb945794fd):
     babble.select: contact
     eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
@@ -304,7 +304,7 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig14 dnn seed 1 (9b6ba6b6cab3460fae76f396d2204100):
+  fig14 dnn seed 1 (1ee7af465016449eaed019b968a77dfa):
     babble.select: contact
     eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
@@ -317,7 +317,7 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig14 dnn seed 2 (456a01064f0b47918a6397180aef89df):
+  fig14 dnn seed 2 (d12ad67302b74d1dbc2e453b18ef2120):
     babble.select: contact
     eval.goal_seed: '1000005'
     eval.object_offset: '[0.0, 0.0]'
@@ -330,7 +330,7 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig15_16 dnn seed 0 (81d64695190d44368271dd9d1c03ce79):
+  fig15_16 dnn seed 0 (340e14e668c04d48bd99dc1a1b4ec235):
     babble.select: contact
     eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
@@ -343,7 +343,7 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig15_16 dnn seed 1 (a723493edb4846d0a23fef1dfb3a236e):
+  fig15_16 dnn seed 1 (4423f312c19949968551a7c4ba4d57a6):
     babble.select: contact
     eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
@@ -356,7 +356,7 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig15_16 dnn seed 2 (8b7bfdefa7914ddf8ddc5dac30c43b35):
+  fig15_16 dnn seed 2 (7cd23ce7867d408798d4c568a0fc47d5):
     babble.select: contact
     eval.goal_seed: '1000005'
     eval.object_offset: '[0.0, 0.0]'
@@ -369,7 +369,7 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig17 dnn seed 0 (b2499976a37746428d820eb2f474f240):
+  fig17 dnn seed 0 (ec36390d9d5041a6bf97222c132f7988):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
@@ -382,7 +382,7 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 dnn seed 1 (bc5c211849a647f39a28ec96c828308e):
+  fig17 dnn seed 1 (d1205595c9df40868bbb07854097f0d4):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
@@ -395,7 +395,7 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 dnn seed 2 (7d8837203f554f8f8ae7a5cac39638ef):
+  fig17 dnn seed 2 (8bb451fbb6b346f78d3d7218199a1f92):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.object_offset: '[0.0, 0.0]'
@@ -408,7 +408,7 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig17 som seed 0 (a168df2bff914c949b46096d1cb4a988):
+  fig17 som seed 0 (bc33b15bcba24027a19c048a6abb5684):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
@@ -421,7 +421,7 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 som seed 1 (883dac0307ca45b78bcf24bf16fb4099):
+  fig17 som seed 1 (059da8ea27c844cc9b98b88f956438ce):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
@@ -434,7 +434,7 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 som seed 2 (d8a2faf42fcc4e549c0831cff00dd351):
+  fig17 som seed 2 (09c51bbe3db94f6bb0002b00f732b336):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.object_offset: '[0.0, 0.0]'
@@ -447,7 +447,7 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig18_22 dnn seed 0 (f88baf0c049745fe8887f6779d827d58):
+  fig18_22 dnn seed 0 (4d3755b5edce4835a609f09552e382be):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.18]'
@@ -460,7 +460,7 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig18_22 dnn seed 1 (d942f6ba54c848f4905f15b62154abe8):
+  fig18_22 dnn seed 1 (38729529cde1430e91fa3ba0e719f089):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.18]'
@@ -473,7 +473,7 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig18_22 dnn seed 2 (c9811578eff74c7f8b0f08fa7922092d):
+  fig18_22 dnn seed 2 (f91bb4a05f93495b9ed5ac3490461313):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.object_offset: '[0.0, 0.18]'
@@ -486,7 +486,7 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig23 dnn seed 0 (30ddfdca895b42109624017e18da3777):
+  fig23 dnn seed 0 (355cd5b41295405193b49e464b336038):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.object_offset: '[0.0, 0.0]'
@@ -499,7 +499,7 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig23 dnn seed 1 (f93c7dc2f0d34a4db52d2fd8afb1ce2f):
+  fig23 dnn seed 1 (63c154b10e5f489d9b148d6c4cd6af59):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.object_offset: '[0.0, 0.0]'
@@ -512,7 +512,7 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig23 dnn seed 2 (b4d6ab6adaa5404e908777f2397cec5e):
+  fig23 dnn seed 2 (63a673697cb54d69b3015be2e507b056):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.object_offset: '[0.0, 0.0]'
