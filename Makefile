@@ -10,10 +10,11 @@ run: $(STAMP)
 	$(BIN)/tba stage=evaluate scale=quick
 
 # Two pytest workers of one thread each: every test is one process's work, so two of them use
-# both cores, and one thread each keeps torch's thread pools from fighting over them
-# (default suite on 2 cores: 5 min 15 s in one process, 2 min 40 s this way; make test WORKERS=0: one process)
+# both cores, and one thread each keeps torch's thread pools from fighting over them; tests are
+# grouped (tests/conftest.py) so the tiny pipeline is built on one worker only (default suite on
+# this 2-core machine: 677 test-seconds, 6 min this way, 23 s less than by file; WORKERS=0: one process)
 WORKERS ?= 2
-PYTEST  := OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(if $(filter-out 0,$(WORKERS)),-n $(WORKERS) --dist loadfile)
+PYTEST  := OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(if $(filter-out 0,$(WORKERS)),-n $(WORKERS) --dist loadgroup)
 
 test: $(STAMP)
 	$(PYTEST) --durations=15

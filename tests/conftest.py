@@ -53,3 +53,12 @@ def tiny_pipeline(tmp_path_factory, tracking_uri):
     cfg = compose_config("stage=tools", "scale=tiny", "babble.workers=1", f"paths.cache={tmp / 'cache'}",
                          f"tracking.uri={tracking_uri}", "mtrnn.recognize_tools=[L,C]", "features.eval_tools=[L,C]")
     return cfg, tools.run(cfg, quiet=True)
+
+
+def pytest_collection_modifyitems(items):
+    # For `pytest -n 2 --dist loadgroup` (make test): every test that uses the tiny pipeline
+    # runs on one worker, so that session fixture is built once rather than once per worker;
+    # the others stay together by file, as --dist loadfile keeps their module fixtures built once.
+    for item in items:
+        group = "tiny_pipeline" if "tiny_pipeline" in item.fixturenames else item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(group))
