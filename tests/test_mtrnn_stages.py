@@ -137,11 +137,19 @@ def test_a_cache_hit_redoes_no_work_and_babbles_nothing(tiny_pipeline, monkeypat
     assert {a.path for a in client.list_artifacts(again.run_id, "figures")} == {"figures/pb_pca.png"}
 
 
+@pytest.fixture(scope="module")
+def split_cache(tmp_path_factory) -> str:
+    # one cache for the three selections below: the later ones find the babbling, features (and
+    # a body) the first computed, as a sweep over selections would; the splits are checked either way
+    return str(tmp_path_factory.mktemp("splits") / "cache")
+
+
 @pytest.mark.parametrize("select,body_motions,body_select", [("all", "shared", "all"), ("contact", "shared", "all"),
                                                              ("contact", "own", "contact")])
-def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, select, body_motions, body_select):
-    cfg = make_cfg("stage=tools", f"babble.select={select}", f"mtrnn.body_motions={body_motions}",
-                   f"mtrnn.body_select={body_select}",
+def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, split_cache, select, body_motions,
+                                                                        body_select):
+    cfg = make_cfg("stage=tools", f"paths.cache={split_cache}", f"babble.select={select}",
+                   f"mtrnn.body_motions={body_motions}", f"mtrnn.body_select={body_select}",
                    "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]", "babble.sequences_per_pose=8",
                    "split.heldout_fraction=0.3", "mtrnn.pb_epochs=5", "mtrnn.body_epochs=5",
                    "mtrnn.recognition_epochs=5", "features.adam.epochs=1")
