@@ -69,13 +69,11 @@ def test_extract_save_load_extract_gives_identical_features(trained, tmp_path):
     assert np.allclose(f.min(0), 0.1, atol=1e-5) and np.allclose(f.max(0), 0.9, atol=1e-5)
 
 
-def test_decoding_extracted_features_gives_the_reconstruction(trained, make_cfg):
+def test_decoding_extracted_features_gives_the_reconstruction(trained):
     _, result = trained
     images = result.data["I"].arrays["images"][0]
     ex = result.extractor
     assert np.allclose(fx.decode(ex, fx.extract(ex, images)), fx.reconstruct(ex, images), atol=1e-5)
-    som = stage.run(make_cfg("stage=features", "features=som", "features.eval_tools=[L]"), quiet=True).extractor
-    assert np.allclose(fx.decode(som, fx.extract(som, images)), fx.reconstruct(som, images), atol=1e-4)
 
 
 def test_an_extractor_refuses_images_of_another_size(trained):
@@ -146,15 +144,23 @@ def test_rerunning_the_features_stage_is_a_cache_hit(trained):
     assert torch.equal(other.extractor.params, result.extractor.params)
 
 
-def test_the_som_stage_logs_its_reference_vectors(make_cfg):
-    cfg = make_cfg("stage=features", "features=som", "features.eval_tools=[L]")
+@pytest.fixture(scope="module")
+def own_babbling(tmp_path_factory) -> str:
+    """A cache for this file's own features runs (SOM, HF): their babbling of bare, I, T and L is made once."""
+    return str(tmp_path_factory.mktemp("features") / "cache")
+
+
+def test_the_som_stage_logs_its_reference_vectors_and_decodes_its_features(make_cfg, own_babbling):
+    cfg = make_cfg("stage=features", "features=som", "features.eval_tools=[L]", f"paths.cache={own_babbling}")
     result = stage.run(cfg, quiet=True)
-    assert result.extractor.kind == "som" and result.extractor.params.shape == (25, 768)
+    assert not result.cache_hit and result.extractor.kind == "som" and result.extractor.params.shape == (25, 768)
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
     figures = {a.path for a in client.list_artifacts(result.run_id, "figures")}
     assert "figures/som_reference_vectors.png" in figures
     f = fx.extract(result.extractor, result.data["L"].arrays["images"])
     assert f.shape[-1] == 25 and np.isfinite(f).all()
+    som, images = result.extractor, result.data["I"].arrays["images"][0]
+    assert np.allclose(fx.decode(som, fx.extract(som, images)), fx.reconstruct(som, images), atol=1e-4)
 
 
 def test_features_config_mistakes_are_named(make_cfg):
@@ -203,9 +209,10 @@ def test_the_moved_object_probe_beats_the_start_only_when_the_features_carry_the
         assert (err < 0.5 * base) == ok, (err, base)
 
 
-def test_the_hessian_free_extractor_logs_why_cg_stopped(make_cfg):
-    cfg = make_cfg("stage=features", "features.optimizer=hf", "features.eval_tools=[L]")
+def test_the_hessian_free_extractor_logs_why_cg_stopped(make_cfg, own_babbling):
+    cfg = make_cfg("stage=features", "features.optimizer=hf", "features.eval_tools=[L]", f"paths.cache={own_babbling}")
     result = stage.run(cfg, quiet=True)
+    assert not result.cache_hit
     m = result.metrics
     assert m["features.hf_iterations"] == cfg.features.hf.iterations and m["features.seconds_per_iteration"] > 0
     assert sum(m[f"features.hf_cg_stop.{why}"] for why in ("progress", "max_cg", "curvature")) == pytest.approx(1.0)
