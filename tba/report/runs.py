@@ -151,12 +151,12 @@ def stage_times(sel: Selection) -> pd.DataFrame:
     def used(run_id: str) -> list:
         """A job's runs and, where a stage was a cache hit, the runs of the one that computed it
         (a hit logs no runs for the stages under it)."""
-        out, todo, seen = [], [run_id], set()
+        out, todo, visited = [], [run_id], set()
         while todo:
             r = by_id.loc[todo.pop()]
-            if r.run_id in seen:
+            if r.run_id in visited:
                 continue
-            seen.add(r.run_id)
+            visited.add(r.run_id)
             out.append(r)
             todo.extend(children.get(r.run_id, []))
             maker = computed_by.get((r["tags.tba.stage"], r["tags.tba.cache_key"]))
