@@ -92,46 +92,56 @@ def test_with_zero_pb_weights_pb_has_no_effect_and_gradients_reach_cs0_and_pb():
     assert torch.all(cs0.grad.abs().sum(1) > 0)  # every sequence's own Cs(0) gets a gradient
 
 
-def _two_tool_sequences(n_per: int = 12, T: int = 20):
-    """Sequences of two 'tools': the same motions, the second tool shifting the 'image' part."""
+def _two_tool_sequences(n_per: int = 12, T: int = 20, shuffled: bool = False):
+    """Sequences of two 'tools': the same motions, the second tool shifting the 'image' part.
+    `shuffled`: the shift falls on a random half of the sequences, whatever their label, so
+    the labels name no consistent tool effect."""
     gen = torch.Generator().manual_seed(1)
     t = torch.linspace(0, 1, T)
     phase = torch.rand(n_per, 1, generator=gen) * 6
     base = 0.5 + 0.3 * torch.sin(phase + 4 * t)  # (n, T)
     joints = torch.stack([base, 0.5 + 0.3 * torch.cos(phase + 4 * t)], -1)  # (n, T, 2)
-    image_a = torch.stack([0.3 + 0.2 * base, 0.7 - 0.2 * base], -1)
-    image_b = image_a + 0.25  # the other tool: the same motion seen differently
-    seqs = torch.cat([torch.cat([image_a, joints], -1), torch.cat([image_b, joints], -1)])
+    image = torch.stack([0.3 + 0.2 * base, 0.7 - 0.2 * base], -1).repeat(2, 1, 1)  # (2n, T, 2)
+    shifted = torch.arange(2 * n_per) >= n_per  # the second tool: the same motion seen differently
+    if shuffled:
+        shifted = shifted[torch.randperm(2 * n_per, generator=gen)]
+    seqs = torch.cat([image + 0.25 * shifted[:, None, None], joints.repeat(2, 1, 1)], -1)
     return seqs, np.array(["a"] * n_per + ["b"] * n_per)
 
 
-def test_pb_training_separates_two_synthetic_tools_and_leaves_the_body_bit_identical():
-    seqs, labels = _two_tool_sequences()
+def _fit_body_then_pb(seqs):
+    """The two phases on a small net: the body (W, b, Cs(0)) on the first half's sequences, then
+    V and every sequence's PB and Cs(0) on all of them, W and b frozen (`mtrnn.tools_cs0=learn`).
+    -> (model, cs0, pb, W and b after phase 1)"""
     model = MTRNN(sizes(4, 12, 3, 2), torch.Generator().manual_seed(0))
     n = len(seqs)
-    # body phase on tool a only
     cs0 = torch.zeros(n // 2, 3)
-    fit.fit(model, seqs[: n // 2], cs0, torch.zeros(n // 2, 2), [*model.body_parameters(), cs0], 0.3, 300, 0.01)
-    W, b = model.W.detach().clone(), model.b.detach().clone()
-    # tools phase on both
+    fit.fit(model, seqs[: n // 2], cs0, torch.zeros(n // 2, 2), [*model.body_parameters(), cs0], 0.3, 300, 0.03)
+    body = model.W.detach().clone(), model.b.detach().clone()
     with torch.no_grad():
         model.V.normal_(0.0, 0.1, generator=torch.Generator().manual_seed(0))
-    cs0 = torch.zeros(n, 3)
-    pbv = torch.zeros(n, 2)
+    cs0, pbv = torch.zeros(n, 3), torch.zeros(n, 2)
     fit.fit(model, seqs, cs0, pbv, [model.V, cs0, pbv], 0.3, 400, 0.03)
+    return model, cs0.detach(), pbv.detach(), body
+
+
+def test_pb_separates_two_synthetic_tools_not_shuffled_ones_and_leaves_the_body_bit_identical():
+    seqs, labels = _two_tool_sequences()
+    model, cs0, pbv, (W, b) = _fit_body_then_pb(seqs)
+    n = len(seqs)
     assert torch.equal(model.W, W) and torch.equal(model.b, b)
-    score = pb_analysis.silhouette(pbv.detach().numpy(), labels)
-    random = pb_analysis.silhouette(np.random.default_rng(0).normal(size=(n, 2)), labels)
-    assert score > 0.4, score
-    assert random < 0.2
+    score = pb_analysis.silhouette(pbv.numpy(), labels)
+    assert score > 0.5, score
+    # the same fit where the labels name no consistent effect: PB clusters by the shift, not the label
+    *_, shuffled_pb, _ = _fit_body_then_pb(_two_tool_sequences(shuffled=True)[0])
+    assert abs(pb_analysis.silhouette(shuffled_pb.numpy(), labels)) < 0.1
     # what a silhouette hides: PB of one motion under the two tools lies far apart against
     # the spread over motions, and the error rises from per-sequence to per-tool to no PB
-    pb_np = pbv.detach().numpy()
     motions = np.tile(np.arange(n // 2), 2)
-    same, between = pb_analysis.motion_distances(pb_np, labels, motions)
+    same, between = pb_analysis.motion_distances(pbv.numpy(), labels, motions)
     assert same > 0.5 * between, (same, between)
-    per_tool = torch.stack([pbv[torch.from_numpy(labels == t)].mean(0) for t in labels]).detach()
-    errors = [fit.mse(model, seqs, cs0.detach(), p, 0.3) for p in (pbv.detach(), per_tool, torch.zeros(n, 2))]
+    per_tool = torch.stack([pbv[torch.from_numpy(labels == t)].mean(0) for t in labels])
+    errors = [fit.mse(model, seqs, cs0, p, 0.3) for p in (pbv, per_tool, torch.zeros(n, 2))]
     assert errors[0] <= errors[1] * 1.05 and errors[1] < 0.5 * errors[2], errors
 
 
