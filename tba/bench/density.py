@@ -1,0 +1,124 @@
+"""How densely must babbling cover the motions for a forward model to place the object?
+
+    python -m tba.bench.density                          # paper scale, all seven tools, 100 goals each
+    python -m tba.bench.density --tools T,L --goals 60 --seed 1 --amounts 150,600,2400,9600
+
+Measured in the simulator, before any model (nothing is cached or logged). For each tool's goal
+episodes (the evaluation's goal set for --seed, drawn as `tba stage=evaluate` draws it):
+
+- how far the object's final position moves when the goal motion's via-poses are perturbed by
+  sigma radians (Gaussian, every via-pose coordinate): the outcome's sensitivity to the motion;
+- the nearest training motion (RMS over the via-pose coordinates, from the same initial pose)
+  among the first N babbling motions of the training seed, for each N of --amounts, executed
+  from the goal's start pose and object start: how far its outcome lands from the goal motion's.
+
+The second is what a forward model that recalls its nearest training motion's outcome would
+miss the goal motion's outcome by, with the object start given exactly: a ceiling for a model
+that interpolates its data, at each babbling amount. Beside each: the object staying where it
+started.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from tba.bench.babble import ALL, compose
+from tba.config import ConfigError
+from tba.evaluation import motions
+from tba.sim import babble as sim_babble
+from tba.sim import execute, goals
+from tba.stages.generate import goal_cfg
+
+
+def outcomes(gc, start_poses: np.ndarray, object_xy: np.ndarray, via: np.ndarray, pool) -> np.ndarray:
+    """(B, 2) final object pixel of each motion from start_poses (B, J) through via (B, P, J)."""
+    samples = motions.through_poses(gc.babble, start_poses, via)
+    jobs = [execute.Job(start_poses[g], samples[g], object_xy[g]) for g in range(len(samples))]
+    return np.array([o["final_px"] for o in execute.execute(gc, jobs, pool)])
+
+
+def nearest_motion(via: np.ndarray, pose: np.ndarray, train_via: np.ndarray, train_pose: np.ndarray) -> tuple:
+    """(index (B,), RMS distance (B,) rad) of each motion's nearest training motion by via-poses,
+    among those from the same initial pose."""
+    d = np.sqrt(((via[:, None] - train_via[None]) ** 2).mean((2, 3)))  # (B, M)
+    d = np.where(pose[:, None] == train_pose[None], d, np.inf)
+    near = d.argmin(1)
+    return near, d[np.arange(len(via)), near]
+
+
+def training_config(cfg, n: int):
+    """cfg babbling n motions with the training seed, shared evenly among the initial poses
+    (the first motions of each pose are those of any smaller amount)."""
+    from omegaconf import OmegaConf
+
+    out = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))
+    out.babble.sequences_per_pose = -(-n // len(cfg.babble.initial_poses))
+    return out
+
+
+def measure(cfg, sigmas: list[float], amounts: list[int], pool, rng: np.random.Generator) -> dict:
+    """One tool's figures: {"goals", "stays", "replay", "sigma": {s: shifts}, "amount": {n: (dist, miss)}}."""
+    if len(cfg.eval.initial_poses):
+        raise ConfigError("the density probe compares goal motions with training motions from the same initial "
+                          "pose: leave eval.initial_poses empty (the trained poses)")
+    arrays, idx = goals.goal_episodes(cfg, lambda c: sim_babble.simulate(c, pool=pool))
+    gc = goal_cfg(cfg, arrays)
+    points, pose, xy = (a[idx] for a in sim_babble.plan(gc))  # (B, P + 1, J), (B,), (B, 2)
+    start, via = points[:, 0], points[:, 1:]
+    base = outcomes(gc, start, xy, via, pool)
+    out = {"goals": len(idx), "stays": np.linalg.norm(arrays["object_px"][idx, 0] - base, axis=1),
+           "replay": np.linalg.norm(arrays["object_px"][idx, -1] - base, axis=1), "sigma": {}, "amount": {}}
+    for s in sigmas:
+        moved = outcomes(gc, start, xy, via + s * rng.standard_normal(via.shape), pool)
+        out["sigma"][s] = np.linalg.norm(moved - base, axis=1)
+    for n in amounts:
+        tp, tpose, _ = sim_babble.plan(training_config(cfg, n))
+        near, dist = nearest_motion(via, pose, tp[:, 1:], tpose)
+        out["amount"][n] = (dist, np.linalg.norm(outcomes(gc, start, xy, tp[near, 1:], pool) - base, axis=1))
+    return out
+
+
+def _median(x: np.ndarray) -> str:
+    return f"{np.median(x):.2f}"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--tools", default=",".join(ALL))
+    ap.add_argument("--goals", type=int, default=100, help="goals per tool (paper scale: 100)")
+    ap.add_argument("--seed", type=int, default=0, help="training seed; the goals are those of its evaluation")
+    ap.add_argument("--sigmas", default="0.03,0.1,0.2,0.4", help="via-pose perturbations, radians")
+    ap.add_argument("--amounts", default="150,600,2400,9600", help="training motions per tool (paper: 150)")
+    ap.add_argument("overrides", nargs="*", help="config overrides, as on the tba command line")
+    args = ap.parse_args()
+    sigmas = [float(s) for s in args.sigmas.split(",")]
+    amounts = [int(n) for n in args.amounts.split(",")]
+    start = time.perf_counter()
+    rows = {}
+    for t in args.tools.split(","):
+        cfg = compose(t, [f"seed={args.seed}", f"eval.goals_per_tool={args.goals}", *args.overrides])
+        pool = execute.worker_pool(cfg, 1_000)
+        try:
+            rows[t] = measure(cfg, sigmas, amounts, pool, np.random.default_rng([args.seed, 17]))
+        finally:
+            if pool is not None:
+                pool.shutdown()
+    print(f"seed {args.seed}, {time.perf_counter() - start:.0f} s; medians over each tool's goals, px "
+          f"(replaying the goal motion: {max(np.median(r['replay']) for r in rows.values()):.2f} px at most)")
+    print("| tool | goals | object stays | " + " | ".join(f"via-poses +- {s} rad" for s in sigmas) + " |")
+    print("|---|---|---|" + "---|" * len(sigmas))
+    for t, r in rows.items():
+        print(f"| {t} | {r['goals']} | {_median(r['stays'])} | " + " | ".join(_median(r["sigma"][s]) for s in sigmas) + " |")
+    print("\nnearest training motion: RMS via-pose distance (rad) / its outcome's miss (px) / share within 2 px")
+    print("| tool | " + " | ".join(f"{n} motions" for n in amounts) + " |")
+    print("|---|" + "---|" * len(amounts))
+    for t, r in rows.items():
+        cells = [f"{_median(d)} / {_median(m)} / {np.mean(m <= 2):.0%}" for d, m in (r["amount"][n] for n in amounts)]
+        print(f"| {t} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()

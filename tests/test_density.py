@@ -1,0 +1,39 @@
+"""The motion-density probe (tba/bench/density.py) on the real simulator at tiny scale."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tba.bench import density
+from tba.config import ConfigError
+from tba.sim import babble as sim_babble
+
+
+def test_the_probe_replays_each_goal_and_an_unperturbed_motion_lands_where_it_did(make_cfg):
+    cfg = make_cfg("tool=T", "eval.goals_per_tool=3", "eval.min_displacement_px=1.0")
+    r = density.measure(cfg, [0.0, 0.4], [4, 40], None, np.random.default_rng(0))
+    assert r["goals"] == 3
+    # rebuilt from its via-poses and executed through its samples as a plan is, each goal motion
+    # lands where babbling left the object (0.01-0.07 px at paper scale; tiny's 10 samples follow
+    # the continuous reference less closely)
+    assert np.all(r["replay"] < 1.5), r["replay"]
+    assert np.all(r["sigma"][0.0] == 0.0) and np.all(r["stays"] >= 1.0)
+    (d_few, _), (d_many, _) = r["amount"][4], r["amount"][40]
+    assert np.all(d_many <= d_few) and np.all(d_many > 0)  # the first 4 motions are among the 40
+
+
+def test_the_nearest_motion_is_the_goals_own_when_training_holds_it_and_keeps_to_its_pose(make_cfg):
+    points, pose, _ = sim_babble.plan(density.training_config(make_cfg("tool=T"), 12))
+    via = points[:, 1:]
+    near, dist = density.nearest_motion(via[:4], pose[:4], via, pose)
+    assert np.array_equal(near, np.arange(4)) and np.all(dist == 0)
+    other = 1 - pose[:4]  # the same motions claimed from the other pose: the nearest is one of that pose
+    near, dist = density.nearest_motion(via[:4], other, via, pose)
+    assert np.all(pose[near] == other) and np.all(dist > 0)
+
+
+def test_goals_from_untrained_initial_poses_are_refused_naming_the_key(make_cfg):
+    cfg = make_cfg("tool=T", "eval.initial_poses=[[-0.3,1.2,0.0]]")
+    with pytest.raises(ConfigError, match="eval.initial_poses"):
+        density.measure(cfg, [0.0], [4], None, np.random.default_rng(0))
