@@ -37,3 +37,17 @@ def test_goals_from_untrained_initial_poses_are_refused_naming_the_key(make_cfg)
     cfg = make_cfg("tool=T", "eval.initial_poses=[[-0.3,1.2,0.0]]")
     with pytest.raises(ConfigError, match="eval.initial_poses"):
         density.measure(cfg, [0.0], [4], None, np.random.default_rng(0))
+
+
+def test_the_gp_recovers_the_outcomes_of_the_motions_it_learnt_and_plans_every_goal(make_cfg):
+    cfg = make_cfg("tool=T")
+    tc = density.training_config(cfg, 12)
+    points, pose, xy = sim_babble.plan(tc)
+    arrays = sim_babble.simulate(tc)
+    px = arrays["object_px"]
+    goal = {"pose": pose, "via": points[:, 1:], "xy": xy, "start": points[:, 0], "base": px[:, -1],
+            "start_px": px[:, 0], "goal_px": px[:, -1]}
+    r = density.gp_figures(cfg, tc, goal, 12, 32, None, np.random.default_rng(0))
+    moved = np.linalg.norm(px[:, -1] - px[:, 0], axis=1)
+    assert np.median(r["fidelity"]) < 0.25 * max(np.median(moved), 1.0), (r["fidelity"], moved)
+    assert r["plan"].shape == (12,) and np.all(np.isfinite(r["plan"]))

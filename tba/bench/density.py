@@ -13,9 +13,13 @@ episodes (the evaluation's goal set for --seed, drawn as `tba stage=evaluate` dr
   from the goal's start pose and object start: how far its outcome lands from the goal motion's.
 
 The second is what a forward model that recalls its nearest training motion's outcome would
-miss the goal motion's outcome by, with the object start given exactly: a ceiling for a model
-that interpolates its data, at each babbling amount. Beside each: the object staying where it
-started.
+miss the goal motion's outcome by, with the object start given exactly, at each babbling
+amount. Third, a model that interpolates instead of recalling: the Gaussian-process outcome
+model (tba/model/outcome_gp.py) fitted on --gp-motions training motions as babbled (their own
+object starts and recorded outcomes), its prediction of each goal motion's outcome, and the
+success of planning through it (the candidate whose predicted object lands nearest the goal,
+executed), with the object's start and goal pixels given: perception idealised, the model
+and the planner not. Beside each: the object staying where it started.
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ from tba.bench.babble import ALL, compose
 from tba.config import ConfigError
 from tba.evaluation import motions
 from tba.sim import babble as sim_babble
+from tba.model import outcome_gp
 from tba.sim import execute, goals
 from tba.stages.generate import goal_cfg
 
@@ -59,8 +64,34 @@ def training_config(cfg, n: int):
     return out
 
 
-def measure(cfg, sigmas: list[float], amounts: list[int], pool, rng: np.random.Generator) -> dict:
-    """One tool's figures: {"goals", "stays", "replay", "sigma": {s: shifts}, "amount": {n: (dist, miss)}}."""
+def gp_figures(cfg, gc, goal: dict, motions_n: int, candidates: int, pool, rng: np.random.Generator) -> dict:
+    """The GP outcome model (tba/model/outcome_gp.py) fitted per initial pose on `motions_n`
+    training motions as babbled (each with its own object start and recorded outcome):
+    {"fidelity": (B,) px its prediction of each goal motion's outcome misses by,
+     "plan": (B,) px the executed outcome of the candidate it picks misses the goal by}.
+    The object's start and goal positions are given (the recorded pixels: perception idealised)."""
+    tc = training_config(cfg, motions_n)
+    train = sim_babble.simulate(tc, pool=pool)
+    tp, tpose, txy = sim_babble.plan(tc)
+    disp = train["object_px"][:, -1] - train["object_px"][:, 0]
+    low, high = np.array(cfg.babble.pose_low, float), np.array(cfg.babble.pose_high, float)
+    fidelity, chosen = np.zeros(len(goal["pose"])), np.zeros_like(goal["via"])
+    for p in np.unique(goal["pose"]):
+        model = outcome_gp.fit(tp[tpose == p, 1:], txy[tpose == p], disp[tpose == p], cfg.seed)
+        for g in np.flatnonzero(goal["pose"] == p):
+            own = goal["start_px"][g] + outcome_gp.predict(model, goal["via"][g:g + 1], goal["xy"][g:g + 1])[0]
+            fidelity[g] = np.linalg.norm(own - goal["base"][g])
+            cand = rng.uniform(low, high, size=(candidates, *goal["via"].shape[1:]))  # babbling-style via-poses
+            pred = goal["start_px"][g] + outcome_gp.predict(model, cand, np.repeat(goal["xy"][g:g + 1], candidates, 0))
+            chosen[g] = cand[np.linalg.norm(pred - goal["goal_px"][g], axis=1).argmin()]
+    executed = outcomes(gc, goal["start"], goal["xy"], chosen, pool)
+    return {"fidelity": fidelity, "plan": np.linalg.norm(executed - goal["goal_px"], axis=1)}
+
+
+def measure(cfg, sigmas: list[float], amounts: list[int], pool, rng: np.random.Generator,
+            gp_motions: int = 0, gp_candidates: int = 512) -> dict:
+    """One tool's figures: {"goals", "stays", "replay", "sigma": {s: shifts}, "amount": {n: (dist, miss)}}
+    and, with gp_motions, "gp" (gp_figures)."""
     if len(cfg.eval.initial_poses):
         raise ConfigError("the density probe compares goal motions with training motions from the same initial "
                           "pose: leave eval.initial_poses empty (the trained poses)")
@@ -78,6 +109,10 @@ def measure(cfg, sigmas: list[float], amounts: list[int], pool, rng: np.random.G
         tp, tpose, _ = sim_babble.plan(training_config(cfg, n))
         near, dist = nearest_motion(via, pose, tp[:, 1:], tpose)
         out["amount"][n] = (dist, np.linalg.norm(outcomes(gc, start, xy, tp[near, 1:], pool) - base, axis=1))
+    if gp_motions:
+        goal = {"pose": pose, "via": via, "xy": xy, "start": start, "base": base,
+                "start_px": arrays["object_px"][idx, 0], "goal_px": arrays["object_px"][idx, -1]}
+        out["gp"] = gp_figures(cfg, gc, goal, gp_motions, gp_candidates, pool, rng)
     return out
 
 
@@ -92,6 +127,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0, help="training seed; the goals are those of its evaluation")
     ap.add_argument("--sigmas", default="0.03,0.1,0.2,0.4", help="via-pose perturbations, radians")
     ap.add_argument("--amounts", default="150,600,2400,9600", help="training motions per tool (paper: 150)")
+    ap.add_argument("--gp-motions", type=int, default=150, help="training motions of the GP outcome model (0: none)")
+    ap.add_argument("--gp-candidates", type=int, default=512, help="babbling-style candidates the GP planner scores")
     ap.add_argument("overrides", nargs="*", help="config overrides, as on the tba command line")
     args = ap.parse_args()
     sigmas = [float(s) for s in args.sigmas.split(",")]
@@ -102,7 +139,8 @@ def main() -> None:
         cfg = compose(t, [f"seed={args.seed}", f"eval.goals_per_tool={args.goals}", *args.overrides])
         pool = execute.worker_pool(cfg, 1_000)
         try:
-            rows[t] = measure(cfg, sigmas, amounts, pool, np.random.default_rng([args.seed, 17]))
+            rows[t] = measure(cfg, sigmas, amounts, pool, np.random.default_rng([args.seed, 17]),
+                              args.gp_motions, args.gp_candidates)
         finally:
             if pool is not None:
                 pool.shutdown()
@@ -118,6 +156,16 @@ def main() -> None:
     for t, r in rows.items():
         cells = [f"{_median(d)} / {_median(m)} / {np.mean(m <= 2):.0%}" for d, m in (r["amount"][n] for n in amounts)]
         print(f"| {t} | " + " | ".join(cells) + " |")
+    if args.gp_motions:
+        print(f"\nGP outcome model on {args.gp_motions} motions as babbled (object start and goal pixels given): "
+              f"its prediction of the goal motion's outcome, median px / within 2 px; planning through it "
+              f"({args.gp_candidates} candidates), executed: within 2 / 4 px, median px")
+        print("| tool | fidelity | plan within 2 px | within 4 px | median |")
+        print("|---|---|---|---|---|")
+        for t, r in rows.items():
+            f, e = r["gp"]["fidelity"], r["gp"]["plan"]
+            print(f"| {t} | {_median(f)} / {np.mean(f <= 2):.0%} | {np.mean(e <= 2):.0%} | {np.mean(e <= 4):.0%} | "
+                  f"{_median(e)} |")
 
 
 if __name__ == "__main__":
