@@ -48,18 +48,15 @@ def outcomes(gc, start_poses: np.ndarray, object_xy: np.ndarray, via: np.ndarray
 def nearest_motion(via: np.ndarray, pose: np.ndarray, train_via: np.ndarray, train_pose: np.ndarray) -> tuple:
     """(index (B,), RMS distance (B,) rad) of each motion's nearest training motion by via-poses,
     among those from the same initial pose."""
-    d = np.sqrt(((via[:, None] - train_via[None]) ** 2).mean((2, 3)))  # (B, M)
-    d = np.where(pose[:, None] == train_pose[None], d, np.inf)
-    near = d.argmin(1)
-    return near, d[np.arange(len(via)), near]
+    flat = lambda v: v.reshape(len(v), -1)  # noqa: E731  (N, P * J)
+    near = motions.nearest(flat(train_via), flat(via), 1, pose[:, None] == train_pose[None])[:, 0]
+    return near, np.sqrt(((via - train_via[near]) ** 2).mean((1, 2)))
 
 
 def training_config(cfg, n: int):
     """cfg babbling n motions with the training seed, shared evenly among the initial poses
     (the first motions of each pose are those of any smaller amount)."""
-    from omegaconf import OmegaConf
-
-    out = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))
+    out = cfg.copy()
     out.babble.sequences_per_pose = -(-n // len(cfg.babble.initial_poses))
     return out
 
@@ -78,9 +75,10 @@ def gp_figures(cfg, gc, goal: dict, motions_n: int, candidates: int, pool, rng: 
     fidelity, chosen = np.zeros(len(goal["pose"])), np.zeros_like(goal["via"])
     for p in np.unique(goal["pose"]):
         model = outcome_gp.fit(tp[tpose == p, 1:], txy[tpose == p], disp[tpose == p], cfg.seed)
-        for g in np.flatnonzero(goal["pose"] == p):
-            own = goal["start_px"][g] + outcome_gp.predict(model, goal["via"][g:g + 1], goal["xy"][g:g + 1])[0]
-            fidelity[g] = np.linalg.norm(own - goal["base"][g])
+        rows = np.flatnonzero(goal["pose"] == p)
+        own = goal["start_px"][rows] + outcome_gp.predict(model, goal["via"][rows], goal["xy"][rows])
+        fidelity[rows] = np.linalg.norm(own - goal["base"][rows], axis=1)
+        for g in rows:
             cand = rng.uniform(low, high, size=(candidates, *goal["via"].shape[1:]))  # babbling-style via-poses
             pred = goal["start_px"][g] + outcome_gp.predict(model, cand, np.repeat(goal["xy"][g:g + 1], candidates, 0))
             chosen[g] = cand[np.linalg.norm(pred - goal["goal_px"][g], axis=1).argmin()]
