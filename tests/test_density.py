@@ -47,7 +47,8 @@ def test_the_gp_recovers_the_outcomes_of_the_motions_it_learnt_and_plans_every_g
     px = arrays["object_px"]
     goal = {"pose": pose, "via": points[:, 1:], "xy": xy, "start": points[:, 0], "base": px[:, -1],
             "start_px": px[:, 0], "goal_px": px[:, -1]}
-    r = density.gp_figures(cfg, tc, goal, 12, 32, None, np.random.default_rng(0))
+    r = density.gp_figures(cfg, tc, goal, 12, 32, None, np.random.default_rng(0), (0.0, 1.0))
     moved = np.linalg.norm(px[:, -1] - px[:, 0], axis=1)
     assert np.median(r["fidelity"]) < 0.25 * max(np.median(moved), 1.0), (r["fidelity"], moved)
-    assert r["plan"].shape == (12,) and np.all(np.isfinite(r["plan"]))
+    assert set(r["plan"]) == {0.0, 1.0}
+    assert all(e.shape == (12,) and np.all(np.isfinite(e)) for e in r["plan"].values())

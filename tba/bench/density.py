@@ -61,33 +61,39 @@ def training_config(cfg, n: int):
     return out
 
 
-def gp_figures(cfg, gc, goal: dict, motions_n: int, candidates: int, pool, rng: np.random.Generator) -> dict:
+def gp_figures(cfg, gc, goal: dict, motions_n: int, candidates: int, pool, rng: np.random.Generator,
+               std_weights: tuple = (0.0,)) -> dict:
     """The GP outcome model (tba/model/outcome_gp.py) fitted per initial pose on `motions_n`
     training motions as babbled (each with its own object start and recorded outcome):
     {"fidelity": (B,) px its prediction of each goal motion's outcome misses by,
-     "plan": (B,) px the executed outcome of the candidate it picks misses the goal by}.
+     "plan": {w: (B,) px the executed outcome of the candidate it picks misses the goal by}}, the
+    candidate scored with each posterior-variance weight w of std_weights (outcome_gp.best) among
+    the same draw.
     The object's start and goal positions are given (the recorded pixels: perception idealised)."""
     tc = training_config(cfg, motions_n)
     train = sim_babble.simulate(tc, pool=pool)
     tp, tpose, txy = sim_babble.plan(tc)
     disp = train["object_px"][:, -1] - train["object_px"][:, 0]
+    tstart, gstart = outcome_gp.START_SCALE * txy, outcome_gp.START_SCALE * goal["xy"]  # in the joints' scale
     low, high = np.array(cfg.babble.pose_low, float), np.array(cfg.babble.pose_high, float)
-    fidelity, chosen = np.zeros(len(goal["pose"])), np.zeros_like(goal["via"])
+    fidelity, chosen = np.zeros(len(goal["pose"])), {w: np.zeros_like(goal["via"]) for w in std_weights}
     for p in np.unique(goal["pose"]):
-        model = outcome_gp.fit(tp[tpose == p, 1:], txy[tpose == p], disp[tpose == p], cfg.seed)
+        model = outcome_gp.fit(tp[tpose == p, 1:], tstart[tpose == p], disp[tpose == p], cfg.seed)
         rows = np.flatnonzero(goal["pose"] == p)
-        own = goal["start_px"][rows] + outcome_gp.predict(model, goal["via"][rows], goal["xy"][rows])
+        own = goal["start_px"][rows] + outcome_gp.predict(model, goal["via"][rows], gstart[rows])
         fidelity[rows] = np.linalg.norm(own - goal["base"][rows], axis=1)
         for g in rows:
             cand = rng.uniform(low, high, size=(candidates, *goal["via"].shape[1:]))  # babbling-style via-poses
-            pred = goal["start_px"][g] + outcome_gp.predict(model, cand, np.repeat(goal["xy"][g:g + 1], candidates, 0))
-            chosen[g] = cand[np.linalg.norm(pred - goal["goal_px"][g], axis=1).argmin()]
-    executed = outcomes(gc, goal["start"], goal["xy"], chosen, pool)
-    return {"fidelity": fidelity, "plan": np.linalg.norm(executed - goal["goal_px"], axis=1)}
+            target = goal["goal_px"][g] - goal["start_px"][g]
+            for w in std_weights:
+                chosen[w][g] = cand[outcome_gp.best(model, cand, np.repeat(gstart[g:g + 1], candidates, 0), target,
+                                                    std_weight=w)[0]]
+    executed = {w: outcomes(gc, goal["start"], goal["xy"], c, pool) for w, c in chosen.items()}
+    return {"fidelity": fidelity, "plan": {w: np.linalg.norm(e - goal["goal_px"], axis=1) for w, e in executed.items()}}
 
 
 def measure(cfg, sigmas: list[float], amounts: list[int], pool, rng: np.random.Generator,
-            gp_motions: int = 0, gp_candidates: int = 512) -> dict:
+            gp_motions: int = 0, gp_candidates: int = 512, gp_std_weights: tuple = (0.0,)) -> dict:
     """One tool's figures: {"goals", "stays", "replay", "sigma": {s: shifts}, "amount": {n: (dist, miss)}}
     and, with gp_motions, "gp" (gp_figures)."""
     if len(cfg.eval.initial_poses):
@@ -110,7 +116,7 @@ def measure(cfg, sigmas: list[float], amounts: list[int], pool, rng: np.random.G
     if gp_motions:
         goal = {"pose": pose, "via": via, "xy": xy, "start": start, "base": base,
                 "start_px": arrays["object_px"][idx, 0], "goal_px": arrays["object_px"][idx, -1]}
-        out["gp"] = gp_figures(cfg, gc, goal, gp_motions, gp_candidates, pool, rng)
+        out["gp"] = gp_figures(cfg, gc, goal, gp_motions, gp_candidates, pool, rng, gp_std_weights)
     return out
 
 
@@ -123,14 +129,17 @@ def main() -> None:
     ap.add_argument("--tools", default=",".join(ALL))
     ap.add_argument("--goals", type=int, default=100, help="goals per tool (paper scale: 100)")
     ap.add_argument("--seed", type=int, default=0, help="training seed; the goals are those of its evaluation")
-    ap.add_argument("--sigmas", default="0.03,0.1,0.2,0.4", help="via-pose perturbations, radians")
-    ap.add_argument("--amounts", default="150,600,2400,9600", help="training motions per tool (paper: 150)")
+    ap.add_argument("--sigmas", default="0.03,0.1,0.2,0.4", help="via-pose perturbations, radians (\"\": none)")
+    ap.add_argument("--amounts", default="150,600,2400,9600", help="training motions per tool (paper: 150; \"\": none)")
     ap.add_argument("--gp-motions", type=int, default=150, help="training motions of the GP outcome model (0: none)")
     ap.add_argument("--gp-candidates", type=int, default=512, help="babbling-style candidates the GP planner scores")
+    ap.add_argument("--gp-std-weights", default="0,1", help="posterior-variance weights of the GP planner's score, "
+                    "each scored on the same candidates (tba.model.outcome_gp.best)")
     ap.add_argument("overrides", nargs="*", help="config overrides, as on the tba command line")
     args = ap.parse_args()
-    sigmas = [float(s) for s in args.sigmas.split(",")]
-    amounts = [int(n) for n in args.amounts.split(",")]
+    sigmas = [float(s) for s in args.sigmas.split(",") if s]  # "": none
+    amounts = [int(n) for n in args.amounts.split(",") if n]
+    weights = tuple(float(w) for w in args.gp_std_weights.split(","))
     start = time.perf_counter()
     rows = {}
     for t in args.tools.split(","):
@@ -138,7 +147,7 @@ def main() -> None:
         pool = execute.worker_pool(cfg, 1_000)
         try:
             rows[t] = measure(cfg, sigmas, amounts, pool, np.random.default_rng([args.seed, 17]),
-                              args.gp_motions, args.gp_candidates)
+                              args.gp_motions, args.gp_candidates, weights)
         finally:
             if pool is not None:
                 pool.shutdown()
@@ -158,12 +167,13 @@ def main() -> None:
         print(f"\nGP outcome model on {args.gp_motions} motions as babbled (object start and goal pixels given): "
               f"its prediction of the goal motion's outcome, median px / within 2 px; planning through it "
               f"({args.gp_candidates} candidates), executed: within 2 / 4 px, median px")
-        print("| tool | fidelity | plan within 2 px | within 4 px | median |")
-        print("|---|---|---|---|---|")
+        print("| tool | fidelity | std weight | plan within 2 px | within 4 px | median |")
+        print("|---|---|---|---|---|---|")
         for t, r in rows.items():
-            f, e = r["gp"]["fidelity"], r["gp"]["plan"]
-            print(f"| {t} | {_median(f)} / {np.mean(f <= 2):.0%} | {np.mean(e <= 2):.0%} | {np.mean(e <= 4):.0%} | "
-                  f"{_median(e)} |")
+            f = r["gp"]["fidelity"]
+            for w, e in r["gp"]["plan"].items():
+                print(f"| {t} | {_median(f)} / {np.mean(f <= 2):.0%} | {w:g} | {np.mean(e <= 2):.0%} | "
+                      f"{np.mean(e <= 4):.0%} | {_median(e)} |")
 
 
 if __name__ == "__main__":
