@@ -448,13 +448,23 @@ class EvalConfig:
     # the methods each goal is attempted with (tba/evaluation/methods/, one module each; or
     # package.module:ATTRIBUTE for one of your own): plan (plan.space's planner, compared with
     # every other), paper and motion (the two planners by name), shoot / shoot<N>x (random
-    # shooting at N times the planner's rollout-steps), nearest, none, replay, oracle
+    # shooting at N times the planner's rollout-steps), nearest, none, replay, oracle, outcome_gp
+    # (planning through a GP outcome model, beyond the paper), outcome, outcome_px
     methods: list[str] = field(default_factory=lambda: ["plan", "none", "shoot", "shoot10x", "nearest", "oracle",
-                                                        "replay"])
+                                                        "replay", "outcome_gp"])
+    # methods besides plan compared, paired, with every other method of the run
+    # (eval.compare_<method>.<other>.<tool>.r<R>.*), e.g. [outcome_gp]
+    compare_also: list[str] = field(default_factory=list)
     oracle_candidates: int = 16  # simulator oracle: babbling-style motions tried in the simulator per goal
     oracle_goals_per_tool: int = 5  # ... on this many goals of each tool (the first ones)
     outcome_candidates: int = 256  # methods outcome, outcome_px: babbling-style motions per goal (assumed)
     outcome_trees: int = 300  # ... and the trees of their outcome model (tba/model/outcome.py; assumed)
+    # methods outcome_gp, outcome_gp_pb: babbling-style motions per goal scored through the GP
+    # outcome model (tba/model/outcome_gp.py; assumed: the density probe's count)
+    gp_candidates: int = 512
+    # ... and the weight of the GP's posterior variance in a candidate's score: 1, the expected
+    # squared miss under the posterior (chosen a priori; seed 1's goals: 0.3-3 alike, 0 far worse)
+    gp_std_weight: float = 1.0
     example_goals: int = 3  # goals per tool in the filmstrips, the trajectory figure and the recording
 
 

@@ -109,7 +109,7 @@ RANGES: dict[str, Range] = {
     "plan.prior": NON_NEGATIVE, "plan.candidates": AT_LEAST_1,
     "plan.cem_iterations": AT_LEAST_1, "plan.elite": AT_LEAST_1, "eval.object_spread.*": NON_NEGATIVE, "eval.radii.*": POSITIVE,
     "eval.headline_radii.*": POSITIVE, "eval.oracle_candidates": NON_NEGATIVE, "eval.outcome_candidates": AT_LEAST_1,
-    "eval.outcome_trees": AT_LEAST_1,
+    "eval.outcome_trees": AT_LEAST_1, "eval.gp_candidates": AT_LEAST_1, "eval.gp_std_weight": NON_NEGATIVE,
     "eval.oracle_goals_per_tool": NON_NEGATIVE, "eval.example_goals": NON_NEGATIVE,
     "eval.goal_seed": NON_NEGATIVE, "eval.goals_per_tool": AT_LEAST_1, "eval.min_displacement_px": NON_NEGATIVE,
     "eval.object_offset.*": Range(-1.0, 1.0), "eval.initial_poses.*.*": Range(-math.pi, math.pi),
@@ -259,7 +259,11 @@ def check_eval(cfg) -> None:
         raise ConfigError("eval.radii is empty: give the success radii in pixels")
     from tba.evaluation import methods
 
-    methods.selected(cfg)  # every name known, plan among them, none twice
+    names = [m.name for m in methods.selected(cfg)]  # every name known, plan among them, none twice
+    for m in e.compare_also:
+        if m == "plan" or m not in names:
+            raise ConfigError(f"eval.compare_also names {m!r}: give methods of eval.methods={names} other than plan "
+                              f"(plan is compared with every method anyway)")
     if not cfg.plan.optimise or set(cfg.plan.optimise) - {"cs0", "pb"}:
         raise ConfigError(f"plan.optimise={list(cfg.plan.optimise)} must name cs0 and/or pb")
     if cfg.plan.loss_steps > cfg.babble.samples - 1:

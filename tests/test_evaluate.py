@@ -33,7 +33,8 @@ def evaluated(tiny_pipeline):
     cfg.eval.tools = TOOLS
     cfg.plan.space = "motion"  # both planners: the motion planner as `plan`, the paper's as `paper`
     cfg.eval.methods = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay", "outcome",
-                        "outcome_px"]
+                        "outcome_px", "outcome_gp", "outcome_gp_pb"]
+    cfg.eval.compare_also = ["outcome_gp"]
     st = evaluate_stage.run(cfg, quiet=True)
     return cfg, st
 
@@ -49,7 +50,8 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     run = client.get_run(st.run.run_id)
     assert run.info.status == "FINISHED"
     m = run.data.metrics
-    names = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle", "outcome", "outcome_px"]
+    names = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle", "outcome", "outcome_px",
+             "outcome_gp", "outcome_gp_pb"]
     for tool in TOOLS + ["all"]:
         for method in names:
             p = scoring.metric_prefix(method)
@@ -60,6 +62,10 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
         assert {f"eval.attr.{k}.{tool}" for k in ("goal_recon_mse", "own_motion_final_mse", "plan_loss",
                                                   "predicted_vs_executed_mse")} <= set(m)
         assert f"eval.compare.shoot.{tool}.r2.p" in m
+        # the GP planner against every other method too, plan included, on the same goals
+        assert {f"eval.compare_outcome_gp.{b}.{tool}.r2.p" for b in ("plan", "nearest", "shoot")} <= set(m)
+        assert m[f"eval.compare_outcome_gp.plan.{tool}.r2.diff"] == pytest.approx(
+            -m[f"eval.compare.outcome_gp.{tool}.r2.diff"])
     for k in [k for k in m if k.endswith(".p")]:  # Holm over the run's family, never below the raw p
         assert m[k] <= m[k + "_holm"] <= 1.0
     # over all tools: the interval that resamples whole motions beside the per-row one
@@ -68,6 +74,7 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     assert m["eval.cost.plan.rollout_steps_per_goal"] > 0 and m["eval.cost.none.rollout_steps_per_goal"] == 0
     assert m["eval.cost.outcome.rollout_steps_per_goal"] == 0  # its model is the outcome model, not the MTRNN
     assert run.data.tags["tba.method.outcome_px"] == "model,labels" and run.data.tags["tba.method.outcome"] == "model"
+    assert run.data.tags["tba.method.outcome_gp"] == "model,labels" and m["eval.cost.outcome_gp.rollout_steps_per_goal"] == 0
     # shooting at 1x spends the planner's rollout-steps, at 10x ten times as many (to a candidate)
     steps = cfg.babble.samples - 1
     assert abs(m["eval.cost.shoot.rollout_steps_per_goal"] - m["eval.cost.plan.rollout_steps_per_goal"]) < steps
@@ -86,7 +93,7 @@ def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
     cfg, st = evaluated
     table, m = _table(cfg, st), st.metrics
     assert set(table.method) == {"plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle", "outcome",
-                                 "outcome_px"}
+                                 "outcome_px", "outcome_gp", "outcome_gp_pb"}
     z = 1.959964  # the normal's 97.5 % point
     for (method, tool), g in table.groupby(["method", "tool"]):
         k = f"{scoring.metric_prefix(method)}.success.{tool}.r2"
@@ -97,6 +104,15 @@ def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
         assert m[k] == pytest.approx(s / n)
         assert (m[k + ".lo"], m[k + ".hi"]) == pytest.approx((centre - half, centre + half), abs=1e-6)
     assert (table[table.method == "oracle"].groupby("tool").size() == cfg.eval.oracle_goals_per_tool).all()
+    # the GP planners' own link (c): their predicted pixel against the executed one, beside "it stays"
+    for method in ("outcome_gp", "outcome_gp_pb"):
+        g = table[table.method == method]
+        miss = np.hypot(g.predicted_u - g.achieved_u, g.predicted_v - g.achieved_v)
+        stays = np.hypot(g.start_u - g.achieved_u, g.start_v - g.achieved_v)
+        assert m[f"eval.chain.consistency_px.{method}.all"] == pytest.approx(miss.median())
+        assert m[f"eval.chain.consistency_baseline_px.{method}.all"] == pytest.approx(stays.median())
+        print(method, miss.median(), stays.median())
+    assert table[~table.method.str.startswith("outcome_gp")].predicted_u.isna().all()
     plan = table[table.method == "plan"]
     assert np.allclose(plan.error_cm, plan.error_px * m["eval.cm_per_px"])
     # a (pose, sequence) names one motion and object start for every tool, the bare hand's too
@@ -399,6 +415,14 @@ def test_bad_method_names_are_refused_naming_the_fix(make_cfg, methods, message)
         validate(make_cfg("stage=evaluate", f"eval.methods={methods}"))
 
 
+@pytest.mark.parametrize("also", ["[shoot]", "[plan]"])
+def test_a_method_compared_besides_the_planner_must_be_one_of_the_run_other_than_plan(make_cfg, also):
+    from tba.validate import validate
+
+    with pytest.raises(ConfigError, match="eval.compare_also names .* other than plan"):
+        validate(make_cfg("stage=evaluate", "eval.methods=[plan,nearest]", f"eval.compare_also={also}"))
+
+
 def _stay_twice(ctx, g, name):
     """A method of a test's own: no motion, proposed by this file (declared as using the model, so
     its outcomes are not shared with `none`'s)."""
@@ -415,6 +439,7 @@ def test_a_method_defined_in_a_test_file_runs_in_evaluate_beside_the_built_in_on
     c = cfg.copy()
     c.eval.tools, c.eval.goals_per_tool = ["T"], 3
     c.eval.methods = ["plan", "none", f"{__name__}:STAY", "replan"]
+    c.eval.compare_also = []
     c.plan.replan_every = 4  # tiny scale's 10 samples: re-planned after samples 4 and 8
     st = evaluate_stage.run(c, quiet=True)
     table = _table(c, st)
@@ -461,9 +486,13 @@ def test_the_printed_summary_fits_100_columns_and_names_the_full_table(evaluated
     cfg, st = evaluated
     evaluate_stage.run(cfg)  # a cache hit prints the same summary
     out = capsys.readouterr().out
-    table = out[out.index("\ntool "):out.index("chain, median")].strip().splitlines()
-    assert len(table) == len(cfg.eval.tools) + 2 and max(len(line) for line in table) <= 100
-    assert "/" in table[1] and "success.md" in out  # rates as r2/r4, the full table named
+    blocks = [b.splitlines() for b in out[out.index("\ntool "):out.index("chain, median")].strip().split("\n\n")]
+    # twelve methods: in blocks of at most 100 columns, every method in one of them
+    assert len(blocks) > 1 and all(len(t) == len(cfg.eval.tools) + 2 for t in blocks)
+    assert max(len(line) for t in blocks for line in t) <= 100
+    assert sorted(m for t in blocks for m in t[0].split()[2:]) == sorted(methods_.resolve(m).name
+                                                                         for m in cfg.eval.methods)
+    assert "/" in blocks[0][1] and "success.md" in out  # rates as r2/r4, the full table named
     assert all(len(line) <= 100 for line in out[out.index("chain, median"):].splitlines()[:4])
 
 

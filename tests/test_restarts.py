@@ -18,7 +18,7 @@ def _known() -> generate.Known:
     return generate.Known(first_joints=np.zeros((7, 3)), final_features=final, first_features=0 * final,
                           row_pb=np.zeros((7, 2)), joints=np.zeros((7, 5, 3)), cs0=cs0,
                           motion=motion, pb={"T": np.array([9.0, 9.0])}, pb_by_motion={"T": pb_T},
-                          prior=planner.Prior.of(torch.zeros(7, 2), torch.zeros(7, 2), 0.0))
+                          prior=planner.Prior.of(torch.zeros(7, 2), torch.zeros(7, 2), 0.0), babbled={})
 
 
 def test_restarts_start_from_distinct_motions_and_the_tools_pb_on_each():

@@ -32,4 +32,5 @@ eval:
   oracle_goals_per_tool: 2
   outcome_candidates: 8
   outcome_trees: 10
+  gp_candidates: 32
   example_goals: 1

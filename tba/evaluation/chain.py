@@ -10,6 +10,7 @@ same pixel readout of the features (tba/features/readout.py), beside a trivial a
 (c) consistency: the planned motion's predicted final position against where its execution
     left the object; beside "it stays where it started";
 (d) success: the executed outcome within R px of the goal (the success metrics).
+Methods that predict their motion's final pixel themselves (outcome_gp) get their own (c).
 """
 
 from __future__ import annotations
@@ -79,4 +80,18 @@ def metrics(plan_rows: pd.DataFrame) -> dict[str, float]:
             out[f"eval.chain.{link}_baseline_px.{tool}"] = float(g[baseline[link]].median())
         out[f"eval.chain.fidelity_feature_mse.{tool}"] = float(g["chain_fidelity_feature_mse"].mean())
         out[f"eval.chain.fidelity_feature_baseline_mse.{tool}"] = float(g["chain_fidelity_feature_mean_sequence_mse"].mean())
+    return out
+
+
+def predicted_metrics(table: pd.DataFrame) -> dict[str, float]:
+    """eval.chain.consistency_px.<method>.<tool> (and _baseline_px: it stays where it started),
+    medians over the goals of each method whose rows of goals.csv carry its own predicted pixel."""
+    out = {}
+    for m, rows in table[table.predicted_u.notna()].groupby("method", sort=False):
+        pred, achieved = rows[["predicted_u", "predicted_v"]].to_numpy(), rows[["achieved_u", "achieved_v"]].to_numpy()
+        miss = pd.Series(np.linalg.norm(pred - achieved, axis=1), rows.index)
+        stays = pd.Series(np.linalg.norm(rows[["start_u", "start_v"]].to_numpy() - achieved, axis=1), rows.index)
+        for tool, idx in [*rows.groupby("tool", sort=False).groups.items(), ("all", rows.index)]:
+            out[f"eval.chain.consistency_px.{m}.{tool}"] = float(miss[idx].median())
+            out[f"eval.chain.consistency_baseline_px.{m}.{tool}"] = float(stays[idx].median())
     return out

@@ -1,5 +1,6 @@
 """What the trained model knows, as the methods use it: the PB training rows' motions, their
-final frames' features and Cs(0), each tool's PB, and where training left Cs(0) and PB."""
+final frames' features and Cs(0), each tool's PB, where training left Cs(0) and PB, and each
+tool's babbled motions as the simulator recorded them."""
 
 from __future__ import annotations
 
@@ -26,6 +27,19 @@ class Known:
     pb: dict  # tool -> (pb,) PB a goal of that tool starts from (its centroid)
     pb_by_motion: dict  # tool -> {motion: (pb,)} the PB that tool's sequence of that motion has
     prior: planner.Prior  # where training left Cs(0) and PB
+    # tool -> the motions its PB was fitted or recognised on, as babbled: {"via" (N, P, J) rad
+    # via-poses, "initial" (N, J) rad start pose, "start_px" / "final_px" (N, 2) the object's
+    # recorded first and last pixel (labels: only methods that declare uses_labels read them),
+    # "pb" (N, pb) each one's PB}
+    babbled: dict
+
+
+def babbled_motions(arrays: dict, seq: np.ndarray, pb: np.ndarray) -> dict:
+    """Known.babbled's entry of sequences `seq` of one tool's babbling arrays, with PB (N, pb)."""
+    w = arrays["waypoints"][seq]  # (N, P + 1, J) the start pose, then the via-poses
+    px = arrays["object_px"][seq]
+    return {"via": w[:, 1:], "initial": w[:, 0], "start_px": px[:, 0], "final_px": px[:, -1],
+            "pb": np.asarray(pb, np.float32)}
 
 
 def joint_range(cfg) -> np.ndarray:
@@ -42,22 +56,27 @@ def training_rows(tr) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     return train, np.stack([pick("joints", i) for i in train]), frames(-1), frames(0)
 
 
-def known(tr, prior_weight: float, recognised: dict) -> Known:
+def known(tr, prior_weight: float, recognised: dict, new_data: dict) -> Known:
     """What a tools result `tr` knows. A trained tool starts from its PB training centroid, an
     unseen one from its recognised centroid, a tool the tools stage never saw from
-    `recognised[tool]` (tba.model.recognition.tool_pb)."""
+    `recognised[tool]` (tba.model.recognition.tool_pb), and its babbling arrays `new_data[tool]`
+    are its babbled motions."""
     train, joints, finals, firsts = training_rows(tr)
-    pb, by_motion = {}, {}
+    pb, by_motion, babbled = {}, {}, {}
     for t in dict.fromkeys(tr.tool):
         use = pb_space.start_rows(tr.tool, tr.role, t)
         pb[t] = tr.pb[use].mean(0)
         by_motion[t] = {int(k): v for k, v in zip(tr.seq[use], tr.pb[use])}
+        babbled[t] = babbled_motions(tr.data[t].arrays, tr.seq[use], tr.pb[use])
     pb.update(recognised)
+    for t, arrays in new_data.items():
+        n = len(arrays["joints"])
+        babbled[t] = babbled_motions(arrays, np.arange(n), np.repeat(recognised[t][None], n, 0))
     prior = planner.Prior.of(torch.from_numpy(tr.cs0[train]).float(), torch.from_numpy(tr.pb[train]).float(),
                              prior_weight)
     ex = tr.body.features.extractor
     return Known(joints[:, 0], fx.extract(ex, finals), fx.extract(ex, firsts), tr.pb[train], joints, tr.cs0[train],
-                 tr.seq[train], pb, by_motion, prior)
+                 tr.seq[train], pb, by_motion, prior, babbled)
 
 
 def nearest_training(kn: Known, goal_f: np.ndarray, start_joints: np.ndarray, k: int = 1) -> np.ndarray:

@@ -17,8 +17,13 @@ def babbling_motions(babble, initial: np.ndarray, n: int, rng: np.random.Generat
     """(n, T, J) joint samples (rad) of n motions drawn as babbling draws them: from `initial`
     along quintic legs through babble.random_poses poses uniform in [pose_low, pose_high],
     sampled every babble.sample_period_s (the servo's set-points at the sample times)."""
+    return through_poses(babble, initial, babbling_poses(babble, n, rng))
+
+
+def babbling_poses(babble, n: int, rng: np.random.Generator) -> np.ndarray:
+    """(n, P, J) the via-poses (rad) of n babbling-style motions: uniform in [pose_low, pose_high]."""
     low, high = np.array(babble.pose_low, float), np.array(babble.pose_high, float)
-    return through_poses(babble, initial, rng.uniform(low, high, size=(n, babble.random_poses, len(low))))
+    return rng.uniform(low, high, size=(n, babble.random_poses, len(low)))
 
 
 def through_poses(babble, initial: np.ndarray, poses: np.ndarray) -> np.ndarray:

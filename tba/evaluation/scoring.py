@@ -42,12 +42,15 @@ def goal_table(cfg, gen, final: dict, cm_per_px: float) -> pd.DataFrame:
         px = final[m]
         ok = np.isfinite(px[:, 0])
         err = np.linalg.norm(px - a["goal_px"], axis=-1)
+        # where the method's own model said its motion leaves the object (methods that predict pixels)
+        pred = a.get(f"{m}.predicted_px", np.full_like(px, np.nan))
         frames.append(pd.DataFrame({
             "tool": a["tool"], "goal_set": set_name, "goal": a["goal"], "episode": a["episode"], "pose": a["pose"],
             "in_pose": in_pose, "method": m,
             "start_u": a["start_px"][:, 0], "start_v": a["start_px"][:, 1],
             "goal_u": a["goal_px"][:, 0], "goal_v": a["goal_px"][:, 1],
             "achieved_u": px[:, 0], "achieved_v": px[:, 1],
+            "predicted_u": pred[:, 0], "predicted_v": pred[:, 1],
             "error_px": err, "error_cm": err * cm_per_px,
             "start_x_cm": 100 * a["object_xy"][:, 0], "start_y_cm": 100 * a["object_xy"][:, 1],
             "goal_x_cm": 100 * a["goal_pos"][:, 0], "goal_y_cm": 100 * a["goal_pos"][:, 1],
@@ -104,7 +107,9 @@ def success_metrics(cfg, table: pd.DataFrame) -> tuple[dict, pd.DataFrame]:
 
 def paired_metrics(cfg, table: pd.DataFrame) -> dict:
     """The planner against each baseline on the same goals at each headline radius:
-    eval.compare.<baseline>.<tool>.r<R>.{diff, diff_lo, diff_hi, p, p_holm, only_plan, only_baseline}.
+    eval.compare.<baseline>.<tool>.r<R>.{diff, diff_lo, diff_hi, p, p_holm, only_plan, only_baseline};
+    each method of eval.compare_also against every other method likewise, as
+    eval.compare_<method>.<baseline>... ("plan" in the names then stands for that method).
 
     Per tool the goals are independent episodes: exact McNemar, paired bootstrap. Over all
     tools ("all") an episode recurs once per tool: a cluster sign-flip test and a cluster
@@ -113,17 +118,19 @@ def paired_metrics(cfg, table: pd.DataFrame) -> dict:
     out = {}
     wide = table.assign(motion=motion_clusters(table)).pivot_table(index=["tool", "goal", "motion"],
                                                                    columns="method", values="error_px")
-    for b in (m for m in wide.columns if m != "plan"):
+    # a method that attempted no goal (e.g. outcome_gp from an unbabbled pose) has no column
+    pairs = [(a, b) for a in ("plan", *cfg.eval.compare_also) if a in wide.columns for b in wide.columns if b != a]
+    for a, b in pairs:
         for tool in [*dict.fromkeys(table.tool), "all"]:
             w = wide if tool == "all" else wide.loc[[tool]]
-            w = w[["plan", b]].dropna()
+            w = w[[a, b]].dropna()
             if w.empty:
                 continue
             for r in cfg.eval.headline_radii:
-                pa, pb = (w["plan"] <= r).to_numpy(), (w[b] <= r).to_numpy()
+                pa, pb = (w[a] <= r).to_numpy(), (w[b] <= r).to_numpy()
                 p, only_a, only_b = stats.mcnemar(pa, pb)
                 lo, hi = stats.paired_bootstrap(pa, pb)
-                k = f"eval.compare.{b}.{tool}.{stats.radius_name(r)}"
+                k = f"eval.compare{'' if a == 'plan' else '_' + a}.{b}.{tool}.{stats.radius_name(r)}"
                 out.update({f"{k}.diff": pa.mean() - pb.mean(), f"{k}.diff_lo": lo, f"{k}.diff_hi": hi,
                             f"{k}.p": p, f"{k}.only_plan": only_a, f"{k}.only_baseline": only_b})
                 if tool == "all":
@@ -174,19 +181,28 @@ def chain_line(metrics: dict) -> str:
     return "chain, median px over all goals:\n" + "\n".join(lines) + "\n" if lines else ""
 
 
-def compact_table(cfg, metrics: dict, methods_shown: list[str]) -> str:
+def compact_table(cfg, metrics: dict, methods_shown: list[str], columns: int = 100) -> str:
     """What evaluate prints: per tool, the % of goals within each headline radius per method
-    ("12/37": 12 % within 2 px, 37 % within 4 px), narrow enough for an 80-100 column log."""
+    ("12/37": 12 % within 2 px, 37 % within 4 px), in blocks of methods each at most `columns` wide."""
     radii = [stats.radius_name(r) for r in cfg.eval.headline_radii]
-    # each column as wide as its name or its widest cell ("100/100"), so ten methods still fit
+    # each column as wide as its name or its widest cell ("100/100")
     width = {m: max(len(m), 3 * len(radii) + len(radii) - 1) for m in methods_shown}
+    blocks, lead = [[]], 13  # "tool  goals  "
+
+    for m in methods_shown:
+        if blocks[-1] and lead + sum(width[k] + 1 for k in blocks[-1]) + width[m] > columns:
+            blocks.append([])
+        blocks[-1].append(m)
 
     def cell(m: str, tool: str) -> str:
         got = [metrics.get(f"{metric_prefix(m)}.success.{tool}.{r}") for r in radii]
         return "/".join("-" if v is None else f"{100 * v:.0f}" for v in got)
 
-    lines = [f"{'tool':<5} {'goals':>5}  " + " ".join(f"{m:>{width[m]}}" for m in methods_shown)]
-    for tool in [*cfg.eval.tools, "all"]:
-        lines.append(f"{tool:<5} {int(metrics[f'eval.goals.{tool}']):>5}  "
-                     + " ".join(f"{cell(m, tool):>{width[m]}}" for m in methods_shown))
-    return "\n".join(lines) + "\n"
+    def block(shown: list[str]) -> str:
+        lines = [f"{'tool':<5} {'goals':>5}  " + " ".join(f"{m:>{width[m]}}" for m in shown)]
+        for tool in [*cfg.eval.tools, "all"]:
+            lines.append(f"{tool:<5} {int(metrics[f'eval.goals.{tool}']):>5}  "
+                         + " ".join(f"{cell(m, tool):>{width[m]}}" for m in shown))
+        return "\n".join(lines) + "\n"
+
+    return "\n".join(block(b) for b in blocks)

@@ -31,7 +31,7 @@ NOT_A_COPY_RAD = 0.05  # RMS joint distance (rad, ~3 deg) above which a generate
 SMALL_R, LARGE_R = "r2", "r4"  # the paper's two radii are lost; the design quotes R = 2 and 4 px
 # the tool pairs whose PB centroids the paper compares (Fig. 16)
 CLAIMED_PAIRS = (("bare", "I"), ("bare", "T"), ("I", "T"), ("L", "I"), ("L", "T"), ("C", "L"), ("J", "L"))
-METHODS = ("plan", "replan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay")
+METHODS = ("plan", "replan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay", "outcome_gp")
 REPLAN_GAIN = 0.15  # issue 19: re-planning at least 15 points above the paper's plan, paired p < 0.05
 CHAIN = ("features", "fidelity", "consistency")  # the links of the chain, in pixels (tba/evaluation/chain.py)
 

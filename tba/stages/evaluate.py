@@ -34,7 +34,7 @@ from tba.validate import validate
 
 STAGE = "evaluate"
 VERSION = 2
-KEY = ["eval.radii", "eval.headline_radii", "eval.example_goals"]
+KEY = ["eval.radii", "eval.headline_radii", "eval.example_goals", "eval.compare_also"]
 CODE = ["tba.sim.execute", "tba.sim.physics", "tba.evaluation.stats", "tba.evaluation.scoring",
         "tba.evaluation.execution", "tba.evaluation.attribution", "tba.evaluation.chain", "tba.features.readout",
         "tba.stages.evaluate"]
@@ -70,6 +70,7 @@ def _evaluate(cfg, st: runner.Stage, gen, methods: list) -> None:
     for k, v in per_goal.items():  # the per-goal attribution and chain beside the planner's rows
         table.loc[table.method == "plan", k] = v
     metrics.update(chain.metrics(table[table.method == "plan"]))
+    metrics.update(chain.predicted_metrics(table))
     metrics["eval.trajectory_distance_rad.median"] = eval_figures.draw(st.output, cfg, gen, curves, outcomes)
     st.metrics = metrics
     artifacts.write_text(st.output("tables", "success.md"), scoring.summary_table(cfg, metrics, gen.methods))

@@ -41,7 +41,8 @@ VERSION = 2
 FORMAT = "tba.generate"
 KEY = ["plan", "eval.goal_seed", "eval.goals_per_tool", "eval.min_displacement_px", "eval.object_offset",
        "eval.object_spread", "eval.initial_poses", "eval.tools", "eval.methods", "eval.oracle_candidates",
-       "eval.oracle_goals_per_tool"]
+       "eval.oracle_goals_per_tool", "eval.outcome_candidates", "eval.outcome_trees", "eval.gp_candidates",
+       "eval.gp_std_weight"]
 CODE = ["tba.model.plan", "tba.sim.goals", "tba.evaluation.motions", "tba.evaluation.known", "tba.model.recognition",
         "tba.model.teacher", "tba.evaluation.methods", "tba.stages.generate"]
 
@@ -85,7 +86,7 @@ def known(cfg, tr: "tools_stage.ToolsResult", parent: Optional[str], names: list
     data = datasets.load_data(cfg, new, parent, "eval.tools") if new else {}
     recognised = {t: pb_phases.new_tool_pb(cfg, tr.model, tr.body.features.extractor, data[t].arrays, t, tr.seq,
                                            tr.cs0, tr.role) for t in new}
-    return known_.known(tr, cfg.plan.prior, recognised)
+    return known_.known(tr, cfg.plan.prior, recognised, {t: data[t].arrays for t in new})
 
 
 def _goals(tc, ti: int, tr, parent: Optional[str]) -> tuple[methods_.Goals, dict, np.ndarray]:
