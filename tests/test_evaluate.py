@@ -111,7 +111,6 @@ def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
         stays = np.hypot(g.start_u - g.achieved_u, g.start_v - g.achieved_v)
         assert m[f"eval.chain.consistency_px.{method}.all"] == pytest.approx(miss.median())
         assert m[f"eval.chain.consistency_baseline_px.{method}.all"] == pytest.approx(stays.median())
-        print(method, miss.median(), stays.median())
     assert table[~table.method.str.startswith("outcome_gp")].predicted_u.isna().all()
     plan = table[table.method == "plan"]
     assert np.allclose(plan.error_cm, plan.error_px * m["eval.cm_per_px"])
@@ -548,6 +547,7 @@ def test_a_users_own_yaml_tool_is_babbled_recognised_planned_and_scored(evaluate
     c = cfg.copy()
     c.tool = OmegaConf.merge(OmegaConf.structured(ToolConfig), OmegaConf.create(RAKE))  # as tool=rake composes it
     c.eval.tools, c.eval.goals_per_tool, c.eval.methods = ["rake"], 2, ["plan", "none", "nearest"]
+    c.eval.compare_also = []
     st = evaluate_stage.run(c, quiet=True)
     m = st.metrics
     assert m["eval.goals.rake"] == 2 and 0.0 <= m["eval.success.rake.r4"] <= 1.0
