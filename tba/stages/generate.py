@@ -41,8 +41,7 @@ VERSION = 2
 FORMAT = "tba.generate"
 KEY = ["plan", "eval.goal_seed", "eval.goals_per_tool", "eval.min_displacement_px", "eval.object_offset",
        "eval.object_spread", "eval.initial_poses", "eval.tools", "eval.methods", "eval.oracle_candidates",
-       "eval.oracle_goals_per_tool", "eval.outcome_candidates", "eval.outcome_trees", "eval.gp_candidates",
-       "eval.gp_std_weight"]
+       "eval.oracle_goals_per_tool", "eval.outcome_candidates", "eval.outcome_trees", "eval.gp_candidates", "eval.gp_std_weight"]
 CODE = ["tba.model.plan", "tba.sim.goals", "tba.evaluation.motions", "tba.evaluation.known", "tba.model.recognition",
         "tba.model.teacher", "tba.evaluation.methods", "tba.stages.generate"]
 
