@@ -13,37 +13,97 @@ finish; the second rename wins and both results are the same.
 
 from __future__ import annotations
 
+import ast
 import functools
 import hashlib
 import importlib.util
 import json
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterable, Iterator, Sequence
+from typing import Iterable, Iterator, Optional, Sequence
 
 
-def source_text(module: str) -> bytes:
-    """The source file of a tba module (what a code hash reads)."""
+PACKAGE = Path(__file__).resolve().parent  # the tba source tree a code hash reads
+
+
+def _file(module: str, package: Path) -> Optional[Path]:
+    """The source file of a module: under `package` for tba's own, else wherever it is found."""
+    top, _, rest = module.partition(".")
+    if top == "tba":
+        base = package.joinpath(*rest.split(".")) if rest else package
+        for f in (base.with_suffix(".py"), base / "__init__.py"):
+            if f.is_file():
+                return f
+        return None
     spec = importlib.util.find_spec(module)
-    if spec is None or spec.origin is None:
-        raise ModuleNotFoundError(f"no module {module!r} to hash")
-    return Path(spec.origin).read_bytes()
+    return Path(spec.origin) if spec is not None and spec.origin not in (None, "built-in", "frozen") else None
 
 
 @functools.lru_cache(maxsize=None)
-def _hash_of(module: str) -> str:
-    return hashlib.sha256(source_text(module)).hexdigest()
+def imports(module: str, package: Path = PACKAGE) -> tuple[str, ...]:
+    """The modules of `module`'s own package (its first name: tba, or a user's) that its
+    source imports anywhere, inside functions too, read off the syntax tree (nothing runs)."""
+    f = _file(module, package)
+    if f is None:
+        raise ModuleNotFoundError(f"no module {module!r} to hash")
+    here = module if f.name == "__init__.py" else module.rpartition(".")[0]
+    top = module.partition(".")[0]
+    named: set[str] = set()
+    for node in ast.walk(ast.parse(f.read_bytes(), str(f))):
+        if isinstance(node, ast.Import):
+            named.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:  # relative: up level - 1 packages from this one
+                parts = here.split(".")[:len(here.split(".")) - node.level + 1]
+                base = ".".join(parts + [base] if base else parts)
+            named.add(base)
+            named.update(f"{base}.{a.name}" for a in node.names)  # `from pkg import module`
+    found = set()
+    for name in named:
+        if name.partition(".")[0] != top:
+            continue
+        while name and _file(name, package) is None:  # `from m import function`: the module m
+            name = name.rpartition(".")[0]
+        if name:
+            found.add(name)
+    found.discard(module)
+    return tuple(sorted(found))
 
 
-def code_hash(modules: Sequence[str]) -> str:
-    """One hash of the source of `modules` (in the order given)."""
-    return hashlib.sha256("".join(_hash_of(m) for m in modules).encode()).hexdigest()[:16]
+@functools.lru_cache(maxsize=None)
+def closure(roots: tuple[str, ...], package: Path = PACKAGE) -> tuple[str, ...]:
+    """Every module `roots` import, transitively (their packages' __init__ included): the
+    code a result computed by `roots` can depend on."""
+    seen: set[str] = set()
+    todo = list(roots)
+    while todo:
+        m = todo.pop()
+        if m in seen:
+            continue
+        seen.add(m)
+        parents = [m.rsplit(".", k)[0] for k in range(1, m.count(".") + 1)]  # importing a.b.c runs a and a.b
+        todo += [*imports(m, package), *parents]
+    return tuple(sorted(seen))
+
+
+@functools.lru_cache(maxsize=None)
+def _hash_of(module: str, package: Path) -> str:
+    return hashlib.sha256(_file(module, package).read_bytes()).hexdigest()
+
+
+def code_hash(roots: Sequence[str], package: Optional[Path] = None) -> str:
+    """One hash of the source of every module in the import closure of `roots`."""
+    package = PACKAGE if package is None else package
+    mods = closure(tuple(sorted(set(roots))), package)
+    return hashlib.sha256("".join(m + _hash_of(m, package) for m in mods).encode()).hexdigest()[:16]
 
 
 def key(stage: str, version: int, payload: dict, upstream: Iterable[tuple[str, str]] = (),
         code: Sequence[str] = ()) -> str:
     """A stage's cache key. `upstream` is an ordered list of (label, key) pairs: order is kept,
-    so [L, C] and [C, L] are different keys."""
+    so [L, C] and [C, L] are different keys. `code`: the modules that compute the result (the
+    stage's own module); the key hashes their whole import closure."""
     blob = json.dumps({"stage": stage, "version": version, "config": payload,
                        "upstream": [list(u) for u in upstream], "code": code_hash(code)},
                       sort_keys=True, separators=(",", ":"))

@@ -489,6 +489,26 @@ class Config:
     paths: PathsConfig = field(default_factory=PathsConfig)
 
 
+# The settings that enter no stage's cache key, and why (a test fails when a setting enters no
+# key and is not named here). Every other setting is in some stage's KEY (tba/stages/*.py).
+KEYLESS = {
+    "stage": "which stage runs, not what it computes",
+    "experiment_name": "a tag on the runs",
+    "goal_image": "enters generate's goal-image key as the image's digest",
+    "babble.workers": "speed only", "babble.chunk": "speed only",
+    "features.eval_tools": "enters the features evaluation's key as those tools' babbling keys",
+    "mtrnn.body_select": "enters the body's key in place of babble.select",
+    "mtrnn.body_sequences": "enters the body's key through its bare-hand babbling's key",
+    # a recording is an output of the run that computed an entry: a cache hit shows that one
+    "features.record_sequences": "recording only", "mtrnn.record_sequences": "recording only",
+    "tracking.record_sequences": "recording only", "tracking.contact_sheet_sequences": "figure only",
+    "tracking.uri": "where runs are logged", "tracking.experiment": "where runs are logged",
+    "tracking.artifact_location": "where runs are logged", "paths.cache": "where entries are stored",
+    "report.name": "the report reads MLflow, not the cache", "report.root": "(report)", "report.experiments": "(report)",
+    "report.seeds": "(report)", "report.commit": "(report)", "report.allow_mixed_commits": "(report)",
+    "report.scale": "(report)", "report.note": "(report)",
+}
+
 GOAL_SEED_BASE = 1_000_003
 # before any config is composed or unpickled (worker processes import this module for its enums)
 OmegaConf.register_new_resolver("tba_goal_seed", lambda seed: GOAL_SEED_BASE + int(seed), replace=True)

@@ -7,10 +7,8 @@ the next Rerun version).
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
 
 import numpy as np
-import torch
 
 import tba  # noqa: F401
 import mujoco
@@ -105,33 +103,3 @@ def entity_rows(path: str | Path) -> dict[str, int]:
     for chunk in RrdReader(str(path)).stream():
         rows[str(chunk.entity_path)] = rows.get(str(chunk.entity_path), 0) + chunk.num_rows
     return rows
-
-
-def predictions(path: Path, model, ex, data: torch.Tensor, cs0: torch.Tensor, n: int, run_id: str,
-                pb: Optional[torch.Tensor] = None, name: str = "body") -> Path:
-    """An MTRNN's predictions of teacher sequences `data` (B, T, io) against the sequences:
-    decoded images and joints, open loop (feedback 0) and closed loop (feedback 1)."""
-    from tba import figures
-    from tba.features import extractor as fx
-
-    F = ex.n_features
-    pb = torch.zeros(len(data), model.sizes.pb) if pb is None else pb
-    with torch.no_grad():
-        preds = {"open_loop": model(data[:n], cs0[:n], pb[:n], 0.0), "closed_loop": model(data[:n], cs0[:n], pb[:n], 1.0)}
-    rec = open_recording(path, run_id, name)
-    try:
-        for i in range(min(n, len(data))):
-            actual = fx.decode(ex, data[i, :, :F].numpy())
-            decoded = {k: fx.decode(ex, v[i, :, :F].numpy()) for k, v in preds.items()}
-            for t in range(data.shape[1] - 1):
-                rec.set_time("frame", sequence=i * data.shape[1] + t + 1)
-                rec.log("actual/image", rr.Image(figures.to_uint8(actual[t + 1])))
-                for k in preds:
-                    rec.log(f"{k}/image", rr.Image(figures.to_uint8(decoded[k][t])))
-                for j in range(data.shape[2] - F):
-                    rec.log(f"joints/{j}/actual", rr.Scalars(float(data[i, t + 1, F + j])))
-                    for k, v in preds.items():
-                        rec.log(f"joints/{j}/{k}", rr.Scalars(float(v[i, t, F + j])))
-    finally:
-        close_recording(rec)
-    return path

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
+from typing import Optional
 
 import pytest
 from hydra import compose, initialize_config_dir
@@ -17,6 +19,20 @@ register_configs()
 def compose_config(*overrides: str):
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
         return compose("config", overrides=list(overrides))
+
+
+def planted_edit(tmp_path: Path, monkeypatch, module: Optional[str]) -> Path:
+    """A copy of the tba source tree under tmp_path, with a function appended to `module`
+    (None: unedited), which cache keys hash from then on (tba.cache.PACKAGE)."""
+    from tba import cache
+
+    tree = tmp_path / "tba"
+    shutil.copytree(cache.PACKAGE, tree, ignore=shutil.ignore_patterns("__pycache__"))
+    if module is not None:
+        f = tree.joinpath(*module.split(".")[1:]).with_suffix(".py")
+        f.write_text(f.read_text() + "\n\ndef _planted():\n    return 1\n")
+    monkeypatch.setattr(cache, "PACKAGE", tree)
+    return tree
 
 
 @pytest.fixture(scope="session")

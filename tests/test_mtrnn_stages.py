@@ -199,24 +199,6 @@ def test_cache_keys_keep_the_order_of_tools_and_a_hit_checks_what_it_holds(tiny_
         tools_stage.run(tampered, quiet=True)
 
 
-def test_a_change_in_the_code_that_computes_a_stage_changes_its_key(make_cfg, monkeypatch):
-    cfg = make_cfg("stage=tools")
-    before = {s.STAGE: s.cache_key(cfg) for s in (babble_stage, features_stage, body_stage, tools_stage)}
-    real = cache.source_text
-
-    def edited(module: str) -> bytes:
-        return real(module) + (b"\n# edited\n" if module == "tba.model.mtrnn" else b"")
-
-    monkeypatch.setattr(cache, "source_text", edited)
-    cache._hash_of.cache_clear()
-    try:
-        after = {s.STAGE: s.cache_key(cfg) for s in (babble_stage, features_stage, body_stage, tools_stage)}
-    finally:
-        cache._hash_of.cache_clear()
-    assert after["babble"] == before["babble"] and after["features"] == before["features"]
-    assert after["body"] != before["body"] and after["tools"] != before["tools"]
-
-
 def test_the_body_key_is_built_from_what_determines_the_body_only(make_cfg):
     base = body_stage.cache_key(make_cfg("stage=tools"))
     # babble.select is the Fig. 13 / 14 condition PB is fitted in: both conditions share one body

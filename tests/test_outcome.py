@@ -32,22 +32,15 @@ def test_the_outcome_model_learns_a_planted_push_and_tells_the_tools_apart_by_pb
     assert np.abs(pred[:, 2] - f0[300:, 2]).max() < 1e-5
 
 
-def test_an_edit_to_the_outcome_model_moves_the_generate_key_only_where_an_outcome_method_runs(monkeypatch):
-    from tba import cache
+def test_an_edit_to_the_outcome_model_moves_the_generate_key_only_where_an_outcome_method_runs(tmp_path, monkeypatch):
     from tba.stages import generate
 
-    from tests.conftest import compose_config
+    from tests.conftest import compose_config, planted_edit
 
     cfgs = {m: compose_config("scale=tiny", "stage=generate", f"eval.methods=[plan,{m}]")
             for m in ("nearest", "outcome", "outcome_px")}
     before = {m: generate.cache_key(c) for m, c in cfgs.items()}
-    real = cache.source_text
-    monkeypatch.setattr(cache, "source_text",
-                        lambda module: real(module) + (b"\n# edited\n" if module == "tba.model.outcome" else b""))
-    cache._hash_of.cache_clear()
-    try:
-        after = {m: generate.cache_key(c) for m, c in cfgs.items()}
-    finally:
-        cache._hash_of.cache_clear()
+    planted_edit(tmp_path, monkeypatch, "tba.model.outcome")
+    after = {m: generate.cache_key(c) for m, c in cfgs.items()}
     assert after["nearest"] == before["nearest"]
     assert after["outcome"] != before["outcome"] and after["outcome_px"] != before["outcome_px"]

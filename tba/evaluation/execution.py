@@ -18,14 +18,13 @@ from tba.sim import execute
 
 STAGE = "executed"
 VERSION = 1
-CODE = ["tba.sim.execute", "tba.sim.physics", "tba.sim.scene", "tba.evaluation.execution"]
 
 
 def key(world: dict, starts: np.ndarray, samples: np.ndarray, xy: np.ndarray) -> str:
     """The outcome of these motions depends on them and on the world they run in alone."""
     motions = hashlib.sha256(b"".join(np.ascontiguousarray(x, np.float32).tobytes()
                                       for x in (starts, samples, xy))).hexdigest()[:20]
-    return cache.key(STAGE, VERSION, {"motions": motions, "world": world}, code=CODE)
+    return cache.key(STAGE, VERSION, {"motions": motions, "world": world}, code=[__name__])
 
 
 def execute_methods(cfg, gen, methods: list, pool_for, worlds: dict) -> tuple[dict, dict, dict]:

@@ -11,8 +11,6 @@ tool, so differences between tools' data sets come from the tools.
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 from typing import Callable, Optional

@@ -30,8 +30,6 @@ STAGE = "babble"
 KEY = ["seed", "scene", "tool", "babble.sequences_per_pose", "babble.initial_poses", "babble.pose_low",
        "babble.pose_high", "babble.random_poses", "babble.object_spread", "babble.samples", "babble.sample_period_s",
        "babble.control_period_s", "babble.motions"]
-CODE = ["tba.sim.babble", "tba.sim.physics", "tba.sim.scene", "tba.sim.tools", "tba.sim.trajectory",
-        "tba.sim.dataset"]
 
 
 @dataclass
@@ -49,7 +47,7 @@ def cache_payload(cfg) -> dict:
 
 
 def cache_key(cfg) -> str:
-    return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, dataset.VERSION, cache_payload(cfg), code=CODE))
+    return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, dataset.VERSION, cache_payload(cfg), code=[__name__]))
 
 
 def summarize(arrays: dict[str, np.ndarray]) -> dict[str, float]:

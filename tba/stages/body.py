@@ -16,9 +16,10 @@ from typing import Optional
 import numpy as np
 import torch
 
-from tba import cache, figures, recording, tracking
+from tba import cache, figures, tracking
 from tba.config import BodyMotions, ConfigError, Motions, select
 from tba.model import body_scores, checkpoint, fit, recognition, teacher
+from tba.model import show as model_show
 from tba.model.mtrnn import MTRNN, Sizes
 from tba.sim.dataset import partition, split_sequences
 from tba.stages import babble as babble_stage
@@ -34,8 +35,6 @@ KEY = ["mtrnn.fast", "mtrnn.slow", "mtrnn.pb", "mtrnn.tau_io", "mtrnn.tau_fast",
        "mtrnn.validation_fraction", "mtrnn.select_every", "mtrnn.select_recognition_epochs", "mtrnn.body_batch", "mtrnn.body_motions",
        "mtrnn.lr", "mtrnn.body_epochs", "mtrnn.recognition_epochs", "mtrnn.pb_lr", "mtrnn.prefix_steps",
        "mtrnn.seed", "babble.select", "babble.select_min_px", "split"]
-CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.checkpoint",
-        "tba.sim.dataset", "tba.features.readout"]
 
 
 @dataclass
@@ -88,7 +87,7 @@ def cache_key(cfg) -> str:
         # the selection the body learns within stands where babble.select stood before
         # mtrnn.body_select existed: bodies made then keep their keys
         payload["babble"]["select"] = selection(cfg).select
-        return cache.key(STAGE, VERSION, payload, upstream(cfg), CODE)
+        return cache.key(STAGE, VERSION, payload, upstream(cfg), [__name__])
 
     return graph.memo(STAGE, cfg, compute)
 
@@ -136,7 +135,7 @@ def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor
     st.save_metrics(metrics)
     figures.learning_curve(st.output("figures", "body_learning_curve.png"),
                            [([r["step"] for r in curve], [r["loss"] for r in curve], "epoch")], "training prediction MSE")
-    recording.predictions(st.output("recordings", "body.rrd"), model, ex, held_x, full_cs0,
+    model_show.predictions(st.output("recordings", "body.rrd"), model, ex, held_x, full_cs0,
                           m.record_sequences, st.run.run_id)
     return model, cs0, train, held, curve
 

@@ -35,14 +35,11 @@ from tba.validate import validate
 STAGE = "evaluate"
 VERSION = 2
 KEY = ["eval.radii", "eval.headline_radii", "eval.example_goals", "eval.compare_also"]
-CODE = ["tba.sim.execute", "tba.sim.physics", "tba.evaluation.stats", "tba.evaluation.scoring",
-        "tba.evaluation.execution", "tba.evaluation.attribution", "tba.evaluation.chain", "tba.features.readout",
-        "tba.stages.evaluate"]
 
 
 def cache_key(cfg) -> str:
     return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, VERSION, select(cfg, KEY),
-                                                    [("generate", generate_stage.cache_key(cfg))], CODE))
+                                                    [("generate", generate_stage.cache_key(cfg))], [__name__]))
 
 
 def _evaluate(cfg, st: runner.Stage, gen, methods: list) -> None:

@@ -39,14 +39,11 @@ STAGE = "features"
 EXTRACTOR = "extractor"
 VERSION = 2
 KEY_DNN = ["features.kind", "features.tools", "features.n_features", "features.hidden", "features.linear_code",
-           "features.optimizer", "features.init", "features.time_budget_s", "features.seed", "split"]  # + the optimizer's
+           "features.optimizer", "features.init", "features.time_budget_s", "features.eval_every", "features.seed", "split"]  # + the optimizer's
 KEY_SOM = ["features.kind", "features.tools", "features.n_features", "features.seed", "features.som", "split"]
-KEY_SPATIAL = ["features.kind", "features.tools", "features.n_features", "features.time_budget_s", "features.seed",
+KEY_SPATIAL = ["features.kind", "features.tools", "features.n_features", "features.time_budget_s", "features.eval_every",
+               "features.seed",
                "features.spatial", "split"]
-CODE = ["tba.features.autoencoder", "tba.features.hessian_free", "tba.features.som", "tba.features.spatial",
-        "tba.features.train", "tba.features.extractor", "tba.sim.dataset"]
-EVAL_CODE = ["tba.features.evaluate", "tba.features.probe", "tba.features.extractor", "tba.sim.dataset",
-             "tba.sim.signal"]
 
 
 @dataclass
@@ -76,13 +73,13 @@ def cache_key(cfg) -> str:
     fields = {Kind.dnn: KEY_DNN + [f"features.{f.optimizer.value}"], Kind.som: KEY_SOM,
               Kind.spatial: KEY_SPATIAL}[f.kind]
     return graph.memo(EXTRACTOR, cfg, lambda: cache.key(EXTRACTOR, VERSION, select(cfg, fields),
-                                                        babble_keys(cfg, tools(cfg)[0]), CODE))
+                                                        babble_keys(cfg, tools(cfg)[0]), [__name__]))
 
 
 def eval_key(cfg) -> str:
     trained, unseen = tools(cfg)
     return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, VERSION, {}, [("extractor", cache_key(cfg))]
-                                                    + babble_keys(cfg, trained + unseen), EVAL_CODE))
+                                                    + babble_keys(cfg, trained + unseen), [__name__]))
 
 
 def splits(cfg, data: dict) -> tuple[dict, dict]:

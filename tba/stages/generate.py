@@ -42,8 +42,6 @@ FORMAT = "tba.generate"
 KEY = ["plan", "eval.goal_seed", "eval.goals_per_tool", "eval.min_displacement_px", "eval.object_offset",
        "eval.object_spread", "eval.initial_poses", "eval.tools", "eval.methods", "eval.oracle_candidates",
        "eval.oracle_goals_per_tool", "eval.outcome_candidates", "eval.outcome_trees", "eval.gp_candidates", "eval.gp_std_weight"]
-CODE = ["tba.model.plan", "tba.sim.goals", "tba.evaluation.motions", "tba.evaluation.known", "tba.model.recognition",
-        "tba.model.teacher", "tba.evaluation.methods", "tba.stages.generate"]
 
 
 @dataclass
@@ -71,7 +69,7 @@ def goal_cfg(cfg, arrays: dict):
 def cache_key(cfg) -> str:
     def compute():
         data = [(t, babble_stage.cache_key(goals.goal_config(c, 1))) for t, c in tool_cfgs(cfg).items()]
-        code = CODE + sorted({c for m in methods_.selected(cfg) for c in methods_.source_modules(m)})
+        code = [__name__, *(methods_.source_module(m) for m in methods_.selected(cfg))]
         return cache.key(STAGE, VERSION, select(cfg, KEY), [("tools", tools_stage.cache_key(cfg))] + data, code)
 
     return graph.memo(STAGE, cfg, compute)
@@ -175,7 +173,7 @@ def run_goal_image(cfg, quiet: bool = False, parent: Optional[str] = None) -> Ge
     """Plan one motion towards the image at cfg.goal_image (tba/evaluation/goal_image.py `plan_for`)."""
     image = goal_image_io.load(cfg.goal_image, (cfg.scene.camera.height, cfg.scene.camera.width))
     key = cache.key(STAGE + "-image", VERSION, {**select(cfg, KEY), "image": goal_image_io.digest(image)},
-                    [("tools", tools_stage.cache_key(cfg))], CODE + ["tba.evaluation.goal_image"])
+                    [("tools", tools_stage.cache_key(cfg))], [__name__])
     with runner.begin(cfg, STAGE, key, "generated.npz", tool=cfg.tool.name, run_name="generate-image",
                       parent=parent) as st:
         tracking.set_tag(st.run, "tba.goal_image", str(cfg.goal_image))

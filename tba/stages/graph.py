@@ -1,8 +1,8 @@
 """The pipeline as a declared graph: which stages' results each stage consumes, and each cache
 key and derived config computed once per invocation.
 
-A stage's key hashes its own config fields (its KEY), its code (CODE) and the keys of its
-upstream results (UPSTREAM below); a stage asks for an upstream key through the upstream's
+A stage's key hashes its own config fields (its KEY), its code (its module's import closure,
+tba/cache.py) and the keys of its upstream results (UPSTREAM below); a stage asks for an upstream key through the upstream's
 `cache_key`, which answers from this invocation's memo after the first time. An invocation is
 one outermost stage `run` (`@graph.invocation`): within it configs are not changed (stages
 derive new ones, through `memo` too), so a config object identifies its content, and the memo

@@ -19,11 +19,12 @@ from typing import Optional
 import numpy as np
 import torch
 
-from tba import artifacts, cache, recording, tracking
+from tba import artifacts, cache, tracking
 from tba.artifacts import ArtifactError, load_arrays
 from tba.config import ToolsBody, ToolsPb, select
 from tba.model import pb as pb_analysis
 from tba.model import pb_phases, pb_space
+from tba.model import show as model_show
 from tba.model.mtrnn import MTRNN
 from tba.sim import dataset
 from tba.stages import babble as babble_stage
@@ -39,9 +40,6 @@ FORMAT = "tba.tools"
 KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.tools_body", "mtrnn.pb_per", "mtrnn.lr", "mtrnn.recognition_epochs",
        "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools",
        "mtrnn.recognize_tools", "babble.select", "babble.select_min_px", "split"]
-CODE = ["tba.model.mtrnn", "tba.model.fit", "tba.model.recognition", "tba.model.teacher", "tba.model.pb",
-        "tba.sim.dataset", "tba.model.pb_phases", "tba.model.pb_space", "tba.model.decomposition",
-        "tba.model.fidelity", "tba.features.readout"]
 
 
 @dataclass
@@ -72,7 +70,7 @@ def cache_key(cfg) -> str:
     def compute():
         trained, unseen = tool_names(cfg)
         data = [(t, babble_stage.cache_key(datasets.tool_cfg(cfg, t, "mtrnn.pb_tools"))) for t in trained + unseen]
-        return cache.key(STAGE, VERSION, select(cfg, KEY), [("body", body_stage.cache_key(cfg))] + data, CODE)
+        return cache.key(STAGE, VERSION, select(cfg, KEY), [("body", body_stage.cache_key(cfg))] + data, [__name__])
 
     return graph.memo(STAGE, cfg, compute)
 
@@ -94,7 +92,7 @@ def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
     pb_space.scatter_figure(st.output("figures", "pb_pca.png"), coords, f.tool, f.role, centroids,
                             f"PB space (PCA {100 * explained.sum():.0f} % of variance), select={cfg.babble.select.value}")
     artifacts.write_text(st.output("tables", "pb_variance.md"), pb_space.variance_table(pbv, f.tool, f.role, per_tool))
-    recording.predictions(st.output("recordings", "tools.rrd"), model, ex, f.x, f.cs0, cfg.mtrnn.record_sequences,
+    model_show.predictions(st.output("recordings", "tools.rrd"), model, ex, f.x, f.cs0, cfg.mtrnn.record_sequences,
                           st.run.run_id, f.pb, "tools")
     tuned = ({k: getattr(model, k).detach().numpy() for k in ("W", "b")}
              if cfg.mtrnn.tools_body == ToolsBody.tuned else {})

@@ -38,7 +38,6 @@ class Method:
     # frames' recorded object positions (labels no other learned part sees)
     uses_labels: bool = False
     pattern: Optional[str] = None  # names it answers to (a regular expression); None: `name` alone
-    code: tuple = ()  # modules its proposals depend on beyond its own and generate's (part of the key)
 
     def flags(self) -> str:
         used = [k for k, v in (("model", self.uses_model), ("simulator", self.uses_simulator),
@@ -123,9 +122,9 @@ def selected(cfg) -> list[Method]:
     return got
 
 
-def source_modules(m: Method) -> list[str]:
-    """The modules whose source computes m (part of generate's cache key)."""
-    return [m.propose.__module__, *m.code]
+def source_module(m: Method) -> str:
+    """The module whose source, with all it imports, computes m (part of generate's cache key)."""
+    return m.propose.__module__
 
 
 def timed(fn: Callable[[], dict], n: int) -> dict:

@@ -20,8 +20,6 @@ from tba.sim import execute
 
 STAGE = "oracle"
 VERSION = 2
-CODE = ["tba.sim.execute", "tba.sim.physics", "tba.sim.scene", "tba.sim.trajectory", "tba.evaluation.motions",
-        "tba.evaluation.methods.oracle"]
 
 
 def key(cfg, g: Goals, sub: np.ndarray) -> str:
@@ -33,7 +31,7 @@ def key(cfg, g: Goals, sub: np.ndarray) -> str:
                          "babble.sample_period_s"])  # what the candidates are drawn from
     payload = {"candidates": cfg.eval.oracle_candidates, "seeds": g.seeds[sub].tolist(), "goals": goals,
                "candidate_babble": drawn, "world": g.world}
-    return cache.key(STAGE, VERSION, payload, code=CODE)
+    return cache.key(STAGE, VERSION, payload, code=[__name__])
 
 
 def best_motions(ctx: Context, g: Goals, sub: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

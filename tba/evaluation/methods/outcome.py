@@ -55,5 +55,4 @@ def propose_px(ctx: Context, g: Goals, name: str) -> dict:
     return propose(ctx, g, name, by_px=True)
 
 
-CODE = ("tba.model.outcome", "tba.features.readout")
-METHOD = Method("outcome", propose, code=CODE)
+METHOD = Method("outcome", propose)

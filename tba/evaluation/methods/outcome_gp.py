@@ -83,5 +83,4 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
             "predicted_px": predicted}
 
 
-METHOD = Method("outcome_gp", propose, uses_labels=True, pattern=r"outcome_gp(?:_pb)?",
-                code=("tba.model.outcome_gp", "tba.features.readout"))
+METHOD = Method("outcome_gp", propose, uses_labels=True, pattern=r"outcome_gp(?:_pb)?")

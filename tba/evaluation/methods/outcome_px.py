@@ -5,4 +5,4 @@ methods/outcome.py)."""
 from tba.evaluation.methods import Method
 from tba.evaluation.methods import outcome
 
-METHOD = Method("outcome_px", outcome.propose_px, uses_labels=True, code=outcome.CODE)
+METHOD = Method("outcome_px", outcome.propose_px, uses_labels=True)
