@@ -433,6 +433,14 @@ class EvalConfig:
     goal_seed: int = II("tba_goal_seed:${seed}")
     goals_per_tool: int = 20  # goals per evaluated tool (paper scale: 100)
     min_displacement_px: float = 2.0  # an episode is a goal when its object moved at least this far
+    # ... and its object starts and ends at least this many px inside the visible area (the
+    # paper scores goals "in the visible area"): null, the object's radius in px (1.45 in the
+    # default scene); 0, its centre inside the frame; negative, every goal kept, in view or not
+    # (the rule before views were checked)
+    visible_margin_px: Optional[float] = None
+    # ... and at least this share of the object's silhouette is seen in the goal image, not
+    # hidden under the arm or a tool (segmentation render of the last sample; 0: not checked)
+    min_seen_fraction: float = 0.5
     # metres added to every goal's object start: the paper's Fig. 22 tests untrained positions,
     # at least 3 cm outside the trained region (babble.object_spread around scene.object.pos)
     object_offset: list[float] = field(default_factory=lambda: [0.0, 0.0])

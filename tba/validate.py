@@ -112,6 +112,7 @@ RANGES: dict[str, Range] = {
     "eval.outcome_trees": AT_LEAST_1, "eval.gp_candidates": AT_LEAST_1, "eval.gp_std_weight": NON_NEGATIVE,
     "eval.oracle_goals_per_tool": NON_NEGATIVE, "eval.example_goals": NON_NEGATIVE,
     "eval.goal_seed": NON_NEGATIVE, "eval.goals_per_tool": AT_LEAST_1, "eval.min_displacement_px": NON_NEGATIVE,
+    "eval.min_seen_fraction": UNIT, "eval.visible_margin_px": ANY,
     "eval.object_offset.*": Range(-1.0, 1.0), "eval.initial_poses.*.*": Range(-math.pi, math.pi),
     # tracking
     "tracking.contact_sheet_sequences": AT_LEAST_1, "tracking.record_sequences": NON_NEGATIVE,

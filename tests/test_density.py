@@ -11,13 +11,13 @@ from tba.sim import babble as sim_babble
 
 
 def test_the_probe_replays_each_goal_and_an_unperturbed_motion_lands_where_it_did(make_cfg):
-    cfg = make_cfg("tool=T", "eval.goals_per_tool=3", "eval.min_displacement_px=1.0")
+    # the paper's 30 samples: tiny's 10 follow the continuous reference too loosely to replay a push
+    cfg = make_cfg("tool=T", "eval.goals_per_tool=3", "eval.min_displacement_px=1.0", "babble.samples=30")
     r = density.measure(cfg, [0.0, 0.4], [4, 40], None, np.random.default_rng(0))
     assert r["goals"] == 3
     # rebuilt from its via-poses and executed through its samples as a plan is, each goal motion
-    # lands where babbling left the object (0.01-0.07 px at paper scale; tiny's 10 samples follow
-    # the continuous reference less closely)
-    assert np.all(r["replay"] < 1.5), r["replay"]
+    # lands where babbling left the object (0.01-0.07 px at paper scale)
+    assert np.all(r["replay"] < 0.5), r["replay"]
     assert np.all(r["sigma"][0.0] == 0.0) and np.all(r["stays"] >= 1.0)
     (d_few, _), (d_many, _) = r["amount"][4], r["amount"][40]
     assert np.all(d_many <= d_few) and np.all(d_many > 0)  # the first 4 motions are among the 40

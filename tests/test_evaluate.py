@@ -17,7 +17,7 @@ from tba.evaluation import methods as methods_
 from tba.evaluation.methods import motion, oracle, paper
 from tba.recording import entity_rows
 from tba.sim import babble as sim_babble
-from tba.sim import execute, goals
+from tba.sim import execute, goals, visibility
 from tba.stages import babble as babble_stage
 from tba.stages import evaluate as evaluate_stage
 from tba.stages import generate as generate_stage
@@ -87,6 +87,11 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     # generate ran nested in evaluate, tools in generate
     child = client.search_runs([run.info.experiment_id], filter_string=f"tags.mlflow.parentRunId = '{st.run.run_id}'")
     assert [r.data.tags["tba.stage"] for r in child] == ["generate"]
+    # the episodes passed over for the goal sets, by reason, per tool and over all, as generate counted them
+    gm = child[0].data.metrics
+    for r in visibility.REASONS:
+        assert m[f"eval.left_out.{r}.all"] == sum(gm[f"generate.left_out.{r}.{t}"] for t in TOOLS)
+    assert m["eval.left_out.still.all"] > 0 and m["eval.visible_margin_px"] == pytest.approx(1.46, abs=0.02)
 
 
 def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
@@ -116,7 +121,8 @@ def test_every_rate_can_be_recomputed_from_the_per_goal_table(evaluated):
     assert np.allclose(plan.error_cm, plan.error_px * m["eval.cm_per_px"])
     # a (pose, sequence) names one motion and object start for every tool, the bare hand's too
     starts = plan.groupby(["pose", "in_pose"])[["start_x_cm", "start_y_cm"]].nunique()
-    assert (starts == 1).all().all() and plan.groupby(["pose", "in_pose"]).tool.nunique().max() == len(TOOLS)
+    # (shared by several tools: which tools keep a motion depends on where their pushes leave the object)
+    assert (starts == 1).all().all() and plan.groupby(["pose", "in_pose"]).tool.nunique().max() > 1
 
 
 def test_doing_nothing_succeeds_exactly_on_goals_whose_object_moved_less_than_r(evaluated):
@@ -208,7 +214,7 @@ def test_the_chain_metrics_are_the_medians_of_the_per_goal_table(evaluated):
 def test_replaying_a_goal_episode_from_its_samples_reaches_its_goal(make_cfg):
     # the paper's 30 samples: the tiny scale's 10 squeeze a motion into 2 s (see test_babble)
     cfg = make_cfg("tool=T", "babble.samples=30", "eval.goals_per_tool=8")
-    arrays, idx = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
+    arrays, idx, _ = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
     gc = generate_stage.goal_cfg(cfg, arrays)
 
     starts = sim_babble.plan(gc)[2]
@@ -493,6 +499,9 @@ def test_the_printed_summary_fits_100_columns_and_names_the_full_table(evaluated
                                                                          for m in cfg.eval.methods)
     assert "/" in blocks[0][1] and "success.md" in out  # rates as r2/r4, the full table named
     assert all(len(line) <= 100 for line in out[out.index("chain, median"):].splitlines()[:4])
+    passed_over = out[out.index("episodes passed over"):].splitlines()[:5]
+    assert [line.split()[0] for line in passed_over[1:]] == ["moved", "started", "ended", "ended"]
+    assert all(len(line) <= 100 for line in passed_over)
 
 
 def test_replan_that_never_looks_again_is_the_papers_plan(evaluated):
@@ -501,7 +510,7 @@ def test_replan_that_never_looks_again_is_the_papers_plan(evaluated):
     c = cfg.copy()
     c.plan.replan_every = c.babble.samples  # no sample at which to look again
     tr = gen.tools
-    g, _, _ = generate_stage._goals(generate_stage.tool_cfgs(c)["T"], TOOLS.index("T"), tr, None)
+    g, _, _, _ = generate_stage._goals(generate_stage.tool_cfgs(c)["T"], TOOLS.index("T"), tr, None)
     kn = generate_stage.known(c, tr, None, TOOLS)
     ctx = methods_.Context(c, tr.model, kn, 0, lambda jobs: None, tr.body.features.extractor)
     got = methods_.resolve("replan").propose(ctx, g, "replan")

@@ -9,25 +9,20 @@ from tba.stages import babble, body, features, graph, tools
 
 from tests.conftest import compose_config
 
-# The keys of the tiny scale's upstream stages as computed before the stages were restructured
-# into the method registry and the graph (commit 505c9b4): the restructuring changed none of
-# their computations, so none of their cached results. One deliberate exception: the tools
-# stage's PB phases moved from its (unhashed) stage module into tba/model/pb_phases.py and
-# pb_space.py, which its key now hashes (was bb73a5bd4f508cff444c; same arrays). Update these
-# only with a change to the code a stage hashes, and say so in the commit. Since: the spatial
-# extractor, residual feature units and the tuned tools phase entered the hashed modules
-# (extractor e817f021..., features a7d143d6..., body f3d5b6d2..., tools 8220e95a... before);
-# the defaults' arrays are bit-identical (extractor parameters, W, V, PB, Cs(0) at tiny scale).
-# Then the tools stage's decomposition of what PB explains (tools a1bc5022... before; it only
-# adds metrics: the stored PB, V and Cs(0) are unchanged). Then mtrnn.pb_per and the tools
-# stage's forward-model fidelity (body 78c3daa5..., tools 7a4965fd... before: the fit loop
-# learnt to index a shared PB table, the tools stage hashes fidelity.py and the readout; the
-# defaults' W, b, V, PB and Cs(0) are bit-identical at tiny scale and the body at paper scale).
-BEFORE = {"babble": "d55b7969cbf14bb4f4c6", "extractor": "d1638b77001dd8161dfe", "features": "f15b446b8d87d4bfa59d",
-          "body": "17f13036669c08176aa7", "tools": "de53ca9ed095c4474005"}
+# The keys of the tiny scale's upstream stages with their code hash held fixed: what each key
+# hashes besides code (its config fields, its upstream keys and their order, its format
+# version). A restructuring that moves code between modules changes the code hash
+# (tests/test_cache_keys.py checks that part) but must change none of these; update them only
+# with a change to what a stage's result depends on, and say so in the commit. Before the code
+# hash became the import closure (issue #35) these were pinned with the code hash included.
+BEFORE = {"babble": "76c9444f621fb31ac961", "extractor": "257a7190da5a81f02aa4", "features": "53ca879f6a5ef3de3986",
+          "body": "3ca97bc7bc0f6bee474f", "tools": "bef031f0dda4147c3923"}
 
 
-def test_upstream_keys_are_those_computed_before_the_restructuring():
+def test_upstream_keys_hash_the_same_settings_and_upstream_as_before(monkeypatch):
+    from tba import cache
+
+    monkeypatch.setattr(cache, "code_hash", lambda roots, package=None: "code")
     cfg = compose_config("scale=tiny", "stage=tools")
     got = {"babble": babble.cache_key(cfg), "extractor": features.cache_key(cfg), "features": features.eval_key(cfg),
            "body": body.cache_key(cfg), "tools": tools.cache_key(cfg)}

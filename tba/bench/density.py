@@ -99,7 +99,7 @@ def measure(cfg, sigmas: list[float], amounts: list[int], pool, rng: np.random.G
     if len(cfg.eval.initial_poses):
         raise ConfigError("the density probe compares goal motions with training motions from the same initial "
                           "pose: leave eval.initial_poses empty (the trained poses)")
-    arrays, idx = goals.goal_episodes(cfg, lambda c: sim_babble.simulate(c, pool=pool))
+    arrays, idx, _ = goals.goal_episodes(cfg, lambda c: sim_babble.simulate(c, pool=pool))
     gc = goal_cfg(cfg, arrays)
     points, pose, xy = (a[idx] for a in sim_babble.plan(gc))  # (B, P + 1, J), (B,), (B, 2)
     start, via = points[:, 0], points[:, 1:]

@@ -48,7 +48,7 @@ def main() -> None:
                                            f"eval.goals_per_tool={args.goals}", *args.overrides])
     tr = tools_stage.run(cfg, quiet=True)
     kn = generate_stage.known(cfg, tr, None, [args.tool])
-    arrays, idx = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
+    arrays, idx, _ = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
     gc = generate_stage.goal_cfg(cfg, arrays)
     from tba.sim import babble as sim_babble
 

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from tba.evaluation import stats
+from tba.sim import visibility
 
 
 def goal_set(cfg) -> str:
@@ -179,6 +180,30 @@ def chain_line(metrics: dict) -> str:
              f"{metrics[f'eval.chain.{k}_baseline_px.all']:.2f})"
              for k, (text, base) in names.items() if f"eval.chain.{k}_px.all" in metrics]
     return "chain, median px over all goals:\n" + "\n".join(lines) + "\n" if lines else ""
+
+
+def left_out_metrics(generated: dict, tools: list[str]) -> dict:
+    """eval.left_out.<reason>.<tool | all>: the goal episodes generate passed over, and why
+    (tba/sim/visibility.py REASONS), from its metrics."""
+    out = {}
+    for r in visibility.REASONS:
+        per = {t: generated.get(f"generate.left_out.{r}.{t}", 0.0) for t in tools}
+        out.update({f"eval.left_out.{r}.{t}": v for t, v in per.items()})
+        out[f"eval.left_out.{r}.all"] = float(sum(per.values()))
+    return out
+
+
+def left_out_line(metrics: dict, tools: list[str]) -> str:
+    """The episodes passed over for the goal sets, a line per reason, with its tools."""
+    names = {"still": "moved too little", "start_outside": "started out of view", "end_outside": "ended out of view",
+             "end_hidden": "ended hidden (arm, tool)"}
+    lines = []
+    for r, text in names.items():
+        per = ", ".join(f"{t} {int(metrics[f'eval.left_out.{r}.{t}'])}" for t in tools
+                        if metrics.get(f"eval.left_out.{r}.{t}", 0))
+        lines.append(f"  {text:<26} {int(metrics.get(f'eval.left_out.{r}.all', 0)):5d}" + (f"  ({per})" if per else ""))
+    return (f"episodes passed over for the goal sets (margin {metrics.get('eval.visible_margin_px', 0):.2f} px):\n"
+            + "\n".join(lines) + "\n")
 
 
 def compact_table(cfg, metrics: dict, methods_shown: list[str], columns: int = 100) -> str:

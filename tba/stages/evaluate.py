@@ -57,6 +57,8 @@ def _evaluate(cfg, st: runner.Stage, gen, methods: list) -> None:
     attr, per_goal = attribution.attribution(cfg, gen, outcomes["images"])
     metrics.update(attr)
     metrics["eval.cm_per_px"] = scale
+    metrics.update(scoring.left_out_metrics(gen.metrics, list(cfg.eval.tools)))
+    metrics["eval.visible_margin_px"] = gen.metrics["generate.visible_margin_px"]
     outside = scoring.distance_to_trained_cm(cfg, gen.arrays["object_xy"])
     metrics["eval.start_outside_trained_cm.min"] = float(outside.min())
     metrics["eval.start_outside_trained_cm.median"] = float(np.median(outside))
@@ -112,7 +114,7 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None):
                                  f"{cfg.features.kind.value} features; % of goals within 2 / 4 px of the goal's "
                                  f"object position, 1 px = {m['eval.cm_per_px']:.2f} cm\n"
                                  + scoring.compact_table(cfg, m, gen.methods).rstrip()
-                                 + "\n" + scoring.chain_line(m).rstrip(),
+                                 + "\n" + scoring.chain_line(m) + scoring.left_out_line(m, list(cfg.eval.tools)).rstrip(),
                              {"table": st.outputs / "tables" / "success.md",
                               "goals": st.outputs / "tables" / "goals.csv",
                               "figure": st.outputs / "figures" / "fig17_success_vs_radius.png",

@@ -28,7 +28,7 @@ from tba.evaluation import motions
 from tba.evaluation.methods import plan as plan_method
 from tba.model import pb_phases, teacher
 from tba.sim import babble as sim_babble
-from tba.sim import execute, goals
+from tba.sim import execute, goals, visibility
 from tba.stages import babble as babble_stage
 from tba.stages import data as datasets
 from tba.stages import features as features_stage
@@ -39,7 +39,8 @@ from tba.validate import validate
 STAGE = "generate"
 VERSION = 2
 FORMAT = "tba.generate"
-KEY = ["plan", "eval.goal_seed", "eval.goals_per_tool", "eval.min_displacement_px", "eval.object_offset",
+KEY = ["plan", "eval.goal_seed", "eval.goals_per_tool", "eval.min_displacement_px", "eval.visible_margin_px",
+       "eval.min_seen_fraction", "eval.object_offset",
        "eval.object_spread", "eval.initial_poses", "eval.tools", "eval.methods", "eval.oracle_candidates",
        "eval.oracle_goals_per_tool", "eval.outcome_candidates", "eval.outcome_trees", "eval.gp_candidates", "eval.gp_std_weight"]
 
@@ -86,9 +87,9 @@ def known(cfg, tr: "tools_stage.ToolsResult", parent: Optional[str], names: list
     return known_.known(tr, cfg.plan.prior, recognised, {t: data[t].arrays for t in new})
 
 
-def _goals(tc, ti: int, tr, parent: Optional[str]) -> tuple[methods_.Goals, dict, np.ndarray]:
-    """One tool's goals: (what the methods see, the goal episodes' arrays, their indices)."""
-    arrays, idx = goals.goal_episodes(tc, lambda c: babble_stage.run(c, quiet=True, parent=parent).arrays)
+def _goals(tc, ti: int, tr, parent: Optional[str]) -> tuple[methods_.Goals, dict, np.ndarray, dict]:
+    """One tool's goals: (what methods see, the episodes' arrays, teacher sequences, left out)."""
+    arrays, idx, left_out = goals.goal_episodes(tc, lambda c: babble_stage.run(c, quiet=True, parent=parent).arrays)
     gc = goal_cfg(tc, arrays)
     x = teacher.make(tr.body.features.extractor, arrays, idx).numpy()  # (B, T, io)
     F = tr.body.features.extractor.n_features
@@ -96,7 +97,7 @@ def _goals(tc, ti: int, tr, parent: Optional[str]) -> tuple[methods_.Goals, dict
                        sim_babble.plan(gc)[2][idx].astype(np.float32), arrays["object_px"][idx, -1], idx,
                        motions.candidate_seeds(tc.eval.goal_seed, ti, idx), arrays["joints"][idx],
                        babble_stage.cache_payload(gc))
-    return g, arrays, x
+    return g, arrays, x, left_out
 
 
 def _generate(cfg, tr, kn: known_.Known, methods: list, pool_for, parent: Optional[str]) -> tuple[dict, dict, dict]:
@@ -106,7 +107,7 @@ def _generate(cfg, tr, kn: known_.Known, methods: list, pool_for, parent: Option
     rows: dict[str, list] = {}
     metrics, gcfgs = {}, {}
     for ti, (t, tc) in enumerate(tool_cfgs(cfg).items()):
-        g, arrays, x = _goals(tc, ti, tr, parent)
+        g, arrays, x, left_out = _goals(tc, ti, tr, parent)
         gcfgs[t], idx, B = g.gc, g.episode, len(g.episode)
         row = {"tool": np.array([t] * B), "goal": np.arange(B), "episode": idx, "pose": arrays["pose_index"][idx],
                "object_xy": g.object_xy, "start_px": arrays["object_px"][idx, 0], "goal_px": g.goal_px,
@@ -120,14 +121,16 @@ def _generate(cfg, tr, kn: known_.Known, methods: list, pool_for, parent: Option
         print(f"  generate {t}: {B} goals, {len(methods)} methods (planning loss {np.mean(row['plan.loss']):.5f})",
               flush=True)
         metrics[f"generate.goals.{t}"] = float(B)
+        metrics.update({f"generate.left_out.{r}.{t}": float(k) for r, k in left_out.items()})
         metrics.update({f"generate.pb.{t}.{i}": float(v) for i, v in enumerate(kn.pb[t])})  # the PB it planned with
         for m in methods:
             if np.isfinite(row[f"{m.name}.loss"]).any():
                 metrics[f"generate.{m.name}_loss.{t}"] = float(np.nanmedian(row[f"{m.name}.loss"]))
         if B < cfg.eval.goals_per_tool:
             print(f"  generate: tool {t} has {B} goals of eval.goals_per_tool={cfg.eval.goals_per_tool}: too few "
-                  f"episodes moved the object {cfg.eval.min_displacement_px} px", flush=True)
+                  f"episodes moved the object {cfg.eval.min_displacement_px} px in view", flush=True)
     arrays = {k: np.concatenate(v) for k, v in rows.items()}
+    metrics["generate.visible_margin_px"] = visibility.margin_px(cfg)
     for m in methods:
         metrics[f"generate.{m.name}.rollout_steps_per_goal"] = float(np.mean(arrays[f"{m.name}.steps"]))
         metrics[f"generate.{m.name}.seconds_per_goal"] = float(np.nanmean(arrays[f"{m.name}.seconds"]))
