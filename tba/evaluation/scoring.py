@@ -187,7 +187,7 @@ def left_out_metrics(generated: dict, tools: list[str]) -> dict:
     (tba/sim/visibility.py REASONS), from its metrics."""
     out = {}
     for r in visibility.REASONS:
-        per = {t: generated.get(f"generate.left_out.{r}.{t}", 0.0) for t in tools}
+        per = {t: generated[f"generate.left_out.{r}.{t}"] for t in tools}
         out.update({f"eval.left_out.{r}.{t}": v for t, v in per.items()})
         out[f"eval.left_out.{r}.all"] = float(sum(per.values()))
     return out
@@ -200,10 +200,11 @@ def left_out_line(metrics: dict, tools: list[str]) -> str:
     lines = []
     for r, text in names.items():
         per = ", ".join(f"{t} {int(metrics[f'eval.left_out.{r}.{t}'])}" for t in tools
-                        if metrics.get(f"eval.left_out.{r}.{t}", 0))
-        lines.append(f"  {text:<26} {int(metrics.get(f'eval.left_out.{r}.all', 0)):5d}" + (f"  ({per})" if per else ""))
-    return (f"episodes passed over for the goal sets (margin {metrics.get('eval.visible_margin_px', 0):.2f} px):\n"
-            + "\n".join(lines) + "\n")
+                        if metrics[f"eval.left_out.{r}.{t}"])
+        lines.append(f"  {text:<26} {int(metrics[f'eval.left_out.{r}.all']):5d}" + (f"  ({per})" if per else ""))
+    margin = metrics["eval.visible_margin_px"]
+    view = f"in view by {margin:.2f} px" if margin >= 0 else "in view or not (eval.visible_margin_px < 0)"
+    return f"episodes passed over for the goal sets ({view}):\n" + "\n".join(lines) + "\n"
 
 
 def compact_table(cfg, metrics: dict, methods_shown: list[str], columns: int = 100) -> str:
