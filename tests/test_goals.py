@@ -93,7 +93,7 @@ def test_an_object_offset_moves_every_goal_start(make_cfg):
 def test_an_empty_goal_set_is_an_error_naming_the_key(make_cfg, monkeypatch):
     monkeypatch.setattr(goals, "MAX_DOUBLINGS", 1)  # the message, not how long it babbled before giving up
     cfg = make_cfg("tool=bare", "eval.goals_per_tool=2", "eval.min_displacement_px=500")
-    with pytest.raises(ConfigError, match=r"eval.min_displacement_px=500 px and stayed in view \(still \d+\)"):
+    with pytest.raises(ConfigError, match=r"eval.min_displacement_px=500(\.0)? px and stayed in view \(still \d+\)"):
         goals.goal_episodes(cfg, _babble)
 
 
