@@ -10,7 +10,10 @@ where it went: no method that reads the image can aim for it (docs/method.md, "G
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
+from omegaconf import OmegaConf
 
 import tba  # noqa: F401  (sets MUJOCO_GL before mujoco loads)
 import mujoco
@@ -23,10 +26,17 @@ REASONS = ("still", "start_outside", "end_outside", "end_hidden")
 
 
 def object_radius_px(cfg) -> float:
-    """The object's radius in image pixels at its central start."""
-    sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
+    """The object's radius in image pixels at its central start (computed once per scene and
+    tool: every goal set asks)."""
+    return _radius_px(OmegaConf.to_yaml(cfg.scene, resolve=True), OmegaConf.to_yaml(cfg.tool, resolve=True))
+
+
+@functools.lru_cache(maxsize=8)
+def _radius_px(scene_yaml: str, tool_yaml: str) -> float:
+    scene = OmegaConf.create(scene_yaml)
+    sim = physics.make_sim(compile_scene(scene, OmegaConf.create(tool_yaml)), scene)
     mujoco.mj_forward(sim.model, sim.data)
-    return 100 * cfg.scene.object.radius / physics.cm_per_px(sim, [*cfg.scene.object.pos, 0.0])
+    return 100 * scene.object.radius / physics.cm_per_px(sim, [*scene.object.pos, 0.0])
 
 
 def margin_px(cfg) -> float:
@@ -45,9 +55,8 @@ def seen_fraction(cfg, arrays: dict, rows: np.ndarray, sample: int = -1) -> np.n
     """(len(rows),) the share of the object's silhouette the camera sees at `sample` of each
     episode: its pixels in a segmentation render of the recorded state over its pixels with
     every other geom hidden (0 where none of it is in the frame)."""
-    sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
+    sim = _segmenting_sim(OmegaConf.to_yaml(cfg.scene, resolve=True), OmegaConf.to_yaml(cfg.tool, resolve=True))
     m, d, obj = sim.model, sim.data, sim.object_geom
-    sim.renderer.enable_segmentation_rendering()
     groups = m.geom_group.copy()
     option = mujoco.MjvOption()
     alone_groups = np.full_like(groups, 5)  # group 5 is hidden under the default option
@@ -71,6 +80,15 @@ def seen_fraction(cfg, arrays: dict, rows: np.ndarray, sample: int = -1) -> np.n
         m.geom_group[:] = groups
         out[i] = seen / alone if alone else 0.0
     return out
+
+
+@functools.lru_cache(maxsize=8)
+def _segmenting_sim(scene_yaml: str, tool_yaml: str) -> physics.Sim:
+    """A scene whose renderer draws object ids (one per scene and tool: every goal set asks)."""
+    scene = OmegaConf.create(scene_yaml)
+    sim = physics.make_sim(compile_scene(scene, OmegaConf.create(tool_yaml)), scene)
+    sim.renderer.enable_segmentation_rendering()
+    return sim
 
 
 def reasons(cfg, arrays: dict, min_px: float) -> dict[str, np.ndarray]:
