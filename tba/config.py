@@ -314,6 +314,10 @@ class MTRNNConfig:
     # loss weight of each joint unit against a feature unit's 1: the 3 joints, which are what
     # gets executed, count as much as the 25 features together (paper: 1)
     joint_weight: float = 8.0
+    # Gaussian noise of this standard deviation added to the body's training inputs (features and
+    # normalised joints), the targets kept clean: the Ogata lab's EIPL recipe (0.1, with full
+    # teacher forcing, mtrnn.feedback=0 and mtrnn.feedback_features=0), beyond the paper's training
+    input_noise: float = 0.0
     # L2 prior on the trained Cs(0) potentials (loss + cs0_penalty * mean Cs(0)^2): keeps Cs(0)
     # from storing each sequence's outcome, so the features must follow the joints (paper: 0)
     cs0_penalty: float = 0.0

@@ -1,7 +1,8 @@
 """The body model as a forward model: trained by the body stage's own code on a small real
 babbling set, it predicts held-out motions (joints given, features closed loop) better than
 the mean training sequence and better than itself with Cs(0) at the training mean, and no
-worse than the paper's training (`mtrnn=paper`)."""
+worse than the paper's training (`mtrnn=paper`); EIPL's noisy teacher forcing (`mtrnn=eipl`)
+trains through the same stage."""
 
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ def bodies(tmp_path_factory, tracking_uri):
     cache = tmp_path_factory.mktemp("body") / "cache"
     common = ("scale=tiny", "babble.workers=1", f"paths.cache={cache}", f"tracking.uri={tracking_uri}", *SMALL)
     return {name: body_stage.run(compose_config(*common, *extra), quiet=True).metrics
-            for name, extra in (("default", ()), ("paper", ("mtrnn=paper",)))}
+            for name, extra in (("default", ()), ("paper", ("mtrnn=paper",)), ("eipl", ("mtrnn=eipl",)))}
 
 
 def test_the_body_predicts_held_out_motions_from_their_joints(bodies):
@@ -46,3 +47,11 @@ def test_model_selection_keeps_the_best_scored_epoch(bodies):
     m = bodies["default"]
     assert m["body.selected_epoch"] % 250 == 0 and 250 <= m["body.selected_epoch"] <= 1500
     assert m["body.sequences.validation"] >= 1 and "body.selected_epoch" not in bodies["paper"]
+
+
+def test_eipls_noisy_teacher_forcing_trains_a_forward_model_through_the_body_stage(bodies):
+    # trained fully teacher-forced on noisy inputs, used closed loop on the features: it must
+    # still predict held-out motions better than their mean sequence, and be its own body
+    m, default = bodies["eipl"], bodies["default"]
+    assert m["body.fidelity.feature_mse"] < m["body.fidelity.baseline.mean_sequence_mse"], m
+    assert m["body.fidelity.feature_mse"] != default["body.fidelity.feature_mse"]

@@ -268,3 +268,29 @@ def test_pb_motion_distances_tell_tool_coding_from_motion_coding():
     assert same / between > 2
     same, between = pb_analysis.motion_distances(by_motion, tools, motions)
     assert same / between < 0.2
+
+
+def test_noisy_teacher_forcing_corrupts_what_the_network_reads_and_scores_the_clean_teacher():
+    gen = torch.Generator().manual_seed(0)
+    model = MTRNN(sizes(4, 6, 3, 2), gen)
+    teacher = torch.rand(5, 9, 4, generator=gen) * 0.8 + 0.1
+    clean = teacher.clone()
+    cs0, pbv = torch.zeros(5, 3), torch.zeros(5, 2)
+
+    def one_update(**kw):
+        seen = []  # (what the network read, what it predicted)
+        hook = model.register_forward_hook(lambda _m, args, out: seen.append((args[0].detach(), out.detach())))
+        curve = fit.fit(model, teacher, cs0, pbv, model.body_parameters(), 0.0, epochs=1, lr=1e-3,
+                        report_every=1, **kw)
+        hook.remove()
+        return seen[0], curve[0]["loss"]
+
+    (read, pred), loss = one_update(input_noise=0.1)
+    assert torch.equal(teacher, clean)  # the data set itself is never corrupted
+    noise = read - clean
+    assert 0.08 < noise.std().item() < 0.12 and abs(noise.mean().item()) < 0.02
+    # the loss is that of the corrupted input's predictions against the clean teacher
+    assert loss == pytest.approx(prediction_loss(pred, clean).item(), rel=1e-6)
+    assert loss != pytest.approx(prediction_loss(pred, read).item(), rel=1e-3)
+    (read, _), _ = one_update()  # without noise the network reads the teacher as it is
+    assert torch.equal(read, clean)

@@ -55,7 +55,7 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
         cs0_index: Optional[torch.Tensor] = None, pb_index: Optional[torch.Tensor] = None,
         weights: Optional[torch.Tensor] = None,
         cs0_penalty: float = 0.0, score: Optional[Callable[[], float]] = None, score_every: int = 0,
-        batch: int = 0, seed: int = 0, body_lr: Optional[float] = None) -> list[dict]:
+        batch: int = 0, seed: int = 0, body_lr: Optional[float] = None, input_noise: float = 0.0) -> list[dict]:
     """Adam on the tensors in `train` (full batch), minimising the (unit-`weights`ed) prediction
     error of the first `steps` predictions (default: all T - 1), plus `cs0_penalty` times the
     mean squared Cs(0) potential when Cs(0) is trained (a prior that keeps Cs(0) from storing
@@ -69,6 +69,8 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
     0 < `batch` < B each epoch is one update on `batch` sequences drawn at random (seeded by
     `seed`), so an epoch costs the same however much data there is.
     With `body_lr`, the body's weights among `train` (W, b) learn at that rate, the rest at `lr`.
+    With `input_noise`, each update reads its teacher plus Gaussian noise of that deviation and
+    is scored against the clean teacher (`noisy`).
     Returns the learning curve [{step, seconds, loss[, score]}].
     """
     body = [t for t in train if any(t is p for p in model.body_parameters())] if body_lr else []
@@ -90,7 +92,8 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
                 x, rows_cs0, rows_pb = teacher[pick], rows_cs0[pick], rows_pb[pick]
             else:
                 x = teacher
-            loss = prediction_loss(model(x, rows_cs0, rows_pb, feedback, steps), x, weights=weights)
+            inputs = noisy(x, input_noise, draw)  # (B, T, io) what the network reads; x stays the target
+            loss = prediction_loss(model(inputs, rows_cs0, rows_pb, feedback, steps), x, weights=weights)
             total = loss + cs0_penalty * (cs0 ** 2).mean() if penalise else loss  # L + lambda |Cs(0)|^2
             total.backward()
             opt.step()
@@ -113,6 +116,15 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
             for t, b in zip(train, best):
                 t.copy_(b)
     return curve
+
+
+def noisy(teacher: torch.Tensor, std: float, generator: torch.Generator) -> torch.Tensor:
+    """teacher (B, T, io) + N(0, std^2) per entry (EIPL's denoising teacher forcing); the
+    teacher itself when std is 0. Only the inputs get it: the loss compares with the clean
+    teacher, so the network learns to predict the true next step from a corrupted present."""
+    if std <= 0:
+        return teacher
+    return teacher + std * torch.randn(teacher.shape, generator=generator).to(teacher)
 
 
 def mse(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float | torch.Tensor,

@@ -31,7 +31,7 @@ from tba.validate import validate
 STAGE = "body"
 VERSION = 2
 KEY = ["mtrnn.fast", "mtrnn.slow", "mtrnn.pb", "mtrnn.tau_io", "mtrnn.tau_fast", "mtrnn.tau_slow", "mtrnn.residual",
-       "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.cs0_penalty",
+       "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.cs0_penalty", "mtrnn.input_noise",
        "mtrnn.validation_fraction", "mtrnn.select_every", "mtrnn.select_recognition_epochs", "mtrnn.body_batch", "mtrnn.body_motions",
        "mtrnn.lr", "mtrnn.body_epochs", "mtrnn.recognition_epochs", "mtrnn.pb_lr", "mtrnn.prefix_steps",
        "mtrnn.seed", "babble.select", "babble.select_min_px", "split"]
@@ -122,7 +122,8 @@ def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor
                                                     label="selection").cs0, zero(len(aside_x)))["all"]
     curve = fit.fit(model, train_x, cs0, zero(len(train_x)), [*model.body_parameters(), cs0], feedback,
                     m.body_epochs, m.lr, label="body", weights=fit.loss_weights(m, s), cs0_penalty=m.cs0_penalty,
-                    score=score, score_every=m.select_every, batch=m.body_batch, seed=m.seed)
+                    score=score, score_every=m.select_every, batch=m.body_batch, seed=m.seed,
+                    input_noise=m.input_noise)
     cs0 = cs0.detach()
     reader, _ = features_stage.pixel_readout(cfg, feat)
     metrics, full_cs0 = body_scores.scores(cfg, model, train_x, held_x, cs0, feedback, reader,
