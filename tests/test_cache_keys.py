@@ -51,7 +51,8 @@ PLANTED = [
     ("tba.features.autoencoder", "extractor"),
     ("tba.stages.features", "extractor"),  # the extractor's choice and the pixel readout
     ("tba.model.mtrnn", "body"),
-    ("tba.stages.body", "body"),  # _train: seeding, split, fitting
+    ("tba.stages.body", "body"),  # _train: the split, the scores
+    ("tba.model.body_training", "body"),  # seeding, selection, fitting
     ("tba.model.body_scores", "body"),
     ("tba.model.fidelity", "body"),
     ("tba.model.pb_space", "tools"),

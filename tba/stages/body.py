@@ -18,7 +18,7 @@ import torch
 
 from tba import cache, figures, tracking
 from tba.config import BodyMotions, ConfigError, Motions, select
-from tba.model import body_scores, checkpoint, fit, recognition, teacher
+from tba.model import body_scores, body_training, checkpoint, fit, teacher
 from tba.model import show as model_show
 from tba.model.mtrnn import MTRNN, Sizes
 from tba.sim.dataset import partition, split_sequences
@@ -108,23 +108,9 @@ def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor
         raise ConfigError(f"mtrnn.body_select={m.body_select.value} leaves {len(train)} training and {len(held)} "
                           f"held-out bare-hand sequences: babble more (babble.sequences_per_pose)")
     train_x, held_x = teacher.make(ex, bare, train), teacher.make(ex, bare, held)
-    torch.manual_seed(m.seed)
-    model = MTRNN(Sizes.from_config(cfg), torch.Generator().manual_seed(m.seed))
-    s = model.sizes
-    cs0 = torch.zeros(len(train_x), s.slow)
-    zero = lambda n: torch.zeros(n, s.pb)  # noqa: E731
-    feedback = fit.training_feedback(m, s)
-    score = None
-    if len(aside):  # model selection on motions set aside: the forward model's feature error
-        aside_x = teacher.make(ex, bare, aside)
-        score = lambda: recognition.forward_errors(  # noqa: E731
-            model, aside_x, recognition.from_motion(model, aside_x, m.select_recognition_epochs, m.pb_lr,
-                                                    label="selection").cs0, zero(len(aside_x)))["all"]
-    curve = fit.fit(model, train_x, cs0, zero(len(train_x)), [*model.body_parameters(), cs0], feedback,
-                    m.body_epochs, m.lr, label="body", weights=fit.loss_weights(m, s), cs0_penalty=m.cs0_penalty,
-                    score=score, score_every=m.select_every, batch=m.body_batch, seed=m.seed,
-                    input_noise=m.input_noise)
-    cs0 = cs0.detach()
+    aside_x = teacher.make(ex, bare, aside) if len(aside) else None
+    model, cs0, curve = body_training.train(m, Sizes.from_config(cfg), train_x, aside_x)
+    feedback = fit.training_feedback(m, model.sizes)
     reader, _ = features_stage.pixel_readout(cfg, feat)
     metrics, full_cs0 = body_scores.scores(cfg, model, train_x, held_x, cs0, feedback, reader,
                                             bare["object_px"][held])
