@@ -302,6 +302,10 @@ class MTRNNConfig:
     tau_io: float = 1.0
     tau_fast: float = 1.0  # (assumed, as above)
     tau_slow: float = 70.0  # (assumed)
+    # the slow context starts at zero in every sequence (EIPL's initial state) instead of at a
+    # learnt per-sequence Cs(0) (the paper's): whatever Cs(0) a phase passes or fits is ignored,
+    # so the motion's outcome cannot be stored there (docs/method.md, "A planted push")
+    zero_cs0: bool = False
     # the feature units predict their change, x_f(t) + sigma(u_f(t)) - 1/2, not their value
     # (beyond the paper: an untrained forward model then predicts that nothing moves)
     residual: bool = False

@@ -2,7 +2,7 @@
 babbling set, it predicts held-out motions (joints given, features closed loop) better than
 the mean training sequence and better than itself with Cs(0) at the training mean, and no
 worse than the paper's training (`mtrnn=paper`); EIPL's noisy teacher forcing (`mtrnn=eipl`)
-trains through the same stage."""
+and a body whose slow context starts at zero (`mtrnn.zero_cs0`) train through the same stage."""
 
 from __future__ import annotations
 
@@ -21,12 +21,13 @@ def bodies(tmp_path_factory, tracking_uri):
 
     cache = tmp_path_factory.mktemp("body") / "cache"
     common = ("scale=tiny", "babble.workers=1", f"paths.cache={cache}", f"tracking.uri={tracking_uri}", *SMALL)
-    return {name: body_stage.run(compose_config(*common, *extra), quiet=True).metrics
-            for name, extra in (("default", ()), ("paper", ("mtrnn=paper",)), ("eipl", ("mtrnn=eipl",)))}
+    return {name: body_stage.run(compose_config(*common, *extra), quiet=True)
+            for name, extra in (("default", ()), ("paper", ("mtrnn=paper",)), ("eipl", ("mtrnn=eipl",)),
+                                ("zero_cs0", ("mtrnn.zero_cs0=true",)))}
 
 
 def test_the_body_predicts_held_out_motions_from_their_joints(bodies):
-    m = bodies["default"]
+    m = bodies["default"].metrics
     mean, at_mean = m["body.fidelity.baseline.mean_sequence_mse"], m["body.fidelity.cs0_mean.feature_mse"]
     assert m["body.fidelity.feature_mse"] < 0.6 * mean, (m["body.fidelity.feature_mse"], mean)
     assert m["body.fidelity.feature_mse"] < at_mean, (m["body.fidelity.feature_mse"], at_mean)
@@ -37,21 +38,30 @@ def test_the_papers_training_is_no_better_a_forward_model_than_the_default(bodie
     # error and the default by 0.48x (docs/method.md); at this size the two come out close
     # (0.0128 vs 0.0126 here), so only their order is checked: the default's training choices
     # (closed-loop features, joint weight, selection) must not make the forward model worse.
-    m, default = bodies["paper"], bodies["default"]
+    m, default = bodies["paper"].metrics, bodies["default"].metrics
     assert m["body.fidelity.feature_mse"] >= default["body.fidelity.feature_mse"], (
         m["body.fidelity.feature_mse"], default["body.fidelity.feature_mse"])
     assert m["body.fidelity.feature_mse"] < m["body.fidelity.baseline.mean_sequence_mse"]  # it still learnt
 
 
 def test_model_selection_keeps_the_best_scored_epoch(bodies):
-    m = bodies["default"]
+    m = bodies["default"].metrics
     assert m["body.selected_epoch"] % 250 == 0 and 250 <= m["body.selected_epoch"] <= 1500
-    assert m["body.sequences.validation"] >= 1 and "body.selected_epoch" not in bodies["paper"]
+    assert m["body.sequences.validation"] >= 1 and "body.selected_epoch" not in bodies["paper"].metrics
 
 
 def test_eipls_noisy_teacher_forcing_trains_a_forward_model_through_the_body_stage(bodies):
     # trained fully teacher-forced on noisy inputs, used closed loop on the features: it must
     # still predict held-out motions better than their mean sequence, and be its own body
-    m, default = bodies["eipl"], bodies["default"]
+    m, default = bodies["eipl"].metrics, bodies["default"].metrics
     assert m["body.fidelity.feature_mse"] < m["body.fidelity.baseline.mean_sequence_mse"], m
     assert m["body.fidelity.feature_mse"] != default["body.fidelity.feature_mse"]
+
+
+def test_a_body_with_zero_cs0_stores_none_and_its_forward_model_needs_none(bodies):
+    body = bodies["zero_cs0"]
+    m = body.metrics
+    assert not body.cs0.any()  # nothing was learnt into Cs(0)
+    # recognised Cs(0) and Cs(0) at the training mean are the same (ignored) state
+    assert m["body.fidelity.feature_mse"] == m["body.fidelity.cs0_mean.feature_mse"]
+    assert m["body.fidelity.feature_mse"] != bodies["default"].metrics["body.fidelity.feature_mse"]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import torch
@@ -294,3 +296,18 @@ def test_noisy_teacher_forcing_corrupts_what_the_network_reads_and_scores_the_cl
     assert loss != pytest.approx(prediction_loss(pred, read).item(), rel=1e-3)
     (read, _), _ = one_update()  # without noise the network reads the teacher as it is
     assert torch.equal(read, clean)
+
+
+def test_a_body_with_zero_cs0_ignores_the_cs0_it_is_given_and_recognises_none():
+    gen = torch.Generator().manual_seed(0)
+    base = sizes(4, 6, 3, 2)
+    model = MTRNN(base, gen)
+    zero = MTRNN(dataclasses.replace(base, zero_cs0=True))
+    zero.load_state_dict(model.state_dict())
+    teacher = torch.rand(3, 8, 4, generator=gen)
+    cs0, pbv = torch.randn(3, 3, generator=gen), torch.zeros(3, 2)
+    with torch.no_grad():
+        assert torch.equal(zero(teacher, cs0, pbv, 1.0), model(teacher, torch.zeros(3, 3), pbv, 1.0))
+        assert not torch.equal(model(teacher, cs0, pbv, 1.0), model(teacher, torch.zeros(3, 3), pbv, 1.0))
+    r = recognition.recognise(zero, teacher, 20, 0.05, 0.5, with_pb=False)
+    assert torch.equal(r.cs0, torch.zeros(3, 3)) and r.curve == []  # nothing to fit

@@ -1,7 +1,7 @@
 """Does a body recipe learn a push? A synthetic world where the object moves by a known
 function of the motion, trained and scored by the body's own code (no simulator, no images).
 
-    python -m tba.bench.planted_push [--recipes default,paper,eipl] [--sequences 150] [overrides ...]
+    python -m tba.bench.planted_push [--recipe "mtrnn=eipl" ...] [--sequences 150] [overrides ...]
 
 The world: three joints in [0, 1] move from a fixed start pose through two random via-poses
 (smoothstep legs, as babbling's two via-poses); a planar hand at (0.5 + rho sin a, 0.1 + rho
@@ -11,7 +11,8 @@ the disc's position (2 units, as spatial features' object keypoint) and 6 fixed 
 logistic maps of the hand and the joints (the arm's appearance); the teacher is those 8
 features followed by the joints, as tba/model/teacher.py builds them.
 
-Each recipe (an `mtrnn=` option, with the overrides after it) trains a body on the training
+Each recipe (Hydra overrides: an `mtrnn=` option and settings; default: the default, the
+paper's and EIPL's), with the overrides common to all after it, trains a body on the training
 sequences (tba/model/body_training.py) and is scored as the evaluation's link (b) scores a
 forward model: on held-out motions whose disc moved, the joints given, the features closed
 loop, Cs(0) recognised from the joints alone, the disc's predicted final position against its
@@ -62,8 +63,7 @@ def world(n: int, steps: int, seed: int) -> dict[str, np.ndarray]:
 
 def score(m, train: dict, held: dict) -> dict[str, float]:
     """Train a body under mtrnn config m on `train`, score its forward model on `held`'s moved discs."""
-    sizes = Sizes(io=FEATURES + JOINTS, joints=JOINTS, fast=m.fast, slow=m.slow, pb=m.pb, tau_io=m.tau_io,
-                  tau_fast=m.tau_fast, tau_slow=m.tau_slow, residual=m.residual)
+    sizes = Sizes.of(m, FEATURES, JOINTS)
     x = torch.from_numpy(train["teacher"])
     aside = max(1, int(round(m.validation_fraction * len(x)))) if m.select_every else 0
     start = time.perf_counter()
@@ -96,7 +96,8 @@ def compose(overrides: list[str]):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--recipes", default="default,paper,eipl", help="mtrnn= options, comma-separated")
+    ap.add_argument("--recipe", action="append", help="one recipe's overrides, e.g. 'mtrnn=default mtrnn.zero_cs0=true' "
+                                                      "(repeatable; default: mtrnn=default, mtrnn=paper, mtrnn=eipl)")
     ap.add_argument("--sequences", type=int, default=150, help="training sequences (the paper's babbling: 150)")
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--seed", type=int, default=1)
@@ -106,11 +107,11 @@ def main() -> None:
     train, held = world(args.sequences, args.steps, args.seed), world(100, args.steps, args.seed + 1000)
     print(f"planted push: {args.sequences} training motions, 100 held out (seed {args.seed}), {args.steps} steps; "
           f"disc moved >= 2 px in {np.mean(np.linalg.norm(held['disc'][:, -1] - held['disc'][:, 0], axis=-1) * PX >= 2):.0%}")
-    print(f"{'recipe':24s} {'final px':>9s} {'stays px':>9s} {'ratio':>6s} {'train s':>8s}")
-    for recipe in args.recipes.split(","):
-        cfg = compose([f"mtrnn={recipe}", f"scale={args.scale}", f"seed={args.seed}", *args.overrides])
+    print(f"{'final px':>9s} {'stays px':>9s} {'ratio':>6s} {'train s':>8s}  recipe")
+    for recipe in args.recipe or ["mtrnn=default", "mtrnn=paper", "mtrnn=eipl"]:
+        cfg = compose([*recipe.split(), f"scale={args.scale}", f"seed={args.seed}", *args.overrides])
         r = score(cfg.mtrnn, train, held)
-        print(f"{recipe:24s} {r['final_px']:9.2f} {r['stays_px']:9.2f} {r['ratio']:6.2f} {r['seconds']:8.0f}")
+        print(f"{r['final_px']:9.2f} {r['stays_px']:9.2f} {r['ratio']:6.2f} {r['seconds']:8.0f}  {recipe}")
 
 
 if __name__ == "__main__":

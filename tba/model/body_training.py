@@ -32,7 +32,8 @@ def train(m, sizes: Sizes, train_x: torch.Tensor, aside_x: Optional[torch.Tensor
         score = lambda: recognition.forward_errors(  # noqa: E731
             model, aside_x, recognition.from_motion(model, aside_x, m.select_recognition_epochs, m.pb_lr,
                                                     label="selection").cs0, zero(len(aside_x)))["all"]
-    curve = fit.fit(model, train_x, cs0, zero(len(train_x)), [*model.body_parameters(), cs0],
+    learnt = [] if s.zero_cs0 else [cs0]  # a body that ignores Cs(0) has none to learn
+    curve = fit.fit(model, train_x, cs0, zero(len(train_x)), [*model.body_parameters(), *learnt],
                     fit.training_feedback(m, s), m.body_epochs, m.lr, label=label,
                     weights=fit.loss_weights(m, s), cs0_penalty=m.cs0_penalty, score=score,
                     score_every=m.select_every, batch=m.body_batch, seed=m.seed, input_noise=m.input_noise)

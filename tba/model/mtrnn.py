@@ -17,7 +17,8 @@ The rate a is one number or one per IO unit: a = 1 on the features and 0 on the 
 the model as a forward model, the motion given and the image predicted from it.
 and y_io(t) predicts teacher(t+1). Connectivity follows Yamashita & Tani (2008): IO <-> Cf,
 Cf <-> Cs, each group to itself; IO and Cs are not connected directly. Every sequence has
-its own initial slow-context potential Cs(0) (learned) and its own PB vector.
+its own initial slow-context potential Cs(0) (learned; or zero in every sequence with
+zero_cs0, EIPL's way) and its own PB vector.
 """
 
 from __future__ import annotations
@@ -42,13 +43,19 @@ class Sizes:
     tau_fast: float
     tau_slow: float
     residual: bool = False  # feature units predict their change (y_f = x_f + sigma(u_f) - 1/2)
+    zero_cs0: bool = False  # u_s(0) = 0 in every sequence: the Cs(0) passed in is ignored
 
     @classmethod
     def from_config(cls, cfg) -> "Sizes":
         """IO from the feature count and the moving joints; the rest from mtrnn.* by name."""
         joints = sum(1 for j in cfg.scene.arm.joints if j.moving)
-        rest = {f.name: cfg.mtrnn[f.name] for f in dataclasses.fields(cls) if f.name not in ("io", "joints")}
-        return cls(io=cfg.features.n_features + joints, joints=joints, **rest)
+        return cls.of(cfg.mtrnn, cfg.features.n_features, joints)
+
+    @classmethod
+    def of(cls, m, features: int, joints: int) -> "Sizes":
+        """`features` image features and `joints` joints in IO; the rest from the mtrnn config m by name."""
+        rest = {f.name: m[f.name] for f in dataclasses.fields(cls) if f.name not in ("io", "joints")}
+        return cls(io=features + joints, joints=joints, **rest)
 
     @property
     def features(self) -> int:  # IO units that are image features (the first ones)
@@ -119,7 +126,8 @@ class MTRNN(nn.Module):
                              f"the teacher has {T}: only closed loop (feedback 1) runs past the teacher")
         W = self.W * self.mask  # (n, n)
         drive = pb @ self.V.T + self.b  # (B, n) constant within a sequence: V pb + b
-        u = torch.cat([teacher.new_zeros(B, s.io + s.fast), cs0], dim=1)  # (B, n) u(0)
+        u0_slow = torch.zeros_like(cs0) if s.zero_cs0 else cs0  # u_s(0) = Cs(0), or 0 (mtrnn.zero_cs0)
+        u = torch.cat([teacher.new_zeros(B, s.io + s.fast), u0_slow], dim=1)  # (B, n) u(0)
         y = torch.sigmoid(u)
         y_io = teacher[:, 0]  # y_io(-1): the first input is the first teacher frame
         keep, inv_tau = 1.0 - self.inv_tau, self.inv_tau
