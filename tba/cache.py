@@ -2,8 +2,9 @@
 
 A key hashes the stage's name, its artifact format version, an explicit list of the config
 values that determine its result, the keys of the upstream results it consumed, and the
-source code of the modules that compute it: a cache entry never serves results of other
-settings or of other code. Settings that change only how fast a result is made (worker
+code of the modules that compute it (their syntax tree, so that an edit of a comment or a
+docstring, where this project keeps its measurements, re-keys nothing): a cache entry never
+serves results of other settings or of other code. Settings that change only how fast a result is made (worker
 counts, chunk sizes) stay out of the key, so changing them is still a cache hit.
 
 An entry is the folder `ROOT/STAGE/KEY/`; it is complete when its main file exists, which
@@ -89,7 +90,15 @@ def closure(roots: tuple[str, ...], package: Path = PACKAGE) -> tuple[str, ...]:
 
 @functools.lru_cache(maxsize=None)
 def _hash_of(module: str, package: Path) -> str:
-    return hashlib.sha256(_file(module, package).read_bytes()).hexdigest()
+    """The hash of a module's code: its syntax tree without docstrings (comments are not in it)."""
+    tree = ast.parse(_file(module, package).read_bytes())
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and body
+                and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant)
+                and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+    return hashlib.sha256(ast.dump(tree).encode()).hexdigest()
 
 
 def code_hash(roots: Sequence[str], package: Optional[Path] = None) -> str:

@@ -322,6 +322,14 @@ class MTRNNConfig:
     # normalised joints), the targets kept clean: the Ogata lab's EIPL recipe (0.1, with full
     # teacher forcing, mtrnn.feedback=0 and mtrnn.feedback_features=0), beyond the paper's training
     input_noise: float = 0.0
+    # weight of the object's predicted position in the training loss of the body and of PB
+    # (phase 2), beyond the paper: loss + object_weight * mean (y_f(t) - teacher_f(t+1)) A, squared,
+    # A the least-squares linear map from the features to the object's position (pixels over
+    # the frame's width, as a keypoint's coordinates) on that phase's training frames: 1 counts
+    # the object's two coordinates as much as the features' mean error. A spatial autoencoder
+    # holds the object in one keypoint, which A picks out; the DNN spreads it over every unit
+    # (0: off, the paper)
+    object_weight: float = 0.0
     # L2 prior on the trained Cs(0) potentials (loss + cs0_penalty * mean Cs(0)^2): keeps Cs(0)
     # from storing each sequence's outcome, so the features must follow the joints (paper: 0)
     cs0_penalty: float = 0.0

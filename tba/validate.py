@@ -97,6 +97,7 @@ RANGES: dict[str, Range] = {
     "mtrnn.tau_io": Range(1.0), "mtrnn.tau_fast": Range(1.0), "mtrnn.tau_slow": Range(1.0),
     "mtrnn.feedback": Range(0.0, 1.0, hi_open=True), "mtrnn.feedback_features": UNIT,
     "mtrnn.joint_weight": POSITIVE, "mtrnn.cs0_penalty": NON_NEGATIVE, "mtrnn.input_noise": NON_NEGATIVE,
+    "mtrnn.object_weight": NON_NEGATIVE,
     "mtrnn.validation_fraction": Range(0.0, 1.0, hi_open=True), "mtrnn.select_every": NON_NEGATIVE,
     "mtrnn.select_recognition_epochs": AT_LEAST_1, "mtrnn.body_sequences": AT_LEAST_1,
     "mtrnn.body_batch": NON_NEGATIVE,

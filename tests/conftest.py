@@ -21,16 +21,18 @@ def compose_config(*overrides: str):
         return compose("config", overrides=list(overrides))
 
 
-def planted_edit(tmp_path: Path, monkeypatch, module: Optional[str]) -> Path:
-    """A copy of the tba source tree under tmp_path, with a function appended to `module`
-    (None: unedited), which cache keys hash from then on (tba.cache.PACKAGE)."""
+def planted_edit(tmp_path: Path, monkeypatch, module: Optional[str], text: str = "\n\ndef _planted():\n    return 1\n"
+                 ) -> Path:
+    """A copy of the tba source tree under tmp_path, with `text` (default: a function) appended
+    to `module` (None: unedited), which cache keys hash from then on (tba.cache.PACKAGE)."""
     from tba import cache
 
     tree = tmp_path / "tba"
-    shutil.copytree(cache.PACKAGE, tree, ignore=shutil.ignore_patterns("__pycache__"))
+    source = Path(cache.__file__).resolve().parent  # the checkout's tree, not an earlier edit's copy
+    shutil.copytree(source, tree, ignore=shutil.ignore_patterns("__pycache__"))
     if module is not None:
         f = tree.joinpath(*module.split(".")[1:]).with_suffix(".py")
-        f.write_text(f.read_text() + "\n\ndef _planted():\n    return 1\n")
+        f.write_text(f.read_text() + text)
     monkeypatch.setattr(cache, "PACKAGE", tree)
     return tree
 

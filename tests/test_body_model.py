@@ -1,8 +1,9 @@
 """The body model as a forward model: trained by the body stage's own code on a small real
 babbling set, it predicts held-out motions (joints given, features closed loop) better than
 the mean training sequence and better than itself with Cs(0) at the training mean, and no
-worse than the paper's training (`mtrnn=paper`); EIPL's noisy teacher forcing (`mtrnn=eipl`)
-and a body whose slow context starts at zero (`mtrnn.zero_cs0`) train through the same stage."""
+worse than the paper's training (`mtrnn=paper`); EIPL's noisy teacher forcing
+(`mtrnn=eipl`), a body whose slow context starts at zero (`mtrnn.zero_cs0`) and one with the object loss
+(`mtrnn=object`) train through the same stage."""
 
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ def bodies(tmp_path_factory, tracking_uri):
     common = ("scale=tiny", "babble.workers=1", f"paths.cache={cache}", f"tracking.uri={tracking_uri}", *SMALL)
     return {name: body_stage.run(compose_config(*common, *extra), quiet=True)
             for name, extra in (("default", ()), ("paper", ("mtrnn=paper",)), ("eipl", ("mtrnn=eipl",)),
-                                ("zero_cs0", ("mtrnn.zero_cs0=true",)))}
+                                ("zero_cs0", ("mtrnn.zero_cs0=true",)), ("object", ("mtrnn=object",)))}
 
 
 def test_the_body_predicts_held_out_motions_from_their_joints(bodies):
@@ -65,3 +66,11 @@ def test_a_body_with_zero_cs0_stores_none_and_its_forward_model_needs_none(bodie
     # recognised Cs(0) and Cs(0) at the training mean are the same (ignored) state
     assert m["body.fidelity.feature_mse"] == m["body.fidelity.cs0_mean.feature_mse"]
     assert m["body.fidelity.feature_mse"] != bodies["default"].metrics["body.fidelity.feature_mse"]
+
+
+def test_the_object_loss_trains_a_body_of_its_own_through_the_body_stage(bodies):
+    # the object's position the features imply weighted in the loss: a different body, which
+    # still predicts held-out motions better than their mean sequence
+    m, default = bodies["object"].metrics, bodies["default"].metrics
+    assert m["body.fidelity.feature_mse"] < m["body.fidelity.baseline.mean_sequence_mse"], m
+    assert m["body.fidelity.final_px"] != default["body.fidelity.final_px"]

@@ -81,6 +81,21 @@ def test_an_edit_outside_every_closure_moves_no_key(cfg, before, tmp_path, monke
     assert keys_with_edit(cfg, tmp_path / "unedited", monkeypatch, None) == before  # a copied tree is the same code
 
 
+def test_a_comment_or_a_docstring_edit_moves_no_key_and_a_changed_constant_moves_them(cfg, before, tmp_path,
+                                                                                     monkeypatch):
+    # the schema is in every closure: its comments carry measurements and change often
+    planted_edit(tmp_path / "comment", monkeypatch, "tba.config", "\n# a measurement noted beside a setting\n")
+    assert all_keys(cfg) == before
+    text = '\n# a measurement\n\ndef _f():\n    """Said differently."""\n    return 1\n'
+    planted_edit(tmp_path / "a", monkeypatch, "tba.config", text)
+    keyed = all_keys(cfg)
+    planted_edit(tmp_path / "b", monkeypatch, "tba.config", text.replace("Said differently.", "Said again.")
+                 .replace("# a measurement", "# another measurement"))
+    assert all_keys(cfg) == keyed
+    planted_edit(tmp_path / "c", monkeypatch, "tba.config", text.replace("return 1", "return 2"))
+    assert all(v != keyed[k] for k, v in all_keys(cfg).items())
+
+
 def test_a_stage_key_does_not_hash_the_stages_built_on_it():
     # upstream stages never import downstream ones, so editing the DNN does not re-babble
     assert "tba.features.autoencoder" not in cache.closure(("tba.stages.babble",))

@@ -137,6 +137,7 @@ EXPERIMENTS = {  # experiment -> what it must set
     "fig18_22": {"stage": "evaluate", "eval.object_offset": [0.0, 0.18]},
     "fig23": {"stage": "evaluate"},
     "babble_amount": {"stage": "evaluate"},
+    "forward_model": {"stage": "evaluate", "eval.methods": ["plan", "none", "nearest", "outcome_gp"]},
 }
 
 
@@ -155,3 +156,13 @@ def test_every_experiment_composes_validates_and_sets_its_condition(make_cfg, na
 def test_an_unknown_experiment_lists_the_known_ones(make_cfg):
     with pytest.raises(ConfigCompositionException, match="fig17"):
         make_cfg("experiment=fig99")
+
+
+@pytest.mark.parametrize("recipe", sorted(p.stem for p in (Path(CONF_DIR) / "mtrnn").glob("*.yaml")))
+def test_every_body_recipe_composes_validates_and_changes_only_mtrnn_settings(make_cfg, recipe):
+    cfg, default = make_cfg(f"mtrnn={recipe}", "scale=paper"), make_cfg("scale=paper")
+    validate(cfg)
+    changed = {k for (k, v), (_, w) in zip(_leaves(OmegaConf.to_container(cfg)), _leaves(OmegaConf.to_container(default)))
+               if v != w}
+    assert all(k.startswith("mtrnn.") for k in changed), changed
+    assert (recipe == "default") == (not changed)  # a recipe file that changes nothing is no recipe

@@ -311,3 +311,36 @@ def test_a_body_with_zero_cs0_ignores_the_cs0_it_is_given_and_recognises_none():
         assert not torch.equal(model(teacher, cs0, pbv, 1.0), model(teacher, torch.zeros(3, 3), pbv, 1.0))
     r = recognition.recognise(zero, teacher, 20, 0.05, 0.5, with_pb=False)
     assert torch.equal(r.cs0, torch.zeros(3, 3)) and r.curve == []  # nothing to fit
+
+
+def test_the_object_map_recovers_a_planted_linear_readout():
+    gen = torch.Generator().manual_seed(0)
+    feats = torch.rand(400, 6, generator=gen)
+    A = torch.randn(6, 2, generator=gen) * 10
+    px = feats @ A + torch.tensor([16.0, 12.0])  # the object's pixels, a linear function plus its place
+    assert torch.allclose(fit.object_map(feats, px), A, rtol=0.02)  # the ridge shrinks it by about 1 %
+    # a unit that hardly varies gets no large coefficient for the noise it happens to explain
+    still = torch.cat([feats, 1e-4 * torch.randn(400, 1, generator=gen)], 1)
+    noisy_px = px + torch.randn(400, 2, generator=gen)
+    assert fit.object_map(still, noisy_px)[-1].abs().max() < 1.0
+
+
+def test_the_object_loss_trains_the_object_the_features_imply_closer_than_the_feature_loss_alone():
+    gen = torch.Generator().manual_seed(0)
+    # 5 features + 2 joints: each feature ramps from a random start at a rate the joints set
+    joints = torch.rand(6, 1, 2, generator=gen)
+    rate = 0.04 * (joints @ torch.rand(2, 5, generator=gen) - 0.5)  # (6, 1, 5)
+    start = 0.3 + 0.4 * torch.rand(6, 1, 5, generator=gen)
+    teacher = torch.cat([start + rate * torch.arange(10.0)[None, :, None], joints.expand(6, 10, 2)], -1)
+    A = torch.zeros(5, 2)
+    A[0, 0] = A[1, 1] = 30.0  # the object is the first two features, in px
+    misses = {}
+    for weight in (0.0, 0.1):
+        s = Sizes(io=7, joints=2, fast=8, slow=3, pb=2, tau_io=1.0, tau_fast=1.0, tau_slow=70.0, residual=True)
+        model = MTRNN(s, torch.Generator().manual_seed(1))
+        cs0, pbv = torch.zeros(6, 3), torch.zeros(6, 2)
+        fit.fit(model, teacher, cs0, pbv, model.body_parameters(), 0.0, epochs=150, lr=1e-2,
+                object_map=A, object_weight=weight)
+        with torch.no_grad():
+            misses[weight] = fit.object_error(model(teacher, cs0, pbv, 0.0), teacher, A).item()
+    assert misses[0.1] < 0.5 * misses[0.0], misses  # 0.007 against 0.022 px^2 when written

@@ -132,11 +132,17 @@ def test_the_report_names_missing_runs(store):
     assert "missing: fig17 features=som seed=7" in out.stdout
 
 
-def test_a_report_over_two_commits_is_refused_unless_one_is_chosen_or_mixing_is_asked(store, tmp_path):
+def copied_store(store, tmp_path) -> dict:
+    """The environment of a copy of the shared store's MLflow database under tmp_path, for a test
+    that adds runs (the artifacts stay where the copied store says they are)."""
     tmp, env, _ = store
     db = tmp_path / "mlflow.db"
-    shutil.copyfile(tmp / "mlflow.db", db)  # the artifacts stay where the copied store says they are
-    env2 = {**env, "MLFLOW_TRACKING_URI": f"sqlite:///{db}"}
+    shutil.copyfile(tmp / "mlflow.db", db)
+    return {**env, "MLFLOW_TRACKING_URI": f"sqlite:///{db}"}
+
+
+def test_a_report_over_two_commits_is_refused_unless_one_is_chosen_or_mixing_is_asked(store, tmp_path):
+    env2 = copied_store(store, tmp_path)
     client = mlflow.MlflowClient(env2["MLFLOW_TRACKING_URI"])
     exp = client.get_experiment_by_name("tba")
     target = [r for r in client.search_runs([exp.experiment_id]) if r.data.tags.get("tba.experiment") == "fig17"
@@ -183,10 +189,7 @@ def test_a_report_of_an_empty_store_says_what_to_run(tmp_path):
 
 
 def test_the_babble_amount_sweep_gets_its_table_and_figure_in_the_report(store, tmp_path):
-    tmp, env, _ = store
-    db = tmp_path / "mlflow.db"
-    shutil.copyfile(tmp / "mlflow.db", db)
-    env2 = {**env, "MLFLOW_TRACKING_URI": f"sqlite:///{db}"}
+    env2 = copied_store(store, tmp_path)
     sweeps = Path(__file__).resolve().parent.parent / "sweeps"
     # 2 initial poses at tiny scale: 8 and 12 sequences are 4 and 6 per pose
     out = tba(tmp_path, env2, "-m", "--config-dir", str(sweeps), "--config-name", "babble_amount",
@@ -207,15 +210,37 @@ def test_the_babble_amount_sweep_gets_its_table_and_figure_in_the_report(store, 
     assert str(tmp_path) not in readme  # the store is named without a machine path
 
 
+def test_the_forward_model_sweep_gets_one_row_per_recipe_with_its_fidelity_and_success(store, tmp_path):
+    env2 = copied_store(store, tmp_path)
+    sweeps = Path(__file__).resolve().parent.parent / "sweeps"
+    out = tba(tmp_path, env2, "-m", "--config-dir", str(sweeps), "--config-name", "forward_model", "features=dnn",
+              "mtrnn=default,zero_cs0", "eval.tools=[bare,T]", *TINY, f"seed={SEEDS[0]}")
+    assert out.returncode == 0, out.stderr[-3000:]
+    folder = tmp_path / "fm"
+    done = subprocess.run([sys.executable, "-m", "tba.report.forward_model", "--scale", "tiny", "--out", str(folder)],
+                          cwd=tmp_path, env={**os.environ, **env2}, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    table = pd.read_csv(folder / "forward_model.csv")
+    assert sorted(table.recipe) == ["default", "zero_cs0"] and set(table.features) == {"dnn"}
+    client = mlflow.MlflowClient(env2["MLFLOW_TRACKING_URI"])
+    for _, row in table.iterrows():  # each number is its own run's metric
+        metrics = client.get_run(row.run_id).data.metrics
+        assert metrics["eval.chain.fidelity_px.all"] == pytest.approx(row.link_b_px)
+        assert metrics["eval.nearest.success.all.r4"] == pytest.approx(row["nearest r4"])
+        tool = row.worst_tool  # the worst tool's ratio is that tool's own link (b) over its "stays"
+        assert row.worst_tool_ratio == pytest.approx(metrics[f"eval.chain.fidelity_px.{tool}"]
+                                                     / metrics[f"eval.chain.fidelity_baseline_px.{tool}"])
+    assert table.link_b_px.nunique() == 2 and (table.body_train_min > 0).all()  # two bodies, each trained
+    assert (folder / "figures" / "forward_model.png").stat().st_size > 1000
+    assert "| zero_cs0 |" in (folder / "README.md").read_text()
+
+
 RAKE = ("name: rake\nsegments:\n  - {length: 0.18, width: 0.02}\n"
         "  - {length: 0.16, width: 0.02, x: 0.18, y: -0.08, angle: 90}\n")
 
 
 def test_a_users_own_tool_gets_its_pb_and_success_in_the_report(store, tmp_path):
-    tmp, env, _ = store
-    db = tmp_path / "mlflow.db"
-    shutil.copyfile(tmp / "mlflow.db", db)
-    env2 = {**env, "MLFLOW_TRACKING_URI": f"sqlite:///{db}"}
+    env2 = copied_store(store, tmp_path)
     (tmp_path / "mytools" / "tool").mkdir(parents=True)
     (tmp_path / "mytools" / "tool" / "rake.yaml").write_text(RAKE)
     # the README's command for a tool of one's own, on the reproduction's seed and scale

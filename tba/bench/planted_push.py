@@ -67,7 +67,9 @@ def score(m, train: dict, held: dict) -> dict[str, float]:
     x = torch.from_numpy(train["teacher"])
     aside = max(1, int(round(m.validation_fraction * len(x)))) if m.select_every else 0
     start = time.perf_counter()
-    model, _, _ = body_training.train(m, sizes, x[aside:], x[:aside] if aside else None, label="planted push")
+    disc = torch.from_numpy(train["disc"][aside:]).float()  # (B, T, 2) in frame widths: the object loss's unit
+    model, _, _ = body_training.train(m, sizes, x[aside:], x[:aside] if aside else None, label="planted push",
+                                      object_xy=disc)
     seconds = time.perf_counter() - start
     disc = held["disc"]
     moved = np.linalg.norm(disc[:, -1] - disc[:, 0], axis=-1) * PX >= 2.0  # as a goal must (eval.min_displacement_px)

@@ -55,7 +55,8 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
         cs0_index: Optional[torch.Tensor] = None, pb_index: Optional[torch.Tensor] = None,
         weights: Optional[torch.Tensor] = None,
         cs0_penalty: float = 0.0, score: Optional[Callable[[], float]] = None, score_every: int = 0,
-        batch: int = 0, seed: int = 0, body_lr: Optional[float] = None, input_noise: float = 0.0) -> list[dict]:
+        batch: int = 0, seed: int = 0, body_lr: Optional[float] = None, input_noise: float = 0.0,
+        object_map: Optional[torch.Tensor] = None, object_weight: float = 0.0) -> list[dict]:
     """Adam on the tensors in `train` (full batch), minimising the (unit-`weights`ed) prediction
     error of the first `steps` predictions (default: all T - 1), plus `cs0_penalty` times the
     mean squared Cs(0) potential when Cs(0) is trained (a prior that keeps Cs(0) from storing
@@ -71,6 +72,9 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
     With `body_lr`, the body's weights among `train` (W, b) learn at that rate, the rest at `lr`.
     With `input_noise`, each update reads its teacher plus Gaussian noise of that deviation and
     is scored against the clean teacher (`noisy`).
+    With `object_map` A (F, 2) and `object_weight`, the loss adds that weight times the squared
+    error of the object's position the features imply (`object_error`); the curve's loss stays
+    the prediction error alone, comparable across recipes.
     Returns the learning curve [{step, seconds, loss[, score]}].
     """
     body = [t for t in train if any(t is p for p in model.body_parameters())] if body_lr else []
@@ -93,8 +97,11 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
             else:
                 x = teacher
             inputs = noisy(x, input_noise, draw)  # (B, T, io) what the network reads; x stays the target
-            loss = prediction_loss(model(inputs, rows_cs0, rows_pb, feedback, steps), x, weights=weights)
+            pred = model(inputs, rows_cs0, rows_pb, feedback, steps)  # (B, S, io)
+            loss = prediction_loss(pred, x, weights=weights)
             total = loss + cs0_penalty * (cs0 ** 2).mean() if penalise else loss  # L + lambda |Cs(0)|^2
+            if object_map is not None and object_weight > 0:  # + w_o mean ((y_f - x_f) A)^2
+                total = total + object_weight * object_error(pred, x, object_map)
             total.backward()
             opt.step()
             bar.update()
@@ -116,6 +123,29 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
             for t, b in zip(train, best):
                 t.copy_(b)
     return curve
+
+
+RIDGE = 0.01  # (assumed)
+
+
+def object_map(features: torch.Tensor, position: torch.Tensor) -> torch.Tensor:
+    """(F, 2) A: the least-squares linear map from frames' features (N, F) to the object's
+    position (N, 2), both centred: (f - mean f) A ~ p - mean p. Linear, so a feature error e
+    maps to the position error e A whatever the frame. Ridge-regularised at RIDGE times the
+    features' mean variance: directions the features hardly vary in would otherwise get large
+    coefficients, and the loss would chase a prediction's noise there."""
+    f, p = (features - features.mean(0)).double(), (position - position.mean(0)).double()
+    n, F = f.shape
+    gram = f.T @ f / n + RIDGE * f.var(0).mean() * torch.eye(F, dtype=f.dtype)  # (F, F)
+    return torch.linalg.solve(gram, f.T @ p / n).float()  # (F, 2)
+
+
+def object_error(pred: torch.Tensor, teacher: torch.Tensor, A: torch.Tensor) -> torch.Tensor:
+    """Mean over sequences, steps and the two coordinates of ((y_f(t) - teacher_f(t+1)) A)^2:
+    the squared miss of the object's position implied by the predicted features (B, S, io)
+    against the teacher's, in A's units."""
+    F, S = A.shape[0], pred.shape[1]
+    return (((pred[..., :F] - teacher[:, 1:S + 1, :F]) @ A.to(pred)) ** 2).mean()
 
 
 def noisy(teacher: torch.Tensor, std: float, generator: torch.Generator) -> torch.Tensor:

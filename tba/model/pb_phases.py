@@ -110,12 +110,14 @@ def fit(cfg, model: MTRNN, ex, data: dict, bare_data: dict) -> Fitted:
     else:
         pb_train, pb_index = torch.zeros(int(tr.sum()), model.sizes.pb), None
     tuned = m.tools_body == ToolsBody.tuned
+    fixed_cs0 = "cs0" in train_plan or model.sizes.zero_cs0  # given, or ignored by the model
     curve = fitting.fit(model, x[tr], cs0_table, pb_train,
-                        [model.V, pb_train] + ([] if "cs0" in train_plan else [cs0_table])
+                        [model.V, pb_train] + ([] if fixed_cs0 else [cs0_table])
                         + (model.body_parameters() if tuned else []),
                         fitting.training_feedback(m, model.sizes), m.pb_epochs, m.pb_lr, label="tools: PB",
                         cs0_index=index, pb_index=pb_index, weights=fitting.loss_weights(m, model.sizes),
-                        body_lr=m.lr if tuned else None)
+                        body_lr=m.lr if tuned else None, object_weight=m.object_weight,
+                        object_map=object_map(m, model, x[tr], data, tool[tr], seq[tr]))
     cs0 = torch.zeros(len(x), model.sizes.slow)
     pbv = torch.zeros(len(x), model.sizes.pb)
     cs0[tr] = (cs0_table if index is None else cs0_table[index]).detach()
@@ -230,6 +232,17 @@ def explained(cfg, body: MTRNN, model: MTRNN, f: Fitted) -> dict[str, float]:
                       ("after", feature_residuals(cfg, model, f.x[tr], f.cs0[tr], f.pb[tr]))):
         out.update({f"pb.residual.{name}.{k}": v for k, v in decomposition.shares(res, f.tool[tr], f.seq[tr]).items()})
     return out
+
+
+def object_map(m, model: MTRNN, x: torch.Tensor, data: dict, tool: np.ndarray, seq: np.ndarray):
+    """The object loss's map (fitting.object_map) on the rows x (B, T, io) of tools `tool` and
+    babbling sequences `seq`, or None when mtrnn.object_weight is 0."""
+    if m.object_weight <= 0:
+        return None
+    width = next(iter(data.values())).arrays["images"].shape[-1]
+    xy = torch.from_numpy(np.stack([data[t].arrays["object_px"][s] for t, s in zip(tool, seq)]) / width).float()
+    F = model.sizes.features
+    return fitting.object_map(x[..., :F].reshape(-1, F), xy.reshape(-1, 2))  # position in frame widths
 
 
 def tool_pb(f: Fitted) -> torch.Tensor:

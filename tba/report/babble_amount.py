@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from tba import figures
+from tba import artifacts, figures
 from tba.report import runs as rr
-from tba.report.text import md_table, store_name
+from tba.report.text import md_table
 
 EXPERIMENT = "babble_amount"
 STAGES = ("babble", "features", "body", "tools", "generate", "evaluate")
@@ -34,23 +34,13 @@ CHAIN = [("eval.chain.fidelity_px.all", "goal_fidelity_px"), ("eval.chain.fideli
 def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
     """One row per finished babble_amount job of `scale`: sequences, fidelity (px), success,
     each stage's wall and CPU seconds, and the commit it ran (a sweep run across commits shows it)."""
-    if df.empty or "tags.tba.experiment" not in df:
-        return pd.DataFrame()
-    primary = df[(df["tags.tba.experiment"] == EXPERIMENT) & df.primary & (df.status == "FINISHED")
-                 & (df.scale == scale)]
-    children = df.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
-    child_time = df.groupby("tags.mlflow.parentRunId").seconds.sum()
-    child_cpu = df.groupby("tags.mlflow.parentRunId").cpu_seconds.sum()
     rows = []
-    for _, p in primary.iterrows():
-        nested = rr.descendants(df, p.run_id, children)
+    for p, nested in rr.jobs(df, EXPERIMENT, scale):
         body = nested[nested["tags.tba.stage"] == "body"]
         if body.empty:
             continue
         b = body.iloc[0]
-        commit = str(p.commit)
-        dirty = "-dirty" if commit.endswith("-dirty") else ""
-        row = {"seed": p.seed, "run_id": p.run_id, "commit": commit[:12] + dirty,
+        row = {"seed": p.seed, "run_id": p.run_id, "commit": rr.commit_label(p),
                "sequences": sum(b.get(f"metrics.body.sequences.{k}", 0.0) for k in ("train", "validation", "heldout")),
                "fidelity_px": b.get("metrics.body.fidelity.final_px", np.nan),
                "start_px": b.get("metrics.body.fidelity.baseline.start_px", np.nan),
@@ -59,12 +49,7 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
         row.update({col: p.get(f"metrics.{metric}", np.nan) for metric, col in SUCCESS + CHAIN})
         job = pd.concat([df[df.run_id == p.run_id], nested])
         for stage in STAGES:
-            cold = job[(job["tags.tba.stage"] == stage) & (job["tags.tba.cache_hit"] != "true")]
-            own = cold.seconds.to_numpy(float) - np.array([child_time.get(r, 0.0) for r in cold.run_id], float)
-            row[f"{stage}_s"] = float(own.clip(min=0).sum()) if len(cold) else np.nan
-            cpu = cold.cpu_seconds.to_numpy(float) - np.array([child_cpu.get(r, 0.0) for r in cold.run_id], float)
-            known = len(cold) and np.isfinite(cpu).any()
-            row[f"{stage}_cpu_s"] = float(np.nansum(cpu.clip(min=0))) if known else np.nan
+            row[f"{stage}_s"], row[f"{stage}_cpu_s"] = rr.computed_seconds(df, job, stage)
         rows.append(row)
     return pd.DataFrame(rows).sort_values(["sequences", "seed"]).reset_index(drop=True) if rows else pd.DataFrame()
 
@@ -119,44 +104,27 @@ def summary(t: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def main(argv: list[str] | None = None) -> None:
-    """python -m tba.report.babble_amount [--scale paper] [--out reports/babble_amount]: the
-    sweep's table, figure and a README from the MLflow store ($MLFLOW_TRACKING_URI, else
-    sqlite:///mlflow.db), without the paper's other experiments."""
-    import argparse
-    import os
-
-    import mlflow
-
-    from tba import artifacts
-    from tba.config import ConfigError
-
-    ap = argparse.ArgumentParser(description=main.__doc__.split("\n")[0])
-    ap.add_argument("--scale", default="paper")
-    ap.add_argument("--out", default="reports/babble_amount")
-    ap.add_argument("--experiment", default="tba", help="the MLflow experiment")
-    args = ap.parse_args(argv)
-    uri = os.environ.get("MLFLOW_TRACKING_URI", "sqlite:///mlflow.db")
-    t = table(rr.search(mlflow.MlflowClient(uri), args.experiment), args.scale)
-    if t.empty:
-        raise SystemExit(str(ConfigError(f"the store {store_name(uri)} holds no finished babble_amount run at scale "
-                                         f"{args.scale}: run `tba -m --config-dir sweeps --config-name babble_amount "
-                                         f"scale={args.scale}` first")))
-    out = Path(args.out)
-    (out / "figures").mkdir(parents=True, exist_ok=True)
+def write(out: Path, t: pd.DataFrame, scale: str, store: str) -> None:
+    """The study's table, figure and README into the folder `out`."""
     artifacts.write_text(out / "babble_amount.csv", t.to_csv(index=False))
     figure(out / "figures" / "babble_amount.png", t)
     commits = ", ".join(sorted(set(t.commit)))
     artifacts.write_text(out / "README.md", "\n".join([
         "# How much babbling the body needs\n",
-        f"The `babble_amount` sweep (`sweeps/babble_amount.yaml`) at scale `{args.scale}`, read from the MLflow store "
-        f"`{store_name(uri)}` alone: {len(t)} runs, commits {commits}. The body learnt from each amount of bare-hand "
+        f"The `babble_amount` sweep (`sweeps/babble_amount.yaml`) at scale `{scale}`, read from the MLflow store "
+        f"`{store}` alone: {len(t)} runs, commits {commits}. The body learnt from each amount of bare-hand "
         "babbling, everything else fixed: the forward model's median final object error (joints given, features "
         "closed loop) on the body's held-out motions and on the goal episodes (where the object moved), each beside "
         "the object staying where it started, the paper's planner and the nearest training motion at 2 and 4 px, and the "
         "minutes the body and evaluate stages computed (wall; CPU seconds per stage in `babble_amount.csv`).\n",
         "![babble_amount.png](figures/babble_amount.png)\n", md_table(summary(t)), ""]))
-    print(f"babble amount: {out / 'README.md'} ({len(t)} runs)")
+
+
+def main(argv: list[str] | None = None) -> None:
+    """python -m tba.report.babble_amount [--scale paper] [--out reports/babble_amount]: the
+    sweep's table, figure and a README from the MLflow store ($MLFLOW_TRACKING_URI, else
+    sqlite:///mlflow.db), without the paper's other experiments."""
+    rr.study_main(argv, EXPERIMENT, table, write, main.__doc__)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ def _t_interval(values) -> tuple[float, float]:
     return (lo, hi) if np.isfinite(lo) else (m, m)
 
 
-def _sns():
+def seaborn_theme():
     figures.pyplot()  # the non-interactive backend first
     import seaborn as sns
 
@@ -32,7 +32,7 @@ def _sns():
 def features(path: Path, nums: pd.DataFrame) -> Path:
     """Fig. 12: held-out reconstruction error and the moved object's position error, DNN vs
     SOM, each beside its trivial baseline."""
-    sns, plt = _sns(), figures.pyplot()
+    sns, plt = seaborn_theme(), figures.pyplot()
     f = nums[nums.figure == "fig10_12"].copy()
     names = {"recon_mse.heldout": ("reconstruction MSE (held out)", "extractor"),
              "mean_image_mse.heldout": ("reconstruction MSE (held out)", "mean image"),
@@ -62,7 +62,7 @@ def features(path: Path, nums: pd.DataFrame) -> Path:
 def pb_scatter(path: Path, tables: dict[str, pd.DataFrame], title: str) -> Path:
     """PB space (first two principal components), one panel per condition, a colour per tool,
     trained sequences as dots, held-out and recognised ones as crosses, centroids as stars."""
-    sns, plt = _sns(), figures.pyplot()
+    sns, plt = seaborn_theme(), figures.pyplot()
     fig, axes = plt.subplots(1, len(tables), figsize=(4.6 * len(tables), 4.2), squeeze=False)
     palette = dict(zip(TOOLS, sns.color_palette("tab10", len(TOOLS))))
     for ax, (name, t) in zip(axes[0], tables.items()):
@@ -86,7 +86,7 @@ def pb_scatter(path: Path, tables: dict[str, pd.DataFrame], title: str) -> Path:
 def pb_variance(path: Path, nums: pd.DataFrame, paper: dict[str, float]) -> Path:
     """Fig. 15-16's variance table as bars: each tool's PB variance relative to the bare
     hand's, here (mean over seeds) and in the paper."""
-    sns, plt = _sns(), figures.pyplot()
+    sns, plt = seaborn_theme(), figures.pyplot()
     f = nums[(nums.figure == "fig15_16") & nums.quantity.str.startswith("variance.")].copy()
     f["tool"] = f.quantity.str.split(".").str[1]
     bare = f[f.tool == "bare"].set_index("seed").value
@@ -125,7 +125,7 @@ def curves(primary: pd.DataFrame, experiment: str) -> pd.DataFrame:
 def success_vs_radius(path: Path, curve: pd.DataFrame, title: str) -> Path:
     """Fig. 17: over all goals, every method; the planner per tool below. Bands: 95 %
     interval over seeds."""
-    sns, plt = _sns(), figures.pyplot()
+    sns, plt = seaborn_theme(), figures.pyplot()
     feats = sorted(curve.features.unique())
     fig, axes = plt.subplots(2, len(feats), figsize=(5 * len(feats), 7.5), squeeze=False)
     for j, feat in enumerate(feats):
@@ -149,7 +149,7 @@ def success_vs_radius(path: Path, curve: pd.DataFrame, title: str) -> Path:
 
 def methods_at(path: Path, nums: pd.DataFrame, experiment: str, radii: tuple[str, ...], title: str) -> Path:
     """Success of every method at the headline radii (bars: mean over seeds, 95 % interval)."""
-    sns, plt = _sns(), figures.pyplot()
+    sns, plt = seaborn_theme(), figures.pyplot()
     f = nums[(nums.figure == experiment) & nums.quantity.str.match(r"^\w+\.success\.all\.r")].copy()
     f["method"] = f.quantity.str.split(".").str[0]
     f["radius"] = "R = " + f.quantity.str.split(".success.all.r").str[1] + " px"

@@ -129,6 +129,34 @@ def descendants(runs: pd.DataFrame, run_id: str, children: dict[str, list[str]])
     return runs[runs.run_id.isin(out)]
 
 
+def jobs(df: pd.DataFrame, experiment: str, scale: str) -> list[tuple[pd.Series, pd.DataFrame]]:
+    """(primary run, every run nested under it) of each finished job of `experiment` at `scale`:
+    a sweep's jobs, one per parameter setting and seed."""
+    if df.empty or "tags.tba.experiment" not in df:
+        return []
+    primary = df[(df["tags.tba.experiment"] == experiment) & df.primary & (df.status == "FINISHED") & (df.scale == scale)]
+    children = df.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
+    return [(p, descendants(df, p.run_id, children)) for _, p in primary.iterrows()]
+
+
+def commit_label(run: pd.Series) -> str:
+    """The run's commit, 12 characters, with -dirty kept (a sweep across commits shows it)."""
+    commit = str(run.commit)
+    return commit[:12] + ("-dirty" if commit.endswith("-dirty") else "")
+
+
+def computed_seconds(df: pd.DataFrame, job: pd.DataFrame, stage: str) -> tuple[float, float]:
+    """(wall, CPU) seconds the runs of `job` for `stage` computed, their nested runs' time taken
+    off (a stage's run holds its upstream's when it ran them); NaN when every one was a cache hit."""
+    cold = job[(job["tags.tba.stage"] == stage) & (job["tags.tba.cache_hit"] != "true")]
+    if cold.empty:
+        return np.nan, np.nan
+    nested = lambda col: np.array([df.loc[df["tags.mlflow.parentRunId"] == r, col].sum() for r in cold.run_id], float)  # noqa: E731
+    wall = (cold.seconds.to_numpy(float) - nested("seconds")).clip(min=0)
+    cpu = cold.cpu_seconds.to_numpy(float) - nested("cpu_seconds")
+    return float(wall.sum()), (float(np.nansum(cpu.clip(min=0))) if np.isfinite(cpu).any() else np.nan)
+
+
 def stage_times(sel: Selection) -> pd.DataFrame:
     """Per seed, one row per stage entry its jobs used (stage, cache key): the seconds and CPU
     seconds the run that computed it took (its own run less its nested runs'), whichever job or
@@ -180,3 +208,33 @@ def stage_times(sel: Selection) -> pd.DataFrame:
                          "features": r.features, "reused": maker.run_id not in ours, "seconds": seconds,
                          "cpu_seconds": cpu, "run_id": maker.run_id})
     return pd.DataFrame(rows)
+
+
+def study_main(argv: list[str] | None, experiment: str, table, write, doc: str) -> None:
+    """The command line of a sweep's study (tba/report/babble_amount.py, forward_model.py):
+    `--scale`, `--out` (default reports/EXPERIMENT) and `--experiment` (the MLflow one); reads
+    the store ($MLFLOW_TRACKING_URI, else sqlite:///mlflow.db), builds `table(runs, scale)` and
+    hands it to `write(out folder, table, scale, store name)`; says what to run when it is empty."""
+    import argparse
+    import os
+    from pathlib import Path
+
+    import mlflow
+
+    from tba.report.text import store_name
+
+    ap = argparse.ArgumentParser(description=doc.split("\n")[0])
+    ap.add_argument("--scale", default="paper")
+    ap.add_argument("--out", default=f"reports/{experiment}")
+    ap.add_argument("--experiment", default="tba", help="the MLflow experiment")
+    args = ap.parse_args(argv)
+    uri = os.environ.get("MLFLOW_TRACKING_URI", "sqlite:///mlflow.db")
+    t = table(search(mlflow.MlflowClient(uri), args.experiment), args.scale)
+    if t.empty:
+        raise SystemExit(str(ConfigError(f"the store {store_name(uri)} holds no finished {experiment} run at scale "
+                                         f"{args.scale}: run `tba -m --config-dir sweeps --config-name {experiment} "
+                                         f"scale={args.scale}` first")))
+    out = Path(args.out)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    write(out, t, args.scale, store_name(uri))
+    print(f"{experiment}: {out / 'README.md'} ({len(t)} runs)")

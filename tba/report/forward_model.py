@@ -1,0 +1,163 @@
+"""Which training of the paper's model family learns what a motion does to the object? The
+forward_model sweep's runs (sweeps/forward_model.yaml) as one table and one figure, one row
+per job: a body recipe (its `mtrnn=` option and any mtrnn.* overrides) on one feature
+extractor and seed.
+
+Read from the MLflow runs alone: the primary run (stage evaluate, experiment forward_model)
+for the forward model's fidelity on the goal episodes (the chain's link (b), beside "the object
+stays where it started", per tool), the planners' success and the GP's own prediction; its
+nested body run for the feature error against the mean sequence and the training minutes; its
+nested tools run for PB's silhouette and same-motion ratio.
+
+    python -m tba.report.forward_model [--scale paper] [--out reports/forward_model]
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from tba import artifacts, figures
+from tba.report import runs as rr
+from tba.report.text import md_table
+
+EXPERIMENT = "forward_model"
+# the planners and the baselines a planner must beat, as the evaluate run names them
+METHODS = {"plan": "eval.success", "nearest": "eval.nearest.success", "none": "eval.none.success",
+           "outcome_gp": "eval.outcome_gp.success"}
+RADII = (2, 4)
+
+
+def recipe(run: pd.Series) -> str:
+    """The body recipe of a job: its mtrnn choice, then the mtrnn.* overrides it ran with."""
+    choices = json.loads(run.get("tags.tba.choices") or "{}")
+    extra = [o for o in str(run.get("tags.tba.overrides") or "").split() if o.startswith("mtrnn.")]
+    return " ".join([choices.get("mtrnn", "default"), *extra])
+
+
+def tool_ratios(run: pd.Series) -> dict[str, float]:
+    """Per evaluated tool, link (b)'s median over its goals against "it stays"'s."""
+    out = {}
+    for col in run.index:
+        if col.startswith("metrics.eval.chain.fidelity_px.") and not col.endswith(".all"):
+            tool = col.rsplit(".", 1)[-1]
+            stays = run.get(f"metrics.eval.chain.fidelity_baseline_px.{tool}", np.nan)
+            if np.isfinite(run[col]) and np.isfinite(stays) and stays > 0:
+                out[tool] = float(run[col] / stays)
+    return out
+
+
+def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
+    """One row per finished forward_model job of `scale`."""
+    rows = []
+    for p, nested in rr.jobs(df, EXPERIMENT, scale):
+        stage = lambda name: nested[nested["tags.tba.stage"] == name]  # noqa: E731
+        body, tools = stage("body"), stage("tools")
+        if body.empty or tools.empty:
+            continue
+        b, t = body.iloc[0], tools.iloc[0]
+        m = lambda run, name: run.get(f"metrics.{name}", np.nan)  # noqa: E731
+        ratios = tool_ratios(p)
+        row = {"recipe": recipe(p), "features": p.features, "seed": int(p.seed), "run_id": p.run_id,
+               "commit": rr.commit_label(p),
+               "link_b_px": m(p, "eval.chain.fidelity_px.all"), "stays_px": m(p, "eval.chain.fidelity_baseline_px.all"),
+               "worst_tool_ratio": max(ratios.values(), default=np.nan),
+               "worst_tool": max(ratios, key=ratios.get, default=""),
+               "gp_predicted_px": m(p, "eval.chain.consistency_px.outcome_gp.all"),
+               "feature_mse_ratio": m(b, "body.fidelity.feature_mse") / m(b, "body.fidelity.baseline.mean_sequence_mse"),
+               "goal_feature_mse_ratio": m(p, "eval.chain.fidelity_feature_mse.all")
+               / m(p, "eval.chain.fidelity_feature_baseline_mse.all"),
+               "silhouette_trained": m(t, "pb.silhouette.trained"), "silhouette_heldout": m(t, "pb.silhouette.heldout"),
+               "same_motion_ratio": m(t, "pb.same_motion_ratio.trained"),
+               "body_train_min": m(b, "body.train_seconds") / 60}
+        for method, prefix in METHODS.items():
+            for r in RADII:
+                row[f"{method} r{r}"] = m(p, f"{prefix}.all.r{r}")
+        for r in RADII:
+            row[f"plan - nearest p r{r}"] = m(p, f"eval.compare.nearest.all.r{r}.p")
+        job = pd.concat([df[df.run_id == p.run_id], nested])
+        row["tools_min"] = rr.computed_seconds(df, job, "tools")[0] / 60
+        rows.append(row)
+    if not rows:
+        return pd.DataFrame()
+    return pd.DataFrame(rows).sort_values(["features", "recipe", "seed"]).reset_index(drop=True)
+
+
+def summary(t: pd.DataFrame) -> pd.DataFrame:
+    """Means over seeds per (features, recipe), as the report prints them (success in %)."""
+    g = t.groupby(["features", "recipe"], sort=False)
+    out = g[["link_b_px", "stays_px", "worst_tool_ratio", "gp_predicted_px", "feature_mse_ratio"]].mean().round(2)
+    for method in ("plan", "nearest", "outcome_gp"):
+        for r in RADII:
+            out[f"{method} r{r} (%)"] = (100 * g[f"{method} r{r}"].mean()).round(0)
+    out["silhouette (trained)"] = g.silhouette_trained.mean().round(3)
+    out["body (min)"] = g.body_train_min.mean().round(1)
+    out.insert(0, "seeds", g.seed.apply(lambda s: ",".join(str(v) for v in sorted(s))))
+    return out.reset_index()
+
+
+def figure(path: Path, t: pd.DataFrame) -> Path:
+    """Two panels, one row of marks per recipe (and features): link (b)'s median px beside "it
+    stays" (open marks) and the GP's own prediction; the paper's planner, the nearest training
+    motion and the GP's planner at 2 and 4 px."""
+    from tba.report.figures import seaborn_theme
+
+    sns = seaborn_theme()
+    plt = figures.pyplot()
+    s = t.groupby(["features", "recipe"], sort=False).mean(numeric_only=True).reset_index()
+    s["label"] = s.recipe + " (" + s.features + ")"
+    y = np.arange(len(s))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 1.2 + 0.42 * len(s)), sharey=True)
+    colors = sns.color_palette()
+    a = axes[0]
+    a.scatter(s.link_b_px, y, color=colors[0], label="MTRNN + PB, the goal's own motion (link b)", zorder=3)
+    a.scatter(s.stays_px, y, facecolor="none", edgecolor="k", label='"the object stays where it started"', zorder=3)
+    a.scatter(s.gp_predicted_px, y, marker="x", color=colors[3], label="GP, its own planned motion", zorder=3)
+    a.set(xlabel="median final object error on the goals (px)", title="forward model: where does the object end?")
+    a.set_xlim(left=0)
+    a = axes[1]
+    for (method, name), color in zip((("plan", "paper's planner"), ("nearest", "nearest training motion"),
+                                      ("outcome_gp", "GP planner")), colors):
+        for r, marker, fill in ((2, "o", color), (4, "s", "none")):
+            a.scatter(100 * s[f"{method} r{r}"], y, marker=marker, facecolor=fill, edgecolor=color,
+                      label=f"{name}, R = {r} px", zorder=3)
+    a.set(xlabel="success over all goals (%)", title="planning from a goal image", xlim=(0, 100))
+    axes[0].set_yticks(y, s.label)
+    axes[0].invert_yaxis()
+    for a in axes:
+        a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.9 / (1.2 + 0.42 * len(s))), ncol=2,
+                 frameon=False)
+    fig.tight_layout()
+    return figures.save_figure(path, fig)
+
+
+def write(out: Path, t: pd.DataFrame, scale: str, store: str) -> None:
+    """The study's table, figure and README into the folder `out`."""
+    artifacts.write_text(out / "forward_model.csv", t.to_csv(index=False))
+    figure(out / "figures" / "forward_model.png", t)
+    commits = ", ".join(sorted(set(t.commit)))
+    artifacts.write_text(out / "README.md", "\n".join([
+        "# Which body recipe learns what a motion does\n",
+        f"The `forward_model` sweep (`sweeps/forward_model.yaml`) at scale `{scale}`, read from the MLflow store "
+        f"`{store}` alone: {len(t)} runs, commits {commits}. Each row is a body recipe (`mtrnn=` option and "
+        "overrides, conf/mtrnn/) on one feature extractor, averaged over its seeds: the forward model's median final "
+        "object error on the goal episodes, the goal's own motion given (`link_b_px`, the chain's link (b)) beside the "
+        "object staying where it started (`stays_px`), the worst tool's ratio of the two, the GP's error on its own "
+        "planned motions, the body's held-out feature error against the mean sequence's, success within 2 and 4 px "
+        "over all goals, PB's silhouette by tool on the trained tools' sequences and the body's training minutes. "
+        "Per run, with the paired p of the planner against the nearest motion: `forward_model.csv`.\n",
+        "![forward_model.png](figures/forward_model.png)\n", md_table(summary(t)), ""]))
+
+
+def main(argv: list[str] | None = None) -> None:
+    """python -m tba.report.forward_model [--scale paper] [--out reports/forward_model]: the
+    sweep's table, figure and a README from the MLflow store ($MLFLOW_TRACKING_URI, else
+    sqlite:///mlflow.db)."""
+    rr.study_main(argv, EXPERIMENT, table, write, main.__doc__)
+
+
+if __name__ == "__main__":
+    main()
