@@ -5,6 +5,7 @@ model against "the disc stays" on held-out moved discs."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from tba.bench import planted_push as pp
 from tests.conftest import compose_config
@@ -38,3 +39,13 @@ def test_the_bench_scores_a_recipe_against_the_disc_staying_on_held_out_pushes()
     shift = np.linalg.norm(disc[:, -1] - disc[:, 0], axis=-1) * pp.PX
     assert r["moved"] == (shift >= 2).sum() and r["stays_px"] == np.median(shift[shift >= 2])
     assert r["final_px"] > 0 and r["ratio"] == r["final_px"] / r["stays_px"]
+
+
+@pytest.mark.slow
+def test_a_body_with_cs0_at_zero_places_held_out_pushes_past_the_disc_staying_and_the_default_does_not():
+    # the bench's own quick scale (1,500 epochs, 150 training motions): measured 0.65x "it stays"
+    # for mtrnn=zero_cs0 against 1.90x for the default (docs/method.md, "A planted push")
+    train, held = pp.world(150, 20, seed=1), pp.world(100, 20, seed=1001)
+    ratio = {name: pp.score(compose_config("scale=quick", "seed=1", f"mtrnn={name}").mtrnn, train, held)["ratio"]
+             for name in ("default", "zero_cs0")}
+    assert ratio["zero_cs0"] < 0.8 and ratio["default"] > 1.0, ratio

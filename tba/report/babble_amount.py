@@ -9,15 +9,21 @@ count, every nested run for the time its stage computed (cache misses only).
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from tba import artifacts, figures
+from tba import figures
 from tba.report import runs as rr
-from tba.report.text import md_table
 
+TITLE = "How much babbling the body needs"
+INTRO = ("The body learnt from each amount of bare-hand babbling, everything else fixed: the forward model's median "
+         "final object error (joints given, features closed loop) on the body's held-out motions and on the goal "
+         "episodes (where the object moved), each beside the object staying where it started, the paper's planner and "
+         "the nearest training motion at 2 and 4 px, and the minutes the body and evaluate stages computed (wall; CPU "
+         "seconds per stage in the csv).")
 EXPERIMENT = "babble_amount"
 STAGES = ("babble", "features", "body", "tools", "generate", "evaluate")
 # (metric of the primary run, column): the planners beside the baselines at the two radii
@@ -104,27 +110,13 @@ def summary(t: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def write(out: Path, t: pd.DataFrame, scale: str, store: str) -> None:
-    """The study's table, figure and README into the folder `out`."""
-    artifacts.write_text(out / "babble_amount.csv", t.to_csv(index=False))
-    figure(out / "figures" / "babble_amount.png", t)
-    commits = ", ".join(sorted(set(t.commit)))
-    artifacts.write_text(out / "README.md", "\n".join([
-        "# How much babbling the body needs\n",
-        f"The `babble_amount` sweep (`sweeps/babble_amount.yaml`) at scale `{scale}`, read from the MLflow store "
-        f"`{store}` alone: {len(t)} runs, commits {commits}. The body learnt from each amount of bare-hand "
-        "babbling, everything else fixed: the forward model's median final object error (joints given, features "
-        "closed loop) on the body's held-out motions and on the goal episodes (where the object moved), each beside "
-        "the object staying where it started, the paper's planner and the nearest training motion at 2 and 4 px, and the "
-        "minutes the body and evaluate stages computed (wall; CPU seconds per stage in `babble_amount.csv`).\n",
-        "![babble_amount.png](figures/babble_amount.png)\n", md_table(summary(t)), ""]))
-
-
 def main(argv: list[str] | None = None) -> None:
     """python -m tba.report.babble_amount [--scale paper] [--out reports/babble_amount]: the
     sweep's table, figure and a README from the MLflow store ($MLFLOW_TRACKING_URI, else
     sqlite:///mlflow.db), without the paper's other experiments."""
-    rr.study_main(argv, EXPERIMENT, table, write, main.__doc__)
+    from tba.report import studies
+
+    studies.main(argv, sys.modules[__name__])
 
 
 if __name__ == "__main__":

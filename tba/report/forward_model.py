@@ -15,15 +15,23 @@ nested tools run for PB's silhouette and same-motion ratio.
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from tba import artifacts, figures
+from tba import figures
 from tba.report import runs as rr
-from tba.report.text import md_table
 
+TITLE = "Which body recipe learns what a motion does"
+INTRO = ("Each row is a body recipe (`mtrnn=` option and overrides, conf/mtrnn/) on one feature extractor, averaged "
+         "over its seeds: the forward model's median final object error on the goal episodes, the goal's own motion "
+         "given (`link_b_px`, the chain's link (b)), beside the object staying where it started (`stays_px`), the "
+         "worst tool's ratio of the two, the GP's error on its own planned motions, the body's held-out feature error "
+         "against the mean sequence's, success within 2 and 4 px over all goals, PB's silhouette by tool on the "
+         "trained tools' sequences and the body's training minutes; the csv adds the paired p of the planner against "
+         "the nearest motion.")
 EXPERIMENT = "forward_model"
 # the planners and the baselines a planner must beat, as the evaluate run names them
 METHODS = {"plan": "eval.success", "nearest": "eval.nearest.success", "none": "eval.none.success",
@@ -110,7 +118,7 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
     s = t.groupby(["features", "recipe"], sort=False).mean(numeric_only=True).reset_index()
     s["label"] = s.recipe + " (" + s.features + ")"
     y = np.arange(len(s))
-    fig, axes = plt.subplots(1, 2, figsize=(11, 1.2 + 0.42 * len(s)), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 2.2 + 0.4 * len(s)), sharey=True, layout="constrained")
     colors = sns.color_palette()
     a = axes[0]
     a.scatter(s.link_b_px, y, color=colors[0], label="MTRNN + PB, the goal's own motion (link b)", zorder=3)
@@ -119,44 +127,26 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
     a.set(xlabel="median final object error on the goals (px)", title="forward model: where does the object end?")
     a.set_xlim(left=0)
     a = axes[1]
-    for (method, name), color in zip((("plan", "paper's planner"), ("nearest", "nearest training motion"),
-                                      ("outcome_gp", "GP planner")), colors):
-        for r, marker, fill in ((2, "o", color), (4, "s", "none")):
-            a.scatter(100 * s[f"{method} r{r}"], y, marker=marker, facecolor=fill, edgecolor=color,
+    for (method, name), color, dy in zip((("plan", "paper's planner"), ("nearest", "nearest training motion"),
+                                          ("outcome_gp", "GP planner")), colors, (-0.15, 0.0, 0.15)):
+        for r, marker, fill in ((2, "o", color), (4, "s", "none")):  # each method a little apart: ties stay visible
+            a.scatter(100 * s[f"{method} r{r}"], y + dy, marker=marker, facecolor=fill, edgecolor=color,
                       label=f"{name}, R = {r} px", zorder=3)
     a.set(xlabel="success over all goals (%)", title="planning from a goal image", xlim=(0, 100))
     axes[0].set_yticks(y, s.label)
-    axes[0].invert_yaxis()
-    for a in axes:
-        a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.9 / (1.2 + 0.42 * len(s))), ncol=2,
-                 frameon=False)
-    fig.tight_layout()
+    axes[0].set_ylim(len(s) - 0.5, -0.5)  # the first recipe on top, half a row of margin
+    handles = [h for a in axes for h in a.get_legend_handles_labels()[0]]
+    fig.legend(handles=handles, loc="outside lower center", ncol=3, fontsize=7, frameon=False)
     return figures.save_figure(path, fig)
-
-
-def write(out: Path, t: pd.DataFrame, scale: str, store: str) -> None:
-    """The study's table, figure and README into the folder `out`."""
-    artifacts.write_text(out / "forward_model.csv", t.to_csv(index=False))
-    figure(out / "figures" / "forward_model.png", t)
-    commits = ", ".join(sorted(set(t.commit)))
-    artifacts.write_text(out / "README.md", "\n".join([
-        "# Which body recipe learns what a motion does\n",
-        f"The `forward_model` sweep (`sweeps/forward_model.yaml`) at scale `{scale}`, read from the MLflow store "
-        f"`{store}` alone: {len(t)} runs, commits {commits}. Each row is a body recipe (`mtrnn=` option and "
-        "overrides, conf/mtrnn/) on one feature extractor, averaged over its seeds: the forward model's median final "
-        "object error on the goal episodes, the goal's own motion given (`link_b_px`, the chain's link (b)) beside the "
-        "object staying where it started (`stays_px`), the worst tool's ratio of the two, the GP's error on its own "
-        "planned motions, the body's held-out feature error against the mean sequence's, success within 2 and 4 px "
-        "over all goals, PB's silhouette by tool on the trained tools' sequences and the body's training minutes. "
-        "Per run, with the paired p of the planner against the nearest motion: `forward_model.csv`.\n",
-        "![forward_model.png](figures/forward_model.png)\n", md_table(summary(t)), ""]))
 
 
 def main(argv: list[str] | None = None) -> None:
     """python -m tba.report.forward_model [--scale paper] [--out reports/forward_model]: the
     sweep's table, figure and a README from the MLflow store ($MLFLOW_TRACKING_URI, else
     sqlite:///mlflow.db)."""
-    rr.study_main(argv, EXPERIMENT, table, write, main.__doc__)
+    from tba.report import studies
+
+    studies.main(argv, sys.modules[__name__])
 
 
 if __name__ == "__main__":

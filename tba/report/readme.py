@@ -1,5 +1,5 @@
 """The report's README: the claims table first, then a section per figure with its images,
-numbers, claims and runs, the babbling-amount sweep where the store holds it, and stage times."""
+numbers, claims and runs, the sweeps' studies the store holds (tba/report/studies.py), and stage times."""
 
 from __future__ import annotations
 
@@ -7,8 +7,7 @@ import datetime as dt
 
 import pandas as pd
 
-from tba.report import babble_amount as ba
-from tba.report import own_tools
+from tba.report import own_tools, studies
 from tba.report import runs as rr
 from tba.report.sections import paired_table, quantity_table, runs_table, times_section, variance_table, wilson_table
 from tba.report.text import md_table, store_name
@@ -42,7 +41,7 @@ SECTIONS = [  # (experiments, title, what the paper's figure shows)
 
 
 def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, times: pd.DataFrame,
-           drawn: dict[str, list[str]], amount: pd.DataFrame, own: pd.DataFrame) -> str:
+           drawn: dict[str, list[str]], held: list, own: pd.DataFrame) -> str:
     r = cfg.report
     commits = ", ".join(sel.commits) or "none"
     parts = [f"# Report `{r.name}`: Takahashi et al. (2015) reproduced\n",
@@ -90,14 +89,8 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
         if len(c):
             parts += ["Claims:\n", *[f"- {row.claim}: **{row.holds}** ({row.here})" for row in c.itertuples()], ""]
         parts += ["Runs:\n", runs_table(sel, exps), ""]
-    if not amount.empty:
-        parts += ["## How much babbling the body needs (sweeps/babble_amount.yaml)\n",
-                  "The body learnt from each amount of bare-hand babbling, everything else fixed: the forward "
-                  "model's median final object error (joints given) on held-out body motions and on the goal "
-                  "episodes, each beside the object staying where it started, "
-                  "the paper's planner and the nearest training motion at 2 and 4 px, and the minutes the body and "
-                  "evaluate stages computed. Per run: `babble_amount.csv`.\n",
-                  "![babble_amount.png](figures/babble_amount.png)\n", md_table(ba.summary(amount)), ""]
+    for study, t in held:  # (study module, its table): tba/report/studies.py
+        parts += studies.section(study, t)
     parts += own_tools.section(own)
     parts += ["## Wall-clock time per stage\n",
               "Minutes each stage spent computing, per seed: every stage entry the seed's jobs used, once, with the "

@@ -209,32 +209,3 @@ def stage_times(sel: Selection) -> pd.DataFrame:
                          "cpu_seconds": cpu, "run_id": maker.run_id})
     return pd.DataFrame(rows)
 
-
-def study_main(argv: list[str] | None, experiment: str, table, write, doc: str) -> None:
-    """The command line of a sweep's study (tba/report/babble_amount.py, forward_model.py):
-    `--scale`, `--out` (default reports/EXPERIMENT) and `--experiment` (the MLflow one); reads
-    the store ($MLFLOW_TRACKING_URI, else sqlite:///mlflow.db), builds `table(runs, scale)` and
-    hands it to `write(out folder, table, scale, store name)`; says what to run when it is empty."""
-    import argparse
-    import os
-    from pathlib import Path
-
-    import mlflow
-
-    from tba.report.text import store_name
-
-    ap = argparse.ArgumentParser(description=doc.split("\n")[0])
-    ap.add_argument("--scale", default="paper")
-    ap.add_argument("--out", default=f"reports/{experiment}")
-    ap.add_argument("--experiment", default="tba", help="the MLflow experiment")
-    args = ap.parse_args(argv)
-    uri = os.environ.get("MLFLOW_TRACKING_URI", "sqlite:///mlflow.db")
-    t = table(search(mlflow.MlflowClient(uri), args.experiment), args.scale)
-    if t.empty:
-        raise SystemExit(str(ConfigError(f"the store {store_name(uri)} holds no finished {experiment} run at scale "
-                                         f"{args.scale}: run `tba -m --config-dir sweeps --config-name {experiment} "
-                                         f"scale={args.scale}` first")))
-    out = Path(args.out)
-    (out / "figures").mkdir(parents=True, exist_ok=True)
-    write(out, t, args.scale, store_name(uri))
-    print(f"{experiment}: {out / 'README.md'} ({len(t)} runs)")

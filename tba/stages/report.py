@@ -22,7 +22,7 @@ from typing import Optional
 import pandas as pd
 
 from tba import artifacts, tracking
-from tba.report import babble_amount as ba
+from tba.report import studies
 from tba.report import claims as cl
 from tba.report import figures as rf
 from tba.report import own_tools
@@ -101,10 +101,9 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
         drawn[e].append(name)
         copied.append(name)
     times = rr.stage_times(sel)
-    amount = ba.table(sel.runs, sel.scale)
-    if not amount.empty:  # the babble_amount sweep, when the store holds it
-        artifacts.write_text(out / "babble_amount.csv", amount.to_csv(index=False))
-        ba.figure(figs / "babble_amount.png", amount)
+    held = studies.held(sel.runs, sel.scale)  # the sweeps' studies the store holds runs of
+    for study, t in held:
+        studies.write_files(study, out, figs, t)
     own = own_tools.table(sel, nums)  # tools of the user's own, when their runs are in the store
     if not own.empty:
         artifacts.write_text(out / "own_tools.csv", own.to_csv(index=False))
@@ -113,7 +112,7 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
     artifacts.write_text(out / "summary.csv", summ.to_csv(index=False))
     artifacts.write_text(out / "claims.csv", claims.to_csv(index=False))
     artifacts.write_text(out / "stage_times.csv", times.to_csv(index=False))
-    artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn, amount, own))
+    artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn, held, own))
     return {"claims": claims, "numbers": nums, "figures": drawn}
 
 
