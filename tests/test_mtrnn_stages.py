@@ -144,11 +144,12 @@ def split_cache(tmp_path_factory) -> str:
     return str(tmp_path_factory.mktemp("splits") / "cache")
 
 
-@pytest.mark.parametrize("select,body_motions,body_select", [("all", "shared", "all"), ("contact", "shared", "all"),
-                                                             ("contact", "own", "contact")])
+@pytest.mark.parametrize("select,body_motions,body_select,recipe", [
+    ("all", "shared", "all", "default"), ("contact", "shared", "all", "default"), ("contact", "own", "contact", "default"),
+    ("all", "own", "all", "with_tools")])  # with_tools: the body's weights learn from the trained tools too
 def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, split_cache, select, body_motions,
-                                                                        body_select):
-    cfg = make_cfg("stage=tools", f"paths.cache={split_cache}", f"babble.select={select}",
+                                                                        body_select, recipe):
+    cfg = make_cfg("stage=tools", f"mtrnn={recipe}", f"paths.cache={split_cache}", f"babble.select={select}",
                    f"mtrnn.body_motions={body_motions}", f"mtrnn.body_select={body_select}",
                    "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]", "babble.sequences_per_pose=8",
                    "split.heldout_fraction=0.3", "mtrnn.pb_epochs=5", "mtrnn.body_epochs=5",
@@ -173,6 +174,10 @@ def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg
         trained = set().union(*(tr for tr, _ in stages.values()))
         held = set().union(*(he for _, he in stages.values()))
         assert trained and held and not trained & held, (t, stages)
+    # the unseen tool is only ever recognised: no weight, the body's included, learns from it
+    assert not (tools.role[tools.tool == "L"] == "train").any()
+    tuned = not torch.equal(tools.model.W, body_stage.load(cfg).model.W)  # against the body as the body stage left it
+    assert tuned == (recipe == "with_tools")
     # the body learns within its own selection (mtrnn.body_select), whatever PB is fitted on
     kept = set(dataset.selected(body.data.arrays, body_stage.selection(cfg)))
     learnt = set(body.train) | set(body.heldout)

@@ -91,7 +91,10 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
         rows.append(row)
     if not rows:
         return pd.DataFrame()
-    return pd.DataFrame(rows).sort_values(["features", "recipe", "seed"]).reset_index(drop=True)
+    t = pd.DataFrame(rows)
+    first = t.recipe.map({"default": 0, "paper": 1}).fillna(2)  # this project's training and the paper's first
+    return t.assign(_first=first).sort_values(["features", "_first", "recipe", "seed"]).drop(columns="_first") \
+        .reset_index(drop=True)
 
 
 def summary(t: pd.DataFrame) -> pd.DataFrame:
