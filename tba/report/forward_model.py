@@ -119,7 +119,7 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
     sns = seaborn_theme()
     plt = figures.pyplot()
     s = t.groupby(["features", "recipe"], sort=False).mean(numeric_only=True).reset_index()
-    s["label"] = s.recipe + " (" + s.features + ")"
+    s["label"] = s.recipe.str.replace(" mtrnn.", "\n+ ", regex=False) + " (" + s.features + ")"  # overrides on lines
     y = np.arange(len(s))
     fig, axes = plt.subplots(1, 2, figsize=(11, 2.2 + 0.4 * len(s)), sharey=True, layout="constrained")
     colors = sns.color_palette()
