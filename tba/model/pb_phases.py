@@ -239,8 +239,7 @@ def object_map(m, model: MTRNN, x: torch.Tensor, data: dict, tool: np.ndarray, s
     babbling sequences `seq`, or None when mtrnn.object_weight is 0."""
     if m.object_weight <= 0:
         return None
-    width = next(iter(data.values())).arrays["images"].shape[-1]
-    xy = torch.from_numpy(np.stack([data[t].arrays["object_px"][s] for t, s in zip(tool, seq)]) / width).float()
+    xy = torch.cat([teacher.object_position(data[t].arrays, seq[tool == t]) for t in dict.fromkeys(tool)])  # as x
     F = model.sizes.features
     return fitting.object_map(x[..., :F].reshape(-1, F), xy.reshape(-1, 2))  # position in frame widths
 

@@ -20,6 +20,12 @@ def make(ex: fx.Extractor, arrays: dict, seqs: np.ndarray) -> torch.Tensor:
     return torch.from_numpy(np.concatenate([feats, joints], axis=-1))
 
 
+def object_position(arrays: dict, seqs: np.ndarray) -> torch.Tensor:
+    """(len(seqs), T, 2) the object's pixel position in every frame of sequences `seqs` over the
+    frame's width, a keypoint's coordinates: the object loss's unit (mtrnn.object_weight)."""
+    return torch.from_numpy(arrays["object_px"][seqs] / arrays["images"].shape[-1]).float()
+
+
 def normalise_joints(joints: np.ndarray, joint_range: np.ndarray) -> np.ndarray:
     """Angles (..., J) in radians -> [0, 1] over each joint's range: q' = (q - lo) / (hi - lo)."""
     lo, hi = joint_range[:, 0], joint_range[:, 1]

@@ -41,8 +41,8 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
     """One row per finished babble_amount job of `scale`: sequences, fidelity (px), success,
     each stage's wall and CPU seconds, and the commit it ran (a sweep run across commits shows it)."""
     rows = []
-    for p, nested in rr.jobs(df, EXPERIMENT, scale):
-        body = nested[nested["tags.tba.stage"] == "body"]
+    for p, job in rr.jobs(df, EXPERIMENT, scale):
+        body = job[job["tags.tba.stage"] == "body"]
         if body.empty:
             continue
         b = body.iloc[0]
@@ -53,7 +53,6 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
                "feature_mse": b.get("metrics.body.fidelity.feature_mse", np.nan),
                "mean_sequence_mse": b.get("metrics.body.fidelity.baseline.mean_sequence_mse", np.nan)}
         row.update({col: p.get(f"metrics.{metric}", np.nan) for metric, col in SUCCESS + CHAIN})
-        job = pd.concat([df[df.run_id == p.run_id], nested])
         for stage in STAGES:
             row[f"{stage}_s"], row[f"{stage}_cpu_s"] = rr.computed_seconds(df, job, stage)
         rows.append(row)

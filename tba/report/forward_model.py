@@ -61,8 +61,8 @@ def tool_ratios(run: pd.Series) -> dict[str, float]:
 def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
     """One row per finished forward_model job of `scale`."""
     rows = []
-    for p, nested in rr.jobs(df, EXPERIMENT, scale):
-        stage = lambda name: nested[nested["tags.tba.stage"] == name]  # noqa: E731
+    for p, job in rr.jobs(df, EXPERIMENT, scale):
+        stage = lambda name: job[job["tags.tba.stage"] == name]  # noqa: E731
         body, tools = stage("body"), stage("tools")
         if body.empty or tools.empty:
             continue
@@ -86,7 +86,6 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
                 row[f"{method} r{r}"] = m(p, f"{prefix}.all.r{r}")
         for r in RADII:
             row[f"plan - nearest p r{r}"] = m(p, f"eval.compare.nearest.all.r{r}.p")
-        job = pd.concat([df[df.run_id == p.run_id], nested])
         row["tools_min"] = rr.computed_seconds(df, job, "tools")[0] / 60
         rows.append(row)
     if not rows:

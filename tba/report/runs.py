@@ -130,13 +130,13 @@ def descendants(runs: pd.DataFrame, run_id: str, children: dict[str, list[str]])
 
 
 def jobs(df: pd.DataFrame, experiment: str, scale: str) -> list[tuple[pd.Series, pd.DataFrame]]:
-    """(primary run, every run nested under it) of each finished job of `experiment` at `scale`:
-    a sweep's jobs, one per parameter setting and seed."""
+    """(primary run, the job's runs: the primary and every run nested under it) of each finished
+    job of `experiment` at `scale`: a sweep's jobs, one per parameter setting and seed."""
     if df.empty or "tags.tba.experiment" not in df:
         return []
     primary = df[(df["tags.tba.experiment"] == experiment) & df.primary & (df.status == "FINISHED") & (df.scale == scale)]
     children = df.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
-    return [(p, descendants(df, p.run_id, children)) for _, p in primary.iterrows()]
+    return [(p, pd.concat([df[df.run_id == p.run_id], descendants(df, p.run_id, children)])) for _, p in primary.iterrows()]
 
 
 def commit_label(run: pd.Series) -> str:

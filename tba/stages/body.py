@@ -100,12 +100,6 @@ def validation_split(train: np.ndarray, fraction: float, seed: int) -> tuple[np.
     return train[keep], train[aside]
 
 
-def object_position(arrays: dict, seqs: np.ndarray) -> torch.Tensor:
-    """(len(seqs), T, 2) the object's pixel position in every frame over the frame's width (the
-    object loss's unit, mtrnn.object_weight)."""
-    return torch.from_numpy(arrays["object_px"][seqs] / arrays["images"].shape[-1]).float()
-
-
 def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor, np.ndarray, np.ndarray, list]:
     m, ex = cfg.mtrnn, feat.extractor
     train, held = partition(bare, cfg.split, selection(cfg))
@@ -116,7 +110,7 @@ def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor
     train_x, held_x = teacher.make(ex, bare, train), teacher.make(ex, bare, held)
     aside_x = teacher.make(ex, bare, aside) if len(aside) else None
     model, cs0, curve = body_training.train(m, Sizes.from_config(cfg), train_x, aside_x,
-                                            object_xy=object_position(bare, train))
+                                            object_xy=teacher.object_position(bare, train))
     feedback = fit.training_feedback(m, model.sizes)
     reader, _ = features_stage.pixel_readout(cfg, feat)
     metrics, full_cs0 = body_scores.scores(cfg, model, train_x, held_x, cs0, feedback, reader,
