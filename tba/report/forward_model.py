@@ -5,9 +5,10 @@ extractor and seed.
 
 Read from the MLflow runs alone: the primary run (stage evaluate, experiment forward_model)
 for the forward model's fidelity on the goal episodes (the chain's link (b), beside "the object
-stays where it started", per tool), the planners' success and the GP's own prediction; its
-nested body run for the feature error against the mean sequence and the training minutes; its
-nested tools run for PB's silhouette and same-motion ratio.
+stays where it started", per tool), the planners' success and the GP's own prediction; the
+body run it used for the feature error against the mean sequence and the training minutes, and
+its tools run for PB's silhouette and same-motion ratio (nested under it, or under the run that
+computed a stage it found in the cache).
 
     python -m tba.report.forward_model [--scale paper] [--out reports/forward_model]
 """
@@ -62,11 +63,10 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
     """One row per finished forward_model job of `scale`."""
     rows = []
     for p, job in rr.jobs(df, EXPERIMENT, scale):
-        stage = lambda name: job[job["tags.tba.stage"] == name]  # noqa: E731
-        body, tools = stage("body"), stage("tools")
-        if body.empty or tools.empty:
+        # a job whose tools were a cache hit logs no body run: the run that computed them holds it
+        b, t = rr.stage_run(df, p, "body"), rr.stage_run(df, p, "tools")
+        if b is None or t is None:
             continue
-        b, t = body.iloc[0], tools.iloc[0]
         m = lambda run, name: run.get(f"metrics.{name}", np.nan)  # noqa: E731
         ratios = tool_ratios(p)
         row = {"recipe": recipe(p), "features": p.features, "seed": int(p.seed), "run_id": p.run_id,

@@ -157,6 +157,39 @@ def computed_seconds(df: pd.DataFrame, job: pd.DataFrame, stage: str) -> tuple[f
     return float(wall.sum()), (float(np.nansum(cpu.clip(min=0))) if np.isfinite(cpu).any() else np.nan)
 
 
+def makers(runs: pd.DataFrame) -> dict[tuple[str, str], pd.Series]:
+    """(stage, cache key) -> the newest finished run that computed that entry (not a cache hit)."""
+    cold = runs[(runs["tags.tba.cache_hit"] != "true") & (runs.status == "FINISHED")].sort_values("start_time")
+    return {(r["tags.tba.stage"], r["tags.tba.cache_key"]): r for _, r in cold.iterrows()}
+
+
+def used(runs: pd.DataFrame, run_id: str, children: dict[str, list[str]],
+         computed_by: dict[tuple[str, str], pd.Series]) -> list[pd.Series]:
+    """The runs under `run_id` (itself included) and, where a stage was a cache hit, the runs of
+    the one that computed it: a hit logs no runs for the stages under it."""
+    by_id = runs.set_index("run_id", drop=False)
+    out, todo, visited = [], [run_id], set()
+    while todo:
+        r = by_id.loc[todo.pop()]
+        if r.run_id in visited:
+            continue
+        visited.add(r.run_id)
+        out.append(r)
+        todo.extend(children.get(r.run_id, []))
+        maker = computed_by.get((r["tags.tba.stage"], r["tags.tba.cache_key"]))
+        if r["tags.tba.cache_hit"] == "true" and maker is not None:
+            todo.append(maker.run_id)
+    return out
+
+
+def stage_run(df: pd.DataFrame, primary: pd.Series, stage: str) -> pd.Series | None:
+    """The run of `stage` (its metrics) that the job of `primary` used: its own, or, when a
+    stage above it was a cache hit, the one under the run that computed that hit."""
+    children = df.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
+    found = [r for r in used(df, primary.run_id, children, makers(df)) if r["tags.tba.stage"] == stage]
+    return found[0] if found else None
+
+
 def stage_times(sel: Selection) -> pd.DataFrame:
     """Per seed, one row per stage entry its jobs used (stage, cache key): the seconds and CPU
     seconds the run that computed it took (its own run less its nested runs'), whichever job or
@@ -167,37 +200,18 @@ def stage_times(sel: Selection) -> pd.DataFrame:
     child_time = runs.groupby("tags.mlflow.parentRunId").seconds.sum()
     child_cpu = runs.groupby("tags.mlflow.parentRunId").cpu_seconds.sum(min_count=1)
     children = runs.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
-    cold = runs[(runs["tags.tba.cache_hit"] != "true") & (runs.status == "FINISHED")].sort_values("start_time")
-    computed_by = {(r["tags.tba.stage"], r["tags.tba.cache_key"]): r for _, r in cold.iterrows()}  # the newest
+    computed_by = makers(runs)
 
     def own(r) -> tuple[float, float]:
         return (max(r.seconds - child_time.get(r.run_id, 0.0), 0.0),
                 max(r.cpu_seconds - np.nan_to_num(child_cpu.get(r.run_id, 0.0)), 0.0))
-
-    by_id = runs.set_index("run_id", drop=False)
-
-    def used(run_id: str) -> list:
-        """A job's runs and, where a stage was a cache hit, the runs of the one that computed it
-        (a hit logs no runs for the stages under it)."""
-        out, todo, visited = [], [run_id], set()
-        while todo:
-            r = by_id.loc[todo.pop()]
-            if r.run_id in visited:
-                continue
-            visited.add(r.run_id)
-            out.append(r)
-            todo.extend(children.get(r.run_id, []))
-            maker = computed_by.get((r["tags.tba.stage"], r["tags.tba.cache_key"]))
-            if r["tags.tba.cache_hit"] == "true" and maker is not None:
-                todo.append(maker.run_id)
-        return out
 
     ours = set(sel.primary.run_id).union(*(set(descendants(runs, r, children).run_id) for r in sel.primary.run_id))
     rows, seen = [], set()
     for _, p in sel.primary.iterrows():
         rows.append({"seed": int(p.seed), "job": f"{p.experiment} {p.features}", "stage": "job", "features": p.features,
                      "reused": False, "seconds": p.seconds, "cpu_seconds": p.cpu_seconds, "run_id": p.run_id})
-        for r in used(p.run_id):
+        for r in used(runs, p.run_id, children, computed_by):
             entry = (int(p.seed), r["tags.tba.stage"], r["tags.tba.cache_key"])
             maker = computed_by.get(entry[1:])
             if entry in seen or maker is None:  # counted, or computed by no finished run in the store
