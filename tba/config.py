@@ -306,6 +306,11 @@ class MTRNNConfig:
     # learnt per-sequence Cs(0) (the paper's): whatever Cs(0) a phase passes or fits is ignored,
     # so the motion's outcome cannot be stored there (docs/method.md, "A planted push")
     zero_cs0: bool = False
+    # the slow context starts at u_s(0) = E x(0), a learnt linear encoder of the first frame (its
+    # features and joints), in place of a per-sequence Cs(0): as zero_cs0, nothing per sequence can
+    # store how the motion went, but the start state still sets the context (E is a body weight,
+    # frozen with W, b for PB); issue 36's recipe 4, beyond the paper
+    cs0_encoder: bool = False
     # the feature units predict their change, x_f(t) + sigma(u_f(t)) - 1/2, not their value
     # (beyond the paper: an untrained forward model then predicts that nothing moves)
     residual: bool = False

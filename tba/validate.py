@@ -239,6 +239,8 @@ def check_mtrnn(cfg) -> None:
         if m.body_sequences % poses:
             raise ConfigError(f"mtrnn.body_sequences={m.body_sequences} does not divide among the {poses} initial "
                               f"poses (babble.initial_poses): use a multiple of {poses}")
+    if m.zero_cs0 and m.cs0_encoder:
+        raise ConfigError("mtrnn.zero_cs0 and mtrnn.cs0_encoder both set the slow context's start: choose one")
     if not m.pb_tools:
         raise ConfigError("mtrnn.pb_tools is empty: name the tools whose sequences train the PB weights")
 

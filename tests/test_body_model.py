@@ -2,8 +2,8 @@
 babbling set, it predicts held-out motions (joints given, features closed loop) better than
 the mean training sequence and better than itself with Cs(0) at the training mean, and no
 worse than the paper's training (`mtrnn=paper`); EIPL's noisy teacher forcing
-(`mtrnn=eipl`), a body whose slow context starts at zero (`mtrnn.zero_cs0`) and one with the object loss
-(`mtrnn=object`) train through the same stage."""
+(`mtrnn=eipl`), a body whose slow context starts at zero (`mtrnn.zero_cs0`) or at an encoded first
+frame (`mtrnn=cs0_encoder`) and one with the object loss (`mtrnn=object`) train through the same stage."""
 
 from __future__ import annotations
 
@@ -24,7 +24,8 @@ def bodies(tmp_path_factory, tracking_uri):
     common = ("scale=tiny", "babble.workers=1", f"paths.cache={cache}", f"tracking.uri={tracking_uri}", *SMALL)
     return {name: body_stage.run(compose_config(*common, *extra), quiet=True)
             for name, extra in (("default", ()), ("paper", ("mtrnn=paper",)), ("eipl", ("mtrnn=eipl",)),
-                                ("zero_cs0", ("mtrnn.zero_cs0=true",)), ("object", ("mtrnn=object",)))}
+                                ("zero_cs0", ("mtrnn.zero_cs0=true",)), ("object", ("mtrnn=object",)),
+                                ("cs0_encoder", ("mtrnn=cs0_encoder",)))}
 
 
 def test_the_body_predicts_held_out_motions_from_their_joints(bodies):
@@ -74,3 +75,12 @@ def test_the_object_loss_trains_a_body_of_its_own_through_the_body_stage(bodies)
     m, default = bodies["object"].metrics, bodies["default"].metrics
     assert m["body.fidelity.feature_mse"] < m["body.fidelity.baseline.mean_sequence_mse"], m
     assert m["body.fidelity.final_px"] != default["body.fidelity.final_px"]
+
+
+def test_a_body_with_a_cs0_encoder_learns_the_encoder_and_no_per_sequence_cs0(bodies):
+    body = bodies["cs0_encoder"]
+    m = body.metrics
+    assert not body.cs0.any() and body.model.E.abs().max() > 0  # the start state is learnt as E, not stored
+    assert m["body.fidelity.feature_mse"] == m["body.fidelity.cs0_mean.feature_mse"]
+    assert m["body.fidelity.feature_mse"] < m["body.fidelity.baseline.mean_sequence_mse"], m
+    assert m["body.fidelity.feature_mse"] != bodies["zero_cs0"].metrics["body.fidelity.feature_mse"]

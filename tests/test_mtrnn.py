@@ -313,6 +313,26 @@ def test_a_body_with_zero_cs0_ignores_the_cs0_it_is_given_and_recognises_none():
     assert torch.equal(r.cs0, torch.zeros(3, 3)) and r.curve == []  # nothing to fit
 
 
+def test_a_body_with_a_cs0_encoder_starts_its_slow_context_at_the_encoded_first_frame(tmp_path):
+    gen = torch.Generator().manual_seed(0)
+    base = sizes(4, 6, 3, 2)
+    model = MTRNN(base, gen)
+    enc = MTRNN(dataclasses.replace(base, cs0_encoder=True))
+    enc.load_state_dict({**model.state_dict(), "E": torch.randn(3, 4, generator=gen)})
+    teacher = torch.rand(3, 8, 4, generator=gen)
+    cs0, pbv = torch.randn(3, 3, generator=gen), torch.zeros(3, 2)
+    with torch.no_grad():
+        encoded = teacher[:, 0] @ enc.E.T  # u_s(0) = E x(0)
+        assert torch.allclose(enc(teacher, cs0, pbv, 1.0), model(teacher, encoded, pbv, 1.0))
+        assert torch.equal(enc(teacher, cs0, pbv, 1.0), enc(teacher, torch.zeros(3, 3), pbv, 1.0))  # cs0 ignored
+    assert any(p is enc.E for p in enc.body_parameters())  # trained with W, b; frozen with them for PB
+    r = recognition.recognise(enc, teacher, 20, 0.05, 0.5, with_pb=False)
+    assert torch.equal(r.cs0, torch.zeros(3, 3)) and r.curve == []
+    back = MTRNN(dataclasses.replace(base, cs0_encoder=True))
+    checkpoint.load(checkpoint.save(tmp_path / "e.npz", enc, {}, {}), back)
+    assert torch.equal(back.E, enc.E)
+
+
 def test_the_object_map_recovers_a_planted_linear_readout():
     gen = torch.Generator().manual_seed(0)
     feats = torch.rand(400, 6, generator=gen)

@@ -38,7 +38,7 @@ def train(m, sizes: Sizes, train_x: torch.Tensor, aside_x: Optional[torch.Tensor
         if object_xy is None:
             raise ValueError("mtrnn.object_weight > 0 needs the object's position in every training frame")
         A = fit.object_map(train_x[..., :s.features].reshape(-1, s.features), object_xy.reshape(-1, 2))
-    learnt = [] if s.zero_cs0 else [cs0]  # a body that ignores Cs(0) has none to learn
+    learnt = [] if s.ignores_cs0 else [cs0]  # a body that ignores Cs(0) has none to learn
     curve = fit.fit(model, train_x, cs0, zero(len(train_x)), [*model.body_parameters(), *learnt],
                     fit.training_feedback(m, s), m.body_epochs, m.lr, label=label,
                     weights=fit.loss_weights(m, s), cs0_penalty=m.cs0_penalty, score=score,

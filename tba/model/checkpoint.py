@@ -1,4 +1,4 @@
-"""MTRNN checkpoints: weights (W, b, V) and per-sequence tensors as a pickle-free archive.
+"""MTRNN checkpoints: weights (W, b, V, and E with mtrnn.cs0_encoder) and per-sequence tensors as a pickle-free archive.
 
 A checkpoint records the sizes it was built for and refuses to load into a model of other
 sizes, naming each difference.
@@ -20,10 +20,14 @@ VERSION = 1
 WEIGHTS = ("W", "b", "V")
 
 
+def weights(model: MTRNN) -> tuple[str, ...]:
+    return WEIGHTS + (("E",) if model.E is not None else ())
+
+
 def save(path: Path, model: MTRNN, extra: dict[str, np.ndarray], meta: dict) -> Path:
     """Write the model's weights, `extra` arrays (e.g. cs0) and `meta`, atomically."""
-    weights = {k: getattr(model, k).detach().cpu().numpy() for k in WEIGHTS}
-    return save_arrays(path, {**weights, **extra},
+    stored = {k: getattr(model, k).detach().cpu().numpy() for k in weights(model)}
+    return save_arrays(path, {**stored, **extra},
                        {**meta, "format": FORMAT, "version": VERSION, "sizes": dataclasses.asdict(model.sizes)})
 
 
@@ -34,12 +38,14 @@ def load(path: Path, model: MTRNN) -> tuple[dict[str, np.ndarray], dict]:
         raise ArtifactError(f"{path} is not an MTRNN checkpoint of version {VERSION} "
                             f"(format {meta.get('format')!r}, version {meta.get('version')!r})")
     want, stored = dataclasses.asdict(model.sizes), meta["sizes"]
+    # a size added since the checkpoint was written has its default there
+    stored = {f.name: stored.get(f.name, f.default) for f in dataclasses.fields(model.sizes)}
     diff = {k: (stored.get(k), v) for k, v in want.items() if stored.get(k) != v}
     if diff:
         text = ", ".join(f"{k}: checkpoint {a}, config {b}" for k, (a, b) in diff.items())
         raise ArtifactError(f"MTRNN checkpoint {path} was built for other sizes ({text}): retrain it "
                             f"(tba stage=body) or set mtrnn.* to the checkpoint's sizes")
     with torch.no_grad():
-        for k in WEIGHTS:
+        for k in weights(model):
             getattr(model, k).copy_(torch.from_numpy(arrays.pop(k)))
     return arrays, meta

@@ -18,7 +18,8 @@ the model as a forward model, the motion given and the image predicted from it.
 and y_io(t) predicts teacher(t+1). Connectivity follows Yamashita & Tani (2008): IO <-> Cf,
 Cf <-> Cs, each group to itself; IO and Cs are not connected directly. Every sequence has
 its own initial slow-context potential Cs(0) (learned; or zero in every sequence with
-zero_cs0, EIPL's way) and its own PB vector.
+zero_cs0, EIPL's way; or u_s(0) = E x(0), encoded from the first frame, with cs0_encoder) and
+its own PB vector.
 """
 
 from __future__ import annotations
@@ -44,6 +45,7 @@ class Sizes:
     tau_slow: float
     residual: bool = False  # feature units predict their change (y_f = x_f + sigma(u_f) - 1/2)
     zero_cs0: bool = False  # u_s(0) = 0 in every sequence: the Cs(0) passed in is ignored
+    cs0_encoder: bool = False  # u_s(0) = E x(0), E learnt with W, b: the Cs(0) passed in is ignored
 
     @classmethod
     def from_config(cls, cfg) -> "Sizes":
@@ -60,6 +62,10 @@ class Sizes:
     @property
     def features(self) -> int:  # IO units that are image features (the first ones)
         return self.io - self.joints
+
+    @property
+    def ignores_cs0(self) -> bool:  # no per-sequence Cs(0) to learn or recognise
+        return self.zero_cs0 or self.cs0_encoder
 
     @property
     def n(self) -> int:  # neurons with state (IO + Cf + Cs)
@@ -96,12 +102,14 @@ class MTRNN(nn.Module):
         self.W = nn.Parameter(rand(n, n))  # (n, n) recurrent weights, masked
         self.b = nn.Parameter(torch.zeros(n))
         self.V = nn.Parameter(torch.zeros(n, s.pb))  # (n, pb) PB weights; zero: PB starts inert
+        # (slow, io) first-frame encoder of u_s(0); zero: it starts as zero_cs0
+        self.E = nn.Parameter(torch.zeros(s.slow, s.io)) if s.cs0_encoder else None
         self.register_buffer("mask", connectivity(s))
         tau = torch.tensor([s.tau_io] * s.io + [s.tau_fast] * s.fast + [s.tau_slow] * s.slow)
         self.register_buffer("inv_tau", 1.0 / tau)
 
     def body_parameters(self) -> list[nn.Parameter]:
-        return [self.W, self.b]
+        return [self.W, self.b] + ([self.E] if self.E is not None else [])
 
     def forward(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float | torch.Tensor,
                 steps: int | None = None) -> torch.Tensor:
@@ -126,7 +134,10 @@ class MTRNN(nn.Module):
                              f"the teacher has {T}: only closed loop (feedback 1) runs past the teacher")
         W = self.W * self.mask  # (n, n)
         drive = pb @ self.V.T + self.b  # (B, n) constant within a sequence: V pb + b
-        u0_slow = torch.zeros_like(cs0) if s.zero_cs0 else cs0  # u_s(0) = Cs(0), or 0 (mtrnn.zero_cs0)
+        if s.cs0_encoder:
+            u0_slow = teacher[:, 0] @ self.E.T  # (B, slow) u_s(0) = E x(0)
+        else:
+            u0_slow = torch.zeros_like(cs0) if s.zero_cs0 else cs0  # u_s(0) = Cs(0), or 0 (mtrnn.zero_cs0)
         u = torch.cat([teacher.new_zeros(B, s.io + s.fast), u0_slow], dim=1)  # (B, n) u(0)
         y = torch.sigmoid(u)
         y_io = teacher[:, 0]  # y_io(-1): the first input is the first teacher frame

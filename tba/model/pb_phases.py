@@ -110,7 +110,7 @@ def fit(cfg, model: MTRNN, ex, data: dict, bare_data: dict) -> Fitted:
     else:
         pb_train, pb_index = torch.zeros(int(tr.sum()), model.sizes.pb), None
     tuned = m.tools_body == ToolsBody.tuned
-    fixed_cs0 = "cs0" in train_plan or model.sizes.zero_cs0  # given, or ignored by the model
+    fixed_cs0 = "cs0" in train_plan or model.sizes.ignores_cs0  # given, or ignored by the model
     curve = fitting.fit(model, x[tr], cs0_table, pb_train,
                         [model.V, pb_train] + ([] if fixed_cs0 else [cs0_table])
                         + (model.body_parameters() if tuned else []),

@@ -33,7 +33,7 @@ def recognise(model: MTRNN, data: torch.Tensor, epochs: int, lr: float, feedback
     A given `cs0` (B, slow) or `pb` (B, pb) stays fixed (with_pb=False also keeps PB at zero);
     `motions` (B,) ints make the sequences with the same value share one Cs(0)."""
     s = model.sizes
-    if s.zero_cs0 and cs0 is None:  # the model ignores Cs(0): there is none to recognise
+    if s.ignores_cs0 and cs0 is None:  # the model ignores Cs(0): there is none to recognise
         cs0 = data.new_zeros(len(data), s.slow)
     fixed_cs0, fixed_pb = cs0 is not None, pb is not None or not with_pb
     if motions is not None and not fixed_cs0:

@@ -31,7 +31,7 @@ from tba.validate import validate
 STAGE = "body"
 VERSION = 2
 KEY = ["mtrnn.fast", "mtrnn.slow", "mtrnn.pb", "mtrnn.tau_io", "mtrnn.tau_fast", "mtrnn.tau_slow", "mtrnn.residual", "mtrnn.zero_cs0",
-       "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.cs0_penalty", "mtrnn.input_noise", "mtrnn.object_weight",
+       "mtrnn.cs0_encoder", "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.cs0_penalty", "mtrnn.input_noise", "mtrnn.object_weight",
        "mtrnn.validation_fraction", "mtrnn.select_every", "mtrnn.select_recognition_epochs", "mtrnn.body_batch", "mtrnn.body_motions",
        "mtrnn.lr", "mtrnn.body_epochs", "mtrnn.recognition_epochs", "mtrnn.pb_lr", "mtrnn.prefix_steps",
        "mtrnn.seed", "babble.select", "babble.select_min_px", "split"]
