@@ -1,4 +1,5 @@
-"""MTRNN checkpoints: weights (W, b, V, and E with mtrnn.cs0_encoder) and per-sequence tensors as a pickle-free archive.
+"""MTRNN checkpoints: weights (W, b, V, and E with mtrnn.cs0_encoder) and per-sequence
+tensors as a pickle-free archive.
 
 A checkpoint records the sizes it was built for and refuses to load into a model of other
 sizes, naming each difference.

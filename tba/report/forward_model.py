@@ -61,10 +61,11 @@ def tool_ratios(run: pd.Series) -> dict[str, float]:
 
 def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
     """One row per finished forward_model job of `scale`."""
-    rows = []
-    for p, job in rr.jobs(df, EXPERIMENT, scale):
-        # a job whose tools were a cache hit logs no body run: the run that computed them holds it
-        b, t = rr.stage_run(df, p, "body"), rr.stage_run(df, p, "tools")
+    rows, found = [], rr.jobs(df, EXPERIMENT, scale)
+    # a job whose tools were a cache hit logs no body run: the run that computed them holds it
+    used = rr.stage_runs(df, pd.DataFrame([p for p, _ in found])) if found else {}
+    for p, job in found:
+        b, t = used[p.run_id].get("body"), used[p.run_id].get("tools")
         if b is None or t is None:
             continue
         m = lambda run, name: run.get(f"metrics.{name}", np.nan)  # noqa: E731

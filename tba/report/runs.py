@@ -182,12 +182,18 @@ def used(runs: pd.DataFrame, run_id: str, children: dict[str, list[str]],
     return out
 
 
-def stage_run(df: pd.DataFrame, primary: pd.Series, stage: str) -> pd.Series | None:
-    """The run of `stage` (its metrics) that the job of `primary` used: its own, or, when a
-    stage above it was a cache hit, the one under the run that computed that hit."""
+def stage_runs(df: pd.DataFrame, primaries: pd.DataFrame) -> dict[str, dict[str, pd.Series]]:
+    """Per primary run id, stage -> the run of that stage (its metrics) the job used: its own,
+    or, when a stage above it was a cache hit, the one under the run that computed that hit."""
     children = df.groupby("tags.mlflow.parentRunId").run_id.apply(list).to_dict()
-    found = [r for r in used(df, primary.run_id, children, makers(df)) if r["tags.tba.stage"] == stage]
-    return found[0] if found else None
+    computed_by = makers(df)
+    out = {}
+    for pid in primaries.run_id:
+        found: dict[str, pd.Series] = {}
+        for r in used(df, pid, children, computed_by):
+            found.setdefault(r["tags.tba.stage"], r)
+        out[pid] = found
+    return out
 
 
 def stage_times(sel: Selection) -> pd.DataFrame:
