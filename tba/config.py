@@ -20,6 +20,8 @@ from typing import Optional
 from hydra.core.config_store import ConfigStore
 from omegaconf import II, MISSING, DictConfig, OmegaConf
 
+from tba.experiments import PAPER
+
 CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
 
 
@@ -395,8 +397,7 @@ class ReportConfig:
     name: str = "generated"  # written to ROOT/NAME/ (reports/generated/ is not in git)
     root: str = "reports"  # the folder reports go to (relative to the working directory)
     # the experiments (conf/experiment/) reported; each needs its runs for every seed
-    experiments: list[str] = field(default_factory=lambda: ["fig10_12", "fig13", "fig14", "fig15_16", "fig17",
-                                                            "fig18_22", "fig23"])
+    experiments: list[str] = field(default_factory=lambda: list(PAPER))  # the paper's (tba/experiments.py)
     seeds: Optional[list[int]] = None  # null: every seed the store holds runs of
     commit: Optional[str] = None  # take runs of this git commit (a prefix will do); null: the one commit found
     allow_mixed_commits: bool = False  # report over runs of several commits (the report says so)
@@ -497,9 +498,13 @@ class EvalConfig:
     example_goals: int = 3  # goals per tool in the filmstrips, the trajectory figure and the recording
 
 
+# the pipeline's stages in order (tba/stages/NAME.py; what each consumes: tba/stages/graph.py)
+STAGES = ("babble", "features", "body", "tools", "generate", "evaluate", "report")
+
+
 @dataclass
 class Config:
-    stage: str = "babble"  # which stage to run; it runs or reuses what it needs upstream
+    stage: str = "babble"  # one of STAGES, the one to run; it runs or reuses what it needs upstream
     # set by an experiment file (conf/experiment/): runs are tagged tba.experiment with it, so a
     # report selects a figure's runs by name
     experiment_name: Optional[str] = None

@@ -71,30 +71,6 @@ def log_geoms(rec: rr.RecordingStream, model: mujoco.MjModel, data: mujoco.MjDat
         rec.log(f"{root}/{name}", arch, static=static)
 
 
-def scene_poser(cfg):
-    """(model, data, pose) of cfg.tool's scene for drawing recorded states in 3-D:
-    pose(joints (J,), object_pos (3,), object_quat (4,)) sets them and updates the geoms."""
-    from tba.sim.scene import compile_scene
-
-    model = mujoco.MjModel.from_xml_string(compile_scene(cfg.scene, cfg.tool))
-    data = mujoco.MjData(model)
-    adr = lambda name: int(model.joint(name).qposadr[0])  # noqa: E731
-    fixed = [(adr(j.name), j.fixed) for j in cfg.scene.arm.joints if not j.moving]
-    moving = [adr(j.name) for j in cfg.scene.arm.joints if j.moving]
-    obj = adr("object")
-
-    def pose(joints: np.ndarray, object_pos: np.ndarray, object_quat: np.ndarray) -> None:
-        data.qpos[moving] = joints
-        for a, value in fixed:
-            data.qpos[a] = value
-        data.qpos[obj:obj + 3] = object_pos
-        data.qpos[obj + 3:obj + 7] = object_quat
-        mujoco.mj_kinematics(model, data)
-
-    mujoco.mj_forward(model, data)
-    return model, data, pose
-
-
 def entity_rows(path: str | Path) -> dict[str, int]:
     """{entity path: rows logged} of an .rrd file, read back with Rerun (checks, tests)."""
     from rerun.chunk import RrdReader

@@ -19,7 +19,7 @@ from typing import Iterator
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
-from tba.config import ConfigError, Kind, to_container
+from tba.config import STAGES, ConfigError, Kind, to_container
 
 
 @dataclass(frozen=True)
@@ -276,8 +276,6 @@ def check_eval(cfg) -> None:
 
 
 def check_stage(cfg) -> None:
-    from tba.stages import STAGES
-
     if cfg.stage not in STAGES:
         raise ConfigError(f"stage={cfg.stage!r} is not a stage; choose one of {', '.join(STAGES)}")
 

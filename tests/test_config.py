@@ -10,6 +10,7 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
+from tba import experiments
 from tba.config import CONF_DIR, Config, ConfigError
 from tba.validate import numeric_leaves, rule_for, validate
 
@@ -142,9 +143,13 @@ EXPERIMENTS = {  # experiment -> what it must set
 }
 
 
+def test_the_experiment_files_are_the_registrys_experiments_and_each_has_a_condition_here():
+    registry = sorted([*experiments.PAPER, *experiments.STUDIES])
+    assert sorted(p.stem for p in (Path(CONF_DIR) / "experiment").glob("*.yaml")) == registry == sorted(EXPERIMENTS)
+
+
 @pytest.mark.parametrize("name", sorted(EXPERIMENTS))
 def test_every_experiment_composes_validates_and_sets_its_condition(make_cfg, name):
-    assert sorted(p.stem for p in (Path(CONF_DIR) / "experiment").glob("*.yaml")) == sorted(EXPERIMENTS)
     cfg = make_cfg(f"experiment={name}", "scale=paper")
     validate(cfg)
     for key, value in EXPERIMENTS[name].items():

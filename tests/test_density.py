@@ -51,5 +51,7 @@ def test_the_gp_recovers_the_outcomes_of_the_motions_it_learnt_and_plans_every_g
     r = density.gp_figures(cfg, tc, goal, 12, 32, None, np.random.default_rng(0), (0.0, 1.0))
     moved = np.linalg.norm(px[:, -1] - px[:, 0], axis=1)
     assert np.median(r["fidelity"]) < 0.25 * max(np.median(moved), 1.0), (r["fidelity"], moved)
-    assert set(r["plan"]) == {0.0, 1.0}
-    assert all(e.shape == (12,) and np.all(np.isfinite(e)) for e in r["plan"].values())
+    assert set(r["plan"]) == {0.0, 1.0} and all(e.shape == (12,) for e in r["plan"].values())
+    # the motion it picks among 32 random ones, executed, ends nearer the goal than doing nothing
+    # (seed 0: median 3.4 px against 9.8 for the object staying where it started)
+    assert np.median(r["plan"][0.0]) < np.median(moved), (r["plan"][0.0], moved)

@@ -450,7 +450,12 @@ def test_a_method_defined_in_a_test_file_runs_in_evaluate_beside_the_built_in_on
     table = _table(c, st)
     replan = table[table.method == "replan"]
     assert len(replan) == 3 and (replan.sim_episodes == 2 + 1).all()  # two looks, then its execution
-    assert st.metrics["eval.compare.replan.T.r2.p"] <= 1.0
+    # the planner against re-planning: McNemar on the same goals' successes within 2 px
+    hit = {m: table[table.method == m].sort_values("goal").error_px.to_numpy() <= 2.0 for m in ("plan", "replan")}
+    p, only_plan, only_replan = stats.mcnemar(hit["plan"], hit["replan"])
+    k = "eval.compare.replan.T.r2"
+    assert (st.metrics[f"{k}.p"], st.metrics[f"{k}.only_plan"], st.metrics[f"{k}.only_baseline"]) == (
+        p, only_plan, only_replan)
     mine = table[table.method == "stay"]
     assert len(mine) == 3  # scored in the simulator like any method: staying put is doing nothing
     assert np.allclose(mine.error_px.to_numpy(), table[table.method == "none"].error_px.to_numpy())
@@ -559,7 +564,9 @@ def test_a_users_own_yaml_tool_is_babbled_recognised_planned_and_scored(evaluate
     c.eval.compare_also = []
     st = evaluate_stage.run(c, quiet=True)
     m = st.metrics
-    assert m["eval.goals.rake"] == 2 and 0.0 <= m["eval.success.rake.r4"] <= 1.0
+    rake = _table(c, st).query("method == 'plan' and tool == 'rake'")
+    assert m["eval.goals.rake"] == 2 == len(rake)
+    assert m["eval.success.rake.r4"] == (rake.error_px <= 4.0).mean()  # scored from its own episodes
     gen = generate_stage.run(c, quiet=True)
     trained = set(gen.tools.tool)
     assert "rake" not in trained and np.isfinite(gen.arrays["tool_pb"]).all()  # its PB recognised here

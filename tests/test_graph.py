@@ -52,6 +52,6 @@ def test_within_an_invocation_a_key_is_computed_once_and_outside_every_time():
 
 @pytest.mark.parametrize("stage", sorted(graph.UPSTREAM))
 def test_every_stage_is_in_the_graph_and_its_upstream_are_stages(stage):
-    from tba.stages import STAGES
+    from tba.config import STAGES
 
     assert set(graph.UPSTREAM) == set(STAGES) and set(graph.UPSTREAM[stage]) <= set(STAGES)

@@ -41,5 +41,7 @@ def test_paper_scale_tools_change_the_outcome_of_identical_motions(babbled):
     assert signal.outcome_differs(data["I"], data["T"]) >= 0.3
     assert signal.outcome_differs(data["bare"], data["T"]) >= 0.3
     assert signal.outcome_differs(data["bare"], data["I"]) >= 0.3
-    # and the images differ by more than the same tool babbled twice (which is identical)
-    assert signal.image_msd(data["I"], data["T"]) > 0 == np.abs(data["I"]["images"] - data["I"]["images"]).max()
+    # and the cameras see the tool: identical motions' images differ between tools, most where
+    # the tool differs most from a bare hand (T's crossbar against I's stick)
+    msd = {(a, b): signal.image_msd(data[a], data[b]) for a, b in (("bare", "I"), ("bare", "T"), ("I", "T"))}
+    assert min(msd.values()) > 1e-4 and msd["bare", "T"] > msd["bare", "I"], msd

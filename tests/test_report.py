@@ -15,7 +15,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from tba.report.runs import REQUIRED
+from tba.experiments import PAPER
 
 # the whole `make reproduce` at tiny scale and five reports: about 6 minutes on 2 cores
 pytestmark = pytest.mark.slow
@@ -52,13 +52,13 @@ def _runs(env: dict) -> list:
     return client.search_runs([client.get_experiment_by_name("tba").experiment_id], max_results=50_000)
 
 
-@pytest.mark.parametrize("experiment", sorted(REQUIRED))
+@pytest.mark.parametrize("experiment", sorted(PAPER))
 def test_every_experiment_runs_at_tiny_scale_for_every_seed_and_extractor(store, experiment):
     _, env, _ = store
     primary = [r for r in _runs(env) if r.data.tags.get("tba.experiment") == experiment
                and r.data.tags.get("tba.stage") == r.data.params.get("stage")]
     got = sorted((r.data.tags["tba.features"], int(r.data.tags["tba.seed"])) for r in primary)
-    assert got == sorted((f, s) for f in REQUIRED[experiment] for s in SEEDS)
+    assert got == sorted((f, s) for f in PAPER[experiment].features for s in SEEDS)
     assert all(r.info.status == "FINISHED" and r.data.tags["tba.scale"] == "tiny" and r.data.metrics
                for r in primary)
 
@@ -109,15 +109,15 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     half = 12.7062 * abs(per_seed.iloc[0] - per_seed.iloc[1]) / 2
     assert (r.lo.iloc[0], r.hi.iloc[0]) == pytest.approx((per_seed.mean() - half, per_seed.mean() + half), abs=1e-4)
     claims = pd.read_csv(folder / "claims.csv")
-    assert set(claims.figure) == set(REQUIRED) and set(claims.holds) <= {"yes", "no", "n/a"}
-    for fig in REQUIRED:  # every figure's runs are listed with their ids
+    assert set(claims.figure) == set(PAPER) and set(claims.holds) <= {"yes", "no", "n/a"}
+    for fig in PAPER:  # every figure's runs are listed with their ids
         ids = nums[nums.figure == fig].run_id.unique()
-        assert len(ids) == len(SEEDS) * len(REQUIRED[fig]) and all(i in readme for i in ids)
+        assert len(ids) == len(SEEDS) * len(PAPER[fig].features) and all(i in readme for i in ids)
     assert "## Wall-clock time per stage" in readme and "| features | dnn |" in readme
     configs = yaml.safe_load((folder / "configs.yaml").read_text())  # the configs behind the figures
     assert configs["common"]["babble.samples"] == "10"  # the tiny scale's, shared by every run
     assert len(configs["per_run"]) == nums.run_id.nunique()
-    assert {c["experiment_name"] for c in configs["per_run"].values()} == set(REQUIRED)
+    assert {c["experiment_name"] for c in configs["per_run"].values()} == set(PAPER)
     assert "Missing runs" not in readme
 
 
@@ -126,8 +126,8 @@ def test_the_report_names_missing_runs(store):
     assert out.returncode == 0, out.stderr[-3000:]
     readme = (folder / "README.md").read_text()
     assert "## Missing runs" in readme
-    for e, feats in REQUIRED.items():
-        for f in feats:
+    for e, exp in PAPER.items():
+        for f in exp.features:
             assert f"{e} features={f} seed=7: no run" in readme
     assert "missing: fig17 features=som seed=7" in out.stdout
 

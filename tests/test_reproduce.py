@@ -11,7 +11,7 @@ from collections import Counter
 import pytest
 from omegaconf import OmegaConf
 
-from tba import reproduce
+from tba import experiments, reproduce
 
 
 def jobs(sweep: str, narrowing: tuple[str, ...] = ()) -> list[tuple[str, ...]]:
@@ -28,6 +28,16 @@ def test_the_first_job_and_the_lanes_run_every_job_of_the_sweeps_exactly_once():
                         for job in jobs(sweep, narrowing))
     expected = Counter(job for sweep in reproduce.SWEEPS for job in jobs(sweep))
     assert scheduled == expected and set(scheduled.values()) == {1}
+
+
+def test_the_reproduction_runs_every_paper_experiment_with_each_extractor_the_report_needs_and_no_other():
+    from tests.conftest import compose_config
+
+    default = compose_config().features.kind.value  # a job that names no extractor runs the default's
+    settings = [dict(kv.split("=", 1) for kv in job) for sweep, narrowing in reproduce.FIRST + sum(reproduce.LANES, ())
+                for job in jobs(sweep, narrowing)]
+    scheduled = {(s["experiment"], s.get("features", default)) for s in settings}
+    assert scheduled == {(e.name, f) for e in experiments.PAPER.values() for f in e.features}
 
 
 def test_a_failing_lane_stops_the_other_and_names_the_command():

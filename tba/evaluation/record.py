@@ -6,6 +6,7 @@ from pathlib import Path
 
 from tba import recording
 from tba.features import extractor as fx
+from tba.sim.show import scene_poser
 
 
 def record(path: Path, cfg, gen, outcomes: dict, run_id: str) -> Path:
@@ -22,7 +23,7 @@ def record(path: Path, cfg, gen, outcomes: dict, run_id: str) -> Path:
     try:
         frame = 0
         for t in cfg.eval.tools:
-            model, data, pose = recording.scene_poser(gen.goal_cfgs[t])
+            model, data, pose = scene_poser(gen.goal_cfgs[t])
             recording.log_geoms(rec, model, data, root=f"{t}/scene", static=True)
             for r in (r for r in sorted(outcomes["kept"]) if a["tool"][r] == t):
                 out = outcomes["kept"][r]

@@ -113,9 +113,9 @@ def main(argv: list[str] | None = None) -> None:
     """python -m tba.report.babble_amount [--scale paper] [--out reports/babble_amount]: the
     sweep's table, figure and a README from the MLflow store ($MLFLOW_TRACKING_URI, else
     sqlite:///mlflow.db), without the paper's other experiments."""
-    from tba.report import studies
+    from tba.report import study
 
-    studies.main(argv, sys.modules[__name__])
+    study.main(argv, sys.modules[__name__])
 
 
 if __name__ == "__main__":

@@ -18,8 +18,10 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
-from tba.model import pb as pb_analysis
+from tba.config import EvalConfig
+from tba.evaluation.methods import builtin as builtin_methods
 from tba.evaluation.scoring import metric_prefix  # how evaluate names a method's metrics
+from tba.model import pb as pb_analysis
 
 TOOLS = ("bare", "I", "T", "L", "J", "Y", "C")
 TRAINED, UNSEEN = ("bare", "I", "T"), ("L", "J", "Y", "C")
@@ -31,7 +33,9 @@ NOT_A_COPY_RAD = 0.05  # RMS joint distance (rad, ~3 deg) above which a generate
 SMALL_R, LARGE_R = "r2", "r4"  # the paper's two radii are lost; the design quotes R = 2 and 4 px
 # the tool pairs whose PB centroids the paper compares (Fig. 16)
 CLAIMED_PAIRS = (("bare", "I"), ("bare", "T"), ("I", "T"), ("L", "I"), ("L", "T"), ("C", "L"), ("J", "L"))
-METHODS = ("plan", "replan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay", "outcome_gp")
+# every method a run may hold, in the order tables and legends show them: the default run's
+# (eval.methods, the planner first), then the other built-in ones (tba/evaluation/methods/)
+METHODS = tuple(dict.fromkeys([*EvalConfig().methods, *(m.name for m in builtin_methods())]))
 REPLAN_GAIN = 0.15  # issue 19: re-planning at least 15 points above the paper's plan, paired p < 0.05
 CHAIN = ("features", "fidelity", "consistency")  # the links of the chain, in pixels (tba/evaluation/chain.py)
 

@@ -7,37 +7,12 @@ import datetime as dt
 
 import pandas as pd
 
-from tba.report import own_tools, studies
+from tba.experiments import SECTIONS
+from tba.report import own_tools, study
 from tba.report import runs as rr
 from tba.report.sections import paired_table, quantity_table, runs_table, times_section, variance_table, wilson_table
 from tba.report.text import md_table, store_name
 
-SECTIONS = [  # (experiments, title, what the paper's figure shows)
-    (["fig10_12"], "Figs 10-12: feature extraction, SOM vs DNN",
-     "SOM reference vectors (Fig. 10), DNN and SOM reconstructions of held-out images (Fig. 11, here of a trained "
-     "and an unseen tool), and reconstruction error and the moved object's position from the features, each beside "
-     "its trivial baseline (Fig. 12)."),
-    (["fig13", "fig14"], "Figs 13-14: PB space with all babbling vs contact-only babbling",
-     "PCA of the trained tools' PB (bare hand, I, T), from all babbling sequences (Fig. 13) and from those in which "
-     "hand or tool touched the object (Fig. 14). Silhouette: 1 separated clusters, 0 overlap; the shuffled-tools "
-     "silhouette is its chance level. `residual.before.*` / `.after.*`: the body's error on the trained tools' "
-     "training sequences before PB (PB at zero) and after, split into the share common to a tool, to a motion across "
-     "tools, and the rest (tba/model/decomposition.py); a tool share near its chance level gives PB no tool effect "
-     "to learn."),
-    (["fig15_16"], "Figs 15-16: PB of trained and recognised tools",
-     "PB of every sequence, trained tools fitted and unseen tools (L, J, Y, C) recognised with the weights fixed, "
-     "and the tools' centroids; the paper's variance table beside this project's."),
-    (["fig17"], "Fig. 17: success against radius",
-     "Share of goals whose object ends within R px of the goal's position, the planner beside its baselines "
-     "(no motion, random shooting with the learned model at 1x and 10x the planner's rollouts, the nearest training "
-     "motion, a simulator oracle, the goal's own motion replayed), DNN and SOM features side by side."),
-    (["fig18_22"], "Figs 18-22: example motions, and from an untrained start",
-     "Goal, predicted and executed frames for each tool (Figs 18-21, from fig17's DNN run), and goals whose object "
-     "starts 4 cm outside every start the training babbling used (Fig. 22)."),
-    (["fig23"], "Fig. 23: generated against training trajectories",
-     "Generated joint trajectories beside their nearest training trajectories and the distribution of that "
-     "distance."),
-]
 
 
 def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, times: pd.DataFrame,
@@ -60,10 +35,11 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
     if sel.missing:
         parts += ["## Missing runs\n", "These experiment x extractor x seed combinations have no finished run, so "
                   "the numbers above omit them:\n", *[f"- {m}" for m in sel.missing], ""]
-    for exps, title, what in SECTIONS:
+    for section in SECTIONS:
+        exps = [e.name for e in section.experiments]
         if not any(e in cfg.report.experiments for e in exps):
             continue
-        parts += [f"## {title}\n", what + "\n"]
+        parts += [f"## {section.title}\n", section.shows + "\n"]
         for e in exps:
             parts += [f"![{name}](figures/{name})\n" for name in drawn.get(e, [])]
         for e in exps:
@@ -89,8 +65,8 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
         if len(c):
             parts += ["Claims:\n", *[f"- {row.claim}: **{row.holds}** ({row.here})" for row in c.itertuples()], ""]
         parts += ["Runs:\n", runs_table(sel, exps), ""]
-    for study, t in held:  # (study module, its table): tba/report/studies.py
-        parts += studies.section(study, t)
+    for s, t in held:  # (study module, its table): tba/report/studies.py
+        parts += study.section(s, t)
     parts += own_tools.section(own)
     parts += ["## Wall-clock time per stage\n",
               "Minutes each stage spent computing, per seed: every stage entry the seed's jobs used, once, with the "

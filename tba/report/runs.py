@@ -15,10 +15,7 @@ import numpy as np
 import pandas as pd
 
 from tba.config import ConfigError
-
-# the extractors each experiment is reported with (the SOM as the paper's baseline)
-REQUIRED = {"fig10_12": ("dnn", "som"), "fig13": ("dnn",), "fig14": ("dnn",), "fig15_16": ("dnn",),
-            "fig17": ("dnn", "som"), "fig18_22": ("dnn",), "fig23": ("dnn",)}
+from tba.experiments import PAPER
 
 
 @dataclass
@@ -67,8 +64,8 @@ def search(client, experiment: str) -> pd.DataFrame:
 def select(df: pd.DataFrame, report) -> Selection:
     """The report's runs; refuses (ConfigError, naming the fix) runs of several commits or
     scales unless told which, and names every (experiment, features, seed) without a run."""
-    known = sorted(REQUIRED)
-    unknown = [e for e in report.experiments if e not in REQUIRED]
+    known = sorted(PAPER)
+    unknown = [e for e in report.experiments if e not in PAPER]
     if unknown:
         raise ConfigError(f"report.experiments: {', '.join(unknown)} not reportable; known: {', '.join(known)}")
     if df.empty:
@@ -101,7 +98,7 @@ def select(df: pd.DataFrame, report) -> Selection:
     seeds = sorted(int(s) for s in (report.seeds if report.seeds is not None else cand.seed.dropna().unique()))
     rows, missing = [], []
     for exp in report.experiments:
-        for feat in REQUIRED[exp]:
+        for feat in PAPER[exp].features:
             for seed in seeds:
                 match = cand[(cand.experiment == exp) & (cand.features == feat) & (cand.seed == seed)]
                 done = match[match.status == "FINISHED"].sort_values("start_time", ascending=False)

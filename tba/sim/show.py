@@ -1,13 +1,16 @@
 """What a babbling data set looks like: a contact sheet of frames and a Rerun recording of a
-few sequences (frames, joints against set-points, contact, the scene in 3-D)."""
+few sequences (frames, joints against set-points, contact, the scene in 3-D), and the scene
+posed at recorded states for any recording that draws it (tba/recording.py writes the file)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 from tba import figures
+from tba.sim.scene import compile_scene
 
 
 def contact_sheet(path: Path, arrays: dict[str, np.ndarray], rows: int, period_s: float, title: str,
@@ -26,7 +29,7 @@ def record(path: Path, cfg, arrays: dict[str, np.ndarray], meta: dict, run_id: s
     angles against their set-points, contact, and the arm, tool and object in 3-D."""
     import rerun as rr
 
-    from tba.recording import close_recording, log_geoms, open_recording, scene_poser
+    from tba.recording import close_recording, log_geoms, open_recording
 
     model, data, pose = scene_poser(cfg)
     names = meta["joint_names"]
@@ -54,3 +57,25 @@ def record(path: Path, cfg, arrays: dict[str, np.ndarray], meta: dict, run_id: s
     finally:
         close_recording(rec)
     return path
+
+
+def scene_poser(cfg):
+    """(model, data, pose) of cfg.tool's scene for drawing recorded states in 3-D:
+    pose(joints (J,), object_pos (3,), object_quat (4,)) sets them and updates the geoms."""
+    model = mujoco.MjModel.from_xml_string(compile_scene(cfg.scene, cfg.tool))
+    data = mujoco.MjData(model)
+    adr = lambda name: int(model.joint(name).qposadr[0])  # noqa: E731
+    fixed = [(adr(j.name), j.fixed) for j in cfg.scene.arm.joints if not j.moving]
+    moving = [adr(j.name) for j in cfg.scene.arm.joints if j.moving]
+    obj = adr("object")
+
+    def pose(joints: np.ndarray, object_pos: np.ndarray, object_quat: np.ndarray) -> None:
+        data.qpos[moving] = joints
+        for a, value in fixed:
+            data.qpos[a] = value
+        data.qpos[obj:obj + 3] = object_pos
+        data.qpos[obj + 3:obj + 7] = object_quat
+        mujoco.mj_kinematics(model, data)
+
+    mujoco.mj_forward(model, data)
+    return model, data, pose

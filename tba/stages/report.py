@@ -22,7 +22,7 @@ from typing import Optional
 import pandas as pd
 
 from tba import artifacts, tracking
-from tba.report import studies
+from tba.report import studies, study
 from tba.report import claims as cl
 from tba.report import figures as rf
 from tba.report import own_tools
@@ -102,8 +102,8 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
         copied.append(name)
     times = rr.stage_times(sel)
     held = studies.held(sel.runs, sel.scale)  # the sweeps' studies the store holds runs of
-    for study, t in held:
-        studies.write_files(study, out, figs, t)
+    for s, t in held:
+        study.write_files(s, out, figs, t)
     own = own_tools.table(sel, nums)  # tools of the user's own, when their runs are in the store
     if not own.empty:
         artifacts.write_text(out / "own_tools.csv", own.to_csv(index=False))

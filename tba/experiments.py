@@ -1,0 +1,60 @@
+"""The experiments, declared once: the paper's figures as the report draws them, section by
+section, and the studies beyond the paper. Each is conf/experiment/NAME.yaml (what it sets) and
+the tag `tba.experiment` of its runs; the report's defaults, its sections, `make reproduce`'s
+jobs (checked by tests/test_reproduce.py) and the tests read this list.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Experiment:
+    name: str
+    features: tuple[str, ...] = ("dnn",)  # the extractors the report needs its runs with (the SOM: the paper's baseline)
+
+
+@dataclass(frozen=True)
+class Section:
+    title: str
+    shows: str  # what the paper's figure shows, for a reader of the report
+    experiments: tuple[Experiment, ...]
+
+
+SECTIONS = (
+    Section("Figs 10-12: feature extraction, SOM vs DNN",
+            "SOM reference vectors (Fig. 10), DNN and SOM reconstructions of held-out images (Fig. 11, here of a "
+            "trained and an unseen tool), and reconstruction error and the moved object's position from the features, "
+            "each beside its trivial baseline (Fig. 12).",
+            (Experiment("fig10_12", ("dnn", "som")),)),
+    Section("Figs 13-14: PB space with all babbling vs contact-only babbling",
+            "PCA of the trained tools' PB (bare hand, I, T), from all babbling sequences (Fig. 13) and from those in "
+            "which hand or tool touched the object (Fig. 14). Silhouette: 1 separated clusters, 0 overlap; the "
+            "shuffled-tools silhouette is its chance level. `residual.before.*` / `.after.*`: the body's error on the "
+            "trained tools' training sequences before PB (PB at zero) and after, split into the share common to a "
+            "tool, to a motion across tools, and the rest (tba/model/decomposition.py); a tool share near its chance "
+            "level gives PB no tool effect to learn.",
+            (Experiment("fig13"), Experiment("fig14"))),
+    Section("Figs 15-16: PB of trained and recognised tools",
+            "PB of every sequence, trained tools fitted and unseen tools (L, J, Y, C) recognised with the weights "
+            "fixed, and the tools' centroids; the paper's variance table beside this project's.",
+            (Experiment("fig15_16"),)),
+    Section("Fig. 17: success against radius",
+            "Share of goals whose object ends within R px of the goal's position, the planner beside its baselines "
+            "(no motion, random shooting with the learned model at 1x and 10x the planner's rollouts, the nearest "
+            "training motion, a simulator oracle, the goal's own motion replayed), DNN and SOM features side by side.",
+            (Experiment("fig17", ("dnn", "som")),)),
+    Section("Figs 18-22: example motions, and from an untrained start",
+            "Goal, predicted and executed frames for each tool (Figs 18-21, from fig17's DNN run), and goals whose "
+            "object starts 4 cm outside every start the training babbling used (Fig. 22).",
+            (Experiment("fig18_22"),)),
+    Section("Fig. 23: generated against training trajectories",
+            "Generated joint trajectories beside their nearest training trajectories and the distribution of that "
+            "distance.",
+            (Experiment("fig23"),)),
+)
+PAPER: dict[str, Experiment] = {e.name: e for s in SECTIONS for e in s.experiments}
+# questions the paper leaves open, each a sweep of its own (sweeps/NAME.yaml) and a study
+# module tba/report/NAME.py that turns its runs into a table and a figure
+STUDIES = ("babble_amount", "forward_model")

@@ -1,0 +1,60 @@
+"""What one of the sweeps' studies writes: a study is a module with EXPERIMENT, TITLE, INTRO
+(what a row holds, for a reader), table(runs, scale), figure(path, table) and summary(table);
+this writes its csv, figure and README section, and is the command each study runs as
+(`python -m tba.report.NAME`). The registry of studies is tba/report/studies.py.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import ModuleType
+
+import pandas as pd
+
+from tba import artifacts
+from tba.report import runs as rr
+from tba.report.text import md_table, store_name
+
+def write_files(study: ModuleType, out: Path, figs: Path, t: pd.DataFrame) -> None:
+    artifacts.write_text(out / f"{study.EXPERIMENT}.csv", t.to_csv(index=False))
+    study.figure(figs / f"{study.EXPERIMENT}.png", t)
+
+
+def section(study: ModuleType, t: pd.DataFrame, level: str = "##") -> list[str]:
+    """The study's part of a README: its title, what a row holds, its figure and summary table."""
+    name = study.EXPERIMENT
+    return [f"{level} {study.TITLE} (sweeps/{name}.yaml)\n", f"{study.INTRO} Per run: `{name}.csv`.\n",
+            f"![{name}.png](figures/{name}.png)\n", md_table(study.summary(t)), ""]
+
+
+def main(argv: list[str] | None, study: ModuleType) -> None:
+    """`python -m tba.report.NAME [--scale paper] [--out reports/NAME] [--experiment tba]`: the
+    study alone, from the store ($MLFLOW_TRACKING_URI, else sqlite:///mlflow.db); says what to
+    run when the store holds none of its runs."""
+    import argparse
+    import os
+
+    import mlflow
+
+    from tba.config import ConfigError
+
+    name = study.EXPERIMENT
+    ap = argparse.ArgumentParser(description=f"{study.TITLE}: the {name} sweep's table, figure and README")
+    ap.add_argument("--scale", default="paper")
+    ap.add_argument("--out", default=f"reports/{name}")
+    ap.add_argument("--experiment", default="tba", help="the MLflow experiment")
+    args = ap.parse_args(argv)
+    uri = os.environ.get("MLFLOW_TRACKING_URI", "sqlite:///mlflow.db")
+    t = study.table(rr.search(mlflow.MlflowClient(uri), args.experiment), args.scale)
+    if t.empty:
+        raise SystemExit(str(ConfigError(f"the store {store_name(uri)} holds no finished {name} run at scale "
+                                         f"{args.scale}: run `tba -m --config-dir sweeps --config-name {name} "
+                                         f"scale={args.scale}` first")))
+    out = Path(args.out)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    write_files(study, out, out / "figures", t)
+    commits = ", ".join(sorted(set(t.commit)))
+    head = [f"# {study.TITLE}\n", f"The `{name}` sweep at scale `{args.scale}`, read from the MLflow store "
+            f"`{store_name(uri)}` alone: {len(t)} runs, commits {commits}.\n"]
+    artifacts.write_text(out / "README.md", "\n".join(head + section(study, t)[1:]))
+    print(f"{name}: {out / 'README.md'} ({len(t)} runs)")
