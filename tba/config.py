@@ -1,10 +1,13 @@
-"""The config schema: every setting's type, default and meaning, in one place.
+"""The config schema: every setting's type, default, meaning, range and cache relevance, in
+one place.
 
 Hydra merges the YAML files of conf/ into these dataclasses, so a misspelt key or a value
 of the wrong type is an error naming the key. Each default is declared once: here, or (for
 fields left MISSING here) in the group option file that describes one choice, such as the
 scene (conf/scene/) or a tool (conf/tool/). Scale and experiment files only override.
-Allowed ranges live in tba/validate.py, which checks the whole config before any work.
+Beside each default, `setting(default, RANGE, key=STAGES | why=REASON)` declares the values a
+number may take (tba/validate.py checks them before any work) and the stages whose cache keys
+hash it, or why none does; each stage's key reads its settings from here (`keyed`).
 
 Seeds: the top-level `seed` drives every stage; `split.seed`, `features.seed` and
 `mtrnn.seed` follow it unless set, so `seed=1,2,3` gives three independent replicates.
@@ -12,6 +15,11 @@ Seeds: the top-level `seed` drives every stage; `split.seed`, `features.seed` an
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+import math
+import re
+import typing
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -27,6 +35,50 @@ CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
 
 class ConfigError(ValueError):
     """A config value that composes but makes no sense (e.g. a negative length)."""
+
+
+# --------------------------------------------------------------------------- declaring a setting
+@dataclass(frozen=True)
+class Range:
+    """The values a number may take (tba/validate.py refuses any other, naming the key)."""
+
+    lo: float = -math.inf  # the least value allowed ...
+    hi: float = math.inf  # ... and the greatest
+    lo_open: bool = False  # lo itself is not allowed
+    hi_open: bool = False  # hi itself is not allowed
+
+    def admits(self, v: float) -> bool:
+        if not math.isfinite(v):
+            return False
+        above = v > self.lo if self.lo_open else v >= self.lo
+        below = v < self.hi if self.hi_open else v <= self.hi
+        return above and below
+
+    def describe(self) -> str:
+        lo = "" if self.lo == -math.inf else f"{'>' if self.lo_open else '>='} {self.lo:g}"
+        hi = "" if self.hi == math.inf else f"{'<' if self.hi_open else '<='} {self.hi:g}"
+        return " and ".join(p for p in (lo, hi) if p) or "finite"
+
+
+ANY = Range()
+POSITIVE = Range(0.0, lo_open=True)
+NON_NEGATIVE = Range(0.0)
+AT_LEAST_1 = Range(1)
+UNIT = Range(0.0, 1.0)  # a brightness or a share
+FRACTION = Range(0.0, 1.0, lo_open=True, hi_open=True)
+
+
+def setting(default=MISSING, range: Optional[Range] = None, *, factory=None, key: str = "",
+            why: Optional[str] = None):
+    """A schema field with what is known of it beside its default: `range`, the values a number
+    (or each number of a list) may take; `key`, the cache keys it enters (space-separated:
+    a stage, or `extractor[.KIND[.OPTIMIZER]]` for the feature extractor of that kind), or
+    `why` it enters none. A field without either takes its enclosing field's (a whole `scene`
+    enters babble's key); tests/test_config.py fails on a setting that has neither."""
+    meta = {"range": range, "key": tuple(key.split()), "why": why}
+    if factory is not None:
+        return field(default_factory=factory, metadata=meta)
+    return field(default=default, metadata=meta)
 
 
 class Select(str, Enum):
@@ -92,23 +144,23 @@ class Motions(str, Enum):
 class Segment:
     """One box of a tool, in the hand frame (metres; x out of the hand, y to its left)."""
 
-    length: float = MISSING  # runs this far from (x, y) in direction `angle`
-    width: float = MISSING  # across the direction of travel
-    x: float = 0.0  # start point, out of the hand
-    y: float = 0.0  # start point, to the hand's left
-    angle: float = 0.0  # degrees, counter-clockwise from the hand's x axis
+    length: float = setting(MISSING, POSITIVE)  # runs this far from (x, y) in direction `angle`
+    width: float = setting(MISSING, POSITIVE)  # across the direction of travel
+    x: float = setting(0.0, ANY)  # start point, out of the hand
+    y: float = setting(0.0, ANY)  # start point, to the hand's left
+    angle: float = setting(0.0, ANY)  # degrees, counter-clockwise from the hand's x axis
 
 
 @dataclass
 class ToolConfig:
     name: str = MISSING  # what runs, tags and figures call it
     segments: list[Segment] = MISSING  # boxes; the bare hand has none
-    thickness: float = 0.03  # vertical extent of every segment (m)
-    height: float = 0.04  # segment centre above the desk (m): below the object's top
-    mass: float = 0.1  # whole tool (kg), spread over segments by volume
+    thickness: float = setting(0.03, POSITIVE)  # vertical extent of every segment (m)
+    height: float = setting(0.04, POSITIVE)  # segment centre above the desk (m): below the object's top
+    mass: float = setting(0.1, POSITIVE)  # whole tool (kg), spread over segments by volume
     # rendered brightness, 0..1: one level for every tool, black against the mid-gray desk
     # (0.4), the bright arm (0.8) and the white object, so that tools differ by shape alone
-    gray: float = 0.0
+    gray: float = setting(0.0, UNIT)
 
 
 # --------------------------------------------------------------------------- scene
@@ -116,64 +168,67 @@ class ToolConfig:
 class JointConfig:
     name: str = MISSING  # the MuJoCo joint's name
     body: str = MISSING  # the arm link the joint moves: upper_arm, forearm or hand
-    axis: list[float] = MISSING  # in that link's frame
-    range: list[float] = MISSING  # [low, high] radians: a human range of motion (assumed)
+    axis: list[float] = setting(MISSING, ANY)  # in that link's frame
+    # [low, high] radians: a human range of motion (assumed)
+    range: list[float] = setting(MISSING, Range(-math.pi, math.pi))
     moving: bool = False  # moving joints are driven by babbling; the rest are held at `fixed`
-    fixed: float = 0.0  # the angle a held joint keeps (rad)
-    kp: float = 400.0  # position-servo stiffness (moving joints only)
-    kv: float = 20.0  # position-servo damping
+    fixed: float = setting(0.0, ANY)  # the angle a held joint keeps (rad)
+    kp: float = setting(400.0, POSITIVE)  # position-servo stiffness (moving joints only)
+    kv: float = setting(20.0, NON_NEGATIVE)  # position-servo damping
 
 
 @dataclass
 class ArmConfig:
-    shoulder: list[float] = MISSING  # world position of the shoulder (m)
-    upper_arm_length: float = MISSING  # (m); the scene file gives adult-human sizes
-    forearm_length: float = MISSING  # (m)
-    hand_length: float = MISSING  # (m)
-    hand_width: float = MISSING  # across the palm (m): the hand is a box hanging from the wrist
-    hand_drop: float = MISSING  # the hand hangs this far below the arm plane to reach the object (m)
-    upper_arm_radius: float = MISSING  # capsule radii (m), seen by the camera only
-    forearm_radius: float = MISSING  # (m)
-    link_mass: list[float] = MISSING  # upper arm, forearm, hand (kg)
-    gray: float = MISSING  # the links' rendered brightness, 0..1
-    hand_gray: float = MISSING  # the hand's
-    damping: float = MISSING  # joint damping (N m s / rad)
-    armature: float = MISSING  # joint armature (kg m^2)
+    shoulder: list[float] = setting(MISSING, ANY)  # world position of the shoulder (m)
+    upper_arm_length: float = setting(MISSING, POSITIVE)  # (m); the scene file gives adult-human sizes
+    forearm_length: float = setting(MISSING, POSITIVE)  # (m)
+    hand_length: float = setting(MISSING, POSITIVE)  # (m)
+    hand_width: float = setting(MISSING, POSITIVE)  # across the palm (m): the hand is a box hanging from the wrist
+    # the hand hangs this far below the arm plane to reach the object (m)
+    hand_drop: float = setting(MISSING, POSITIVE)
+    upper_arm_radius: float = setting(MISSING, POSITIVE)  # capsule radii (m), seen by the camera only
+    forearm_radius: float = setting(MISSING, POSITIVE)  # (m)
+    link_mass: list[float] = setting(MISSING, POSITIVE)  # upper arm, forearm, hand (kg)
+    gray: float = setting(MISSING, UNIT)  # the links' rendered brightness, 0..1
+    hand_gray: float = setting(MISSING, UNIT)  # the hand's
+    damping: float = setting(MISSING, NON_NEGATIVE)  # joint damping (N m s / rad)
+    armature: float = setting(MISSING, NON_NEGATIVE)  # joint armature (kg m^2)
     joints: list[JointConfig] = MISSING  # all seven, from the shoulder out
 
 
 @dataclass
 class CameraConfig:
-    pos: list[float] = MISSING  # world position (m)
-    target: list[float] = MISSING  # the point the optical axis passes through
-    fovy: float = MISSING  # vertical field of view (degrees)
-    width: int = MISSING  # pixels of the image the models see
-    height: int = MISSING  # (paper: 32 x 24)
-    supersample: int = MISSING  # render this many times larger, then area-average down
+    pos: list[float] = setting(MISSING, ANY)  # world position (m)
+    target: list[float] = setting(MISSING, ANY)  # the point the optical axis passes through
+    fovy: float = setting(MISSING, Range(1.0, 170.0))  # vertical field of view (degrees)
+    width: int = setting(MISSING, Range(4, 1024))  # pixels of the image the models see
+    height: int = setting(MISSING, Range(4, 1024))  # (paper: 32 x 24)
+    supersample: int = setting(MISSING, Range(1, 16))  # render this many times larger, then area-average down
 
 
 @dataclass
 class ObjectConfig:
-    pos: list[float] = MISSING  # (x, y) on the desk (m)
-    radius: float = MISSING  # the cylinder's (m)
-    height: float = MISSING  # (m)
-    mass: float = MISSING  # (kg)
-    friction: float = MISSING  # sliding friction with desk, hand and tool
-    gray: float = MISSING  # rendered brightness, 0..1
+    pos: list[float] = setting(MISSING, ANY)  # (x, y) on the desk (m)
+    radius: float = setting(MISSING, POSITIVE)  # the cylinder's (m)
+    height: float = setting(MISSING, POSITIVE)  # (m)
+    mass: float = setting(MISSING, POSITIVE)  # (kg)
+    friction: float = setting(MISSING, POSITIVE)  # sliding friction with desk, hand and tool
+    gray: float = setting(MISSING, UNIT)  # rendered brightness, 0..1
 
 
 @dataclass
 class DeskConfig:
-    center: list[float] = MISSING  # (x, y); the desk's top is at z = 0
-    half_size: list[float] = MISSING  # (x, y) (m)
-    thickness: float = MISSING  # (m)
-    floor_z: float = MISSING  # a floor under the desk catches pushed-off objects
-    gray: float = MISSING  # rendered brightness, 0..1
+    center: list[float] = setting(MISSING, ANY)  # (x, y); the desk's top is at z = 0
+    half_size: list[float] = setting(MISSING, POSITIVE)  # (x, y) (m)
+    thickness: float = setting(MISSING, POSITIVE)  # (m)
+    # a floor under the desk catches pushed-off objects
+    floor_z: float = setting(MISSING, Range(hi=0.0, hi_open=True))
+    gray: float = setting(MISSING, UNIT)  # rendered brightness, 0..1
 
 
 @dataclass
 class PhysicsConfig:
-    timestep: float = MISSING  # (s)
+    timestep: float = setting(MISSING, Range(1e-05, 0.05))  # (s)
     integrator: str = MISSING  # a MuJoCo integrator name
     cone: str = MISSING  # MuJoCo friction cone: pyramidal or elliptic
 
@@ -192,143 +247,167 @@ class SceneConfig:
 # --------------------------------------------------------------------------- babbling
 @dataclass
 class BabbleConfig:
-    sequences_per_pose: int = 75  # paper: 75 per initial pose, per tool
+    sequences_per_pose: int = setting(75, AT_LEAST_1, key="babble")  # paper: 75 per initial pose, per tool
     # one row of moving-joint angles (shoulder_yaw, elbow, wrist_yaw; rad) per initial pose:
     # the paper starts left and right of the object
-    initial_poses: list[list[float]] = field(default_factory=lambda: [[0.0, 1.35, 0.0], [-1.0, 0.9, 0.0]])
-    pose_low: list[float] = field(default_factory=lambda: [-1.2, 0.4, -1.0])  # random poses drawn in [low, high]
-    pose_high: list[float] = field(default_factory=lambda: [0.2, 1.9, 1.0])  # (rad, assumed)
-    random_poses: int = 2  # paper: initial -> pose 2 -> pose 3, two quintic legs
+    initial_poses: list[list[float]] = setting(range=ANY, factory=lambda: [[0.0, 1.35, 0.0], [-1.0, 0.9, 0.0]],
+                                               key="babble")
+    # random poses drawn in [low, high]
+    pose_low: list[float] = setting(range=ANY, factory=lambda: [-1.2, 0.4, -1.0], key="babble")
+    pose_high: list[float] = setting(range=ANY, factory=lambda: [0.2, 1.9, 1.0], key="babble")  # (rad, assumed)
+    # paper: initial -> pose 2 -> pose 3, two quintic legs
+    random_poses: int = setting(2, AT_LEAST_1, key="babble")
     # each sequence's object starts uniformly in scene.object.pos +- this (m; assumed): the
     # trained region, so that tool parts other than the shaft engage the object
-    object_spread: list[float] = field(default_factory=lambda: [0.08, 0.14])
-    samples: int = 30  # paper: 30 samples ...
-    sample_period_s: float = 0.2  # ... every 0.2 s (6 s)
-    control_period_s: float = 0.01  # servo set-point update period (assumed)
-    motions: Motions = Motions.tools  # set by the stages: the body stage babbles its own motions
-    workers: int = 0  # processes; 0 = one per core (speed only: not in the cache key)
-    chunk: int = 5  # sequences per work item (speed only)
-    select: Select = Select.all  # the sequences the MTRNN learns from: all | contact (Fig. 13 vs 14)
+    object_spread: list[float] = setting(range=NON_NEGATIVE, factory=lambda: [0.08, 0.14], key="babble")
+    samples: int = setting(30, Range(2), key="babble")  # paper: 30 samples ...
+    sample_period_s: float = setting(0.2, POSITIVE, key="babble")  # ... every 0.2 s (6 s)
+    control_period_s: float = setting(0.01, POSITIVE, key="babble")  # servo set-point update period (assumed)
+    # set by the stages: the body stage babbles its own motions
+    motions: Motions = setting(Motions.tools, key="babble")
+    workers: int = setting(0, NON_NEGATIVE, why="speed only")  # processes; 0 = one per core
+    chunk: int = setting(5, AT_LEAST_1, why="speed only")  # sequences per work item
+    # the sequences the MTRNN learns from: all | contact (Fig. 13 vs 14)
+    select: Select = setting(Select.all, key="tools")
     # contact: a tool's distinctive part touched the object, or hand or tool moved it this far (px; assumed)
-    select_min_px: float = 4.0
+    select_min_px: float = setting(4.0, NON_NEGATIVE, key="body tools")
 
 
 @dataclass
 class SplitConfig:
     """The one train / held-out split of every babbling data set, shared by all stages."""
 
-    heldout_fraction: float = 0.1  # of each data set's sequences, never trained on by any stage
-    seed: int = II("seed")  # which sequences; follows the top-level seed unless set
+    heldout_fraction: float = setting(0.1, FRACTION)  # of each data set's sequences, never trained on by any stage
+    seed: int = setting(II("seed"), NON_NEGATIVE)  # which sequences; follows the top-level seed unless set
 
 
 # --------------------------------------------------------------------------- features
 @dataclass
 class HFConfig:
-    iterations: int = 50  # HF iterations: the training budget
-    damping: float = 10.0  # initial Levenberg-Marquardt lambda (assumed; Martens 2010 used 45)
-    max_cg: int = 30  # CG iterations per HF step at most (assumed; Martens 2010: 250)
-    cg_eps: float = 5e-4  # Martens' relative-progress tolerance
-    warm_decay: float = 0.95  # CG starts at this times the previous solution
-    precond_exponent: float = 0.75  # M = (diag + lambda) ** exponent
-    backtrack: float = 1.3  # CG iterates saved at ceil(backtrack ** j) for backtracking
-    weight_decay: float = 2e-5  # L2 cost on all parameters (Martens 2010)
-    boost: float = 1.5  # lambda *= boost when rho < 1/4
-    drop: float = 0.6666666666666666  # lambda *= drop when rho > 3/4
-    armijo: float = 1e-2  # sufficient-decrease constant of the line search (Martens & Sutskever 2012)
-    line_search_steps: int = 20  # shrinks tried before a step is rejected
-    line_search_shrink: float = 0.8  # step scale per shrink
-    grad_batch: int = 1000  # images for the gradient (assumed); 0 = the whole training set
-    curv_batch: int = 100  # images for the Gauss-Newton products, drawn from the gradient's (assumed)
-    precond_cases: int = 256  # images for the preconditioner's squared gradients; 0 = no preconditioner
+    iterations: int = setting(50, AT_LEAST_1)  # HF iterations: the training budget
+    damping: float = setting(10.0, POSITIVE)  # initial Levenberg-Marquardt lambda (assumed; Martens 2010 used 45)
+    max_cg: int = setting(30, AT_LEAST_1)  # CG iterations per HF step at most (assumed; Martens 2010: 250)
+    cg_eps: float = setting(5e-4, POSITIVE)  # Martens' relative-progress tolerance
+    warm_decay: float = setting(0.95, UNIT)  # CG starts at this times the previous solution
+    precond_exponent: float = setting(0.75, UNIT)  # M = (diag + lambda) ** exponent
+    # CG iterates saved at ceil(backtrack ** j) for backtracking
+    backtrack: float = setting(1.3, Range(1.0, lo_open=True))
+    weight_decay: float = setting(2e-5, NON_NEGATIVE)  # L2 cost on all parameters (Martens 2010)
+    boost: float = setting(1.5, Range(1.0, lo_open=True))  # lambda *= boost when rho < 1/4
+    drop: float = setting(0.6666666666666666, FRACTION)  # lambda *= drop when rho > 3/4
+    # sufficient-decrease constant of the line search (Martens & Sutskever 2012)
+    armijo: float = setting(1e-2, FRACTION)
+    line_search_steps: int = setting(20, NON_NEGATIVE)  # shrinks tried before a step is rejected
+    line_search_shrink: float = setting(0.8, FRACTION)  # step scale per shrink
+    grad_batch: int = setting(1000, NON_NEGATIVE)  # images for the gradient (assumed); 0 = the whole training set
+    # images for the Gauss-Newton products, drawn from the gradient's (assumed)
+    curv_batch: int = setting(100, AT_LEAST_1)
+    # images for the preconditioner's squared gradients; 0 = no preconditioner
+    precond_cases: int = setting(256, NON_NEGATIVE)
 
 
 @dataclass
 class AdamConfig:
-    epochs: int = 50  # the training budget
-    lr: float = 1e-3  # learning rate
-    batch: int = 128  # images per mini-batch
-    weight_decay: float = 0.0  # L2 penalty (torch.optim.Adam's)
+    epochs: int = setting(50, AT_LEAST_1)  # the training budget
+    lr: float = setting(1e-3, POSITIVE)  # learning rate
+    batch: int = setting(128, AT_LEAST_1)  # images per mini-batch
+    weight_decay: float = setting(0.0, NON_NEGATIVE)  # L2 penalty (torch.optim.Adam's)
 
 
 @dataclass
 class SOMConfig:
-    rows: int = 5  # a 5x5 map gives 25 features, the DNN's width
-    cols: int = 5  # features.n_features must be rows * cols
-    iterations: int = 30  # batch-SOM iterations
-    sigma_start: float = 0.0  # neighbourhood width at the start (map units); 0 = half the larger side
-    sigma_end: float = 0.5  # ... and at the end: the width shrinks geometrically
+    rows: int = setting(5, AT_LEAST_1)  # a 5x5 map gives 25 features, the DNN's width
+    cols: int = setting(5, AT_LEAST_1)  # features.n_features must be rows * cols
+    iterations: int = setting(30, AT_LEAST_1)  # batch-SOM iterations
+    # neighbourhood width at the start (map units); 0 = half the larger side
+    sigma_start: float = setting(0.0, NON_NEGATIVE)
+    sigma_end: float = setting(0.5, POSITIVE)  # ... and at the end: the width shrinks geometrically
 
 
 @dataclass
 class SpatialConfig:
-    keypoints: int = 12  # K: features.n_features must be 2K, an (x, y) per keypoint (assumed)
-    channels: list[int] = field(default_factory=lambda: [16, 16])  # encoder convolutions (assumed)
-    sigma_px: float = 1.3  # the decoder's blob radius, pixels (assumed: the object is 3 px wide)
-    epochs: int = 12  # Adam epochs (paper scale: held-out error below the DNN's in ~2 min on 2 cores)
-    lr: float = 2e-3  # Adam's learning rate (assumed)
-    batch: int = 128  # images per mini-batch (assumed)
+    keypoints: int = setting(12, AT_LEAST_1)  # K: features.n_features must be 2K, an (x, y) per keypoint (assumed)
+    channels: list[int] = setting(range=AT_LEAST_1, factory=lambda: [16, 16])  # encoder convolutions (assumed)
+    # the decoder's blob radius, pixels (assumed: the object is 3 px wide)
+    sigma_px: float = setting(1.3, POSITIVE)
+    # Adam epochs (paper scale: held-out error below the DNN's in ~2 min on 2 cores)
+    epochs: int = setting(12, AT_LEAST_1)
+    lr: float = setting(2e-3, POSITIVE)  # Adam's learning rate (assumed)
+    batch: int = setting(128, AT_LEAST_1)  # images per mini-batch (assumed)
 
 
 @dataclass
 class FeaturesConfig:
-    kind: Kind = MISSING  # set by the group option: features=dnn | features=som | features=spatial
-    tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])  # images the extractor trains on
-    eval_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # evaluated only (unseen)
-    n_features: int = MISSING  # set by the group option: 25 (paper) for dnn and som, 2K for spatial
-    hidden: list[int] = field(default_factory=lambda: [1000, 500, 250])  # DNN encoder widths (assumed)
-    linear_code: bool = True  # DNN: a linear code layer, as in Martens (2010) (false: logistic)
+    # set by the group option: features=dnn | features=som | features=spatial
+    kind: Kind = setting(MISSING, key="extractor")
+    # images the extractor trains on
+    tools: list[str] = setting(factory=lambda: ["bare", "I", "T"], key="extractor")
+    # evaluated only (unseen)
+    eval_tools: list[str] = setting(factory=lambda: ["L", "J", "Y", "C"],
+                                    why="enters the features evaluation's key as those tools' babbling keys")
+    # set by the group option: 25 (paper) for dnn and som, 2K for spatial
+    n_features: int = setting(MISSING, AT_LEAST_1, key="extractor")
+    # DNN encoder widths (assumed)
+    hidden: list[int] = setting(range=AT_LEAST_1, factory=lambda: [1000, 500, 250], key="extractor.dnn")
+    # DNN: a linear code layer, as in Martens (2010) (false: logistic)
+    linear_code: bool = setting(True, key="extractor.dnn")
     # DNN only. Adam by default: at paper scale HF reaches 2.2x Adam's held-out error in the
     # same time (docs/method.md, "Features"); hf is the paper's method, one override away
-    optimizer: Optimizer = Optimizer.adam
-    init: Init = Init.sparse  # DNN only
-    time_budget_s: float = 0.0  # also stop after this many seconds (machine-dependent); 0 = no limit
-    eval_every: int = 1  # held-out error every this many iterations (learning curve)
-    seed: int = II("seed")  # initial weights and mini-batches; follows the top-level seed unless set
-    hf: HFConfig = field(default_factory=HFConfig)
-    adam: AdamConfig = field(default_factory=AdamConfig)
-    som: SOMConfig = field(default_factory=SOMConfig)
-    spatial: SpatialConfig = field(default_factory=SpatialConfig)
-    record_sequences: int = 2  # held-out sequences per tool shown in the .rrd
+    optimizer: Optimizer = setting(Optimizer.adam, key="extractor.dnn")
+    init: Init = setting(Init.sparse, key="extractor.dnn")  # DNN only
+    # also stop after this many seconds (machine-dependent); 0 = no limit
+    time_budget_s: float = setting(0.0, NON_NEGATIVE, key="extractor.dnn extractor.spatial")
+    # held-out error every this many iterations (learning curve)
+    eval_every: int = setting(1, AT_LEAST_1, key="extractor.dnn extractor.spatial")
+    # initial weights and mini-batches; follows the top-level seed unless set
+    seed: int = setting(II("seed"), NON_NEGATIVE, key="extractor")
+    hf: HFConfig = setting(factory=HFConfig, key="extractor.dnn.hf")
+    adam: AdamConfig = setting(factory=AdamConfig, key="extractor.dnn.adam")
+    som: SOMConfig = setting(factory=SOMConfig, key="extractor.som")
+    spatial: SpatialConfig = setting(factory=SpatialConfig, key="extractor.spatial")
+    # held-out sequences per tool shown in the .rrd
+    record_sequences: int = setting(2, NON_NEGATIVE, why="recording only")
 
 
 # --------------------------------------------------------------------------- MTRNN
 @dataclass
 class MTRNNConfig:
     # IO size is derived: the feature count plus the moving joints (25 + 3 = 28, paper)
-    fast: int = 60  # fast-context neurons Cf (assumed: 28 + 60 + 10 = the paper's 98)
-    slow: int = 10  # slow-context neurons Cs (assumed)
-    pb: int = 5  # parametric-bias nodes (paper)
+    # fast-context neurons Cf (assumed: 28 + 60 + 10 = the paper's 98)
+    fast: int = setting(60, AT_LEAST_1, key="body")
+    slow: int = setting(10, AT_LEAST_1, key="body")  # slow-context neurons Cs (assumed)
+    pb: int = setting(5, AT_LEAST_1, key="body")  # parametric-bias nodes (paper)
     # time constants in steps (assumed: the paper's are lost). IO and Cf at 1 follow the input
     # within a step: at 2 and 5 (`mtrnn=paper`) the forward model's held-out feature error was
     # 0.0115 against 0.0077 (mean training sequence 0.0134; 5,000 epochs, docs/method.md)
-    tau_io: float = 1.0
-    tau_fast: float = 1.0  # (assumed, as above)
-    tau_slow: float = 70.0  # (assumed)
+    tau_io: float = setting(1.0, AT_LEAST_1, key="body")
+    tau_fast: float = setting(1.0, AT_LEAST_1, key="body")  # (assumed, as above)
+    tau_slow: float = setting(70.0, AT_LEAST_1, key="body")  # (assumed)
     # the slow context starts at zero in every sequence (EIPL's initial state) instead of at a
     # learnt per-sequence Cs(0) (the paper's): whatever Cs(0) a phase passes or fits is ignored,
     # so the motion's outcome cannot be stored there (docs/method.md, "A planted push")
-    zero_cs0: bool = False
+    zero_cs0: bool = setting(False, key="body")
     # the slow context starts at u_s(0) = E x(0), a learnt linear encoder of the first frame (its
     # features and joints), in place of a per-sequence Cs(0): as zero_cs0, nothing per sequence can
     # store how the motion went, but the start state still sets the context (E is a body weight,
     # frozen with W, b for PB); issue 36's recipe 4, beyond the paper
-    cs0_encoder: bool = False
+    cs0_encoder: bool = setting(False, key="body")
     # the feature units predict their change, x_f(t) + sigma(u_f(t)) - 1/2, not their value
     # (beyond the paper: an untrained forward model then predicts that nothing moves)
-    residual: bool = False
+    residual: bool = setting(False, key="body")
     # training feedback rate a of the joint units (0 <= a < 1, assumed), and of every IO unit
     # when feedback_features is null (the paper's training, `mtrnn=paper`); generation is closed loop
-    feedback: float = 0.5
+    feedback: float = setting(0.5, Range(0.0, 1.0, hi_open=True), key="body tools")
     # training feedback rate of the feature units: 1 trains them closed loop, as the model is
     # used (planning predicts images it never sees); null: mtrnn.feedback (the paper)
-    feedback_features: Optional[float] = 1.0
+    feedback_features: Optional[float] = setting(1.0, UNIT, key="body tools")
     # loss weight of each joint unit against a feature unit's 1: the 3 joints, which are what
     # gets executed, count as much as the 25 features together (paper: 1)
-    joint_weight: float = 8.0
+    joint_weight: float = setting(8.0, POSITIVE, key="body tools")
     # Gaussian noise of this standard deviation added to the body's training inputs (features and
     # normalised joints), the targets kept clean: the Ogata lab's EIPL recipe (0.1, with full
     # teacher forcing, mtrnn.feedback=0 and mtrnn.feedback_features=0), beyond the paper's training
-    input_noise: float = 0.0
+    input_noise: float = setting(0.0, NON_NEGATIVE, key="body")
     # weight of the object's predicted position in the training loss of the body and of PB
     # (phase 2), beyond the paper: loss + object_weight * mean (y_f(t) - teacher_f(t+1)) A, squared,
     # A the least-squares linear map from the features to the object's position (pixels over
@@ -336,58 +415,69 @@ class MTRNNConfig:
     # the object's two coordinates as much as the features' mean error. A spatial autoencoder
     # holds the object in one keypoint, which A picks out; the DNN spreads it over every unit
     # (0: off, the paper)
-    object_weight: float = 0.0
+    object_weight: float = setting(0.0, NON_NEGATIVE, key="body")
     # L2 prior on the trained Cs(0) potentials (loss + cs0_penalty * mean Cs(0)^2): keeps Cs(0)
     # from storing each sequence's outcome, so the features must follow the joints (paper: 0)
-    cs0_penalty: float = 0.0
+    cs0_penalty: float = setting(0.0, NON_NEGATIVE, key="body")
     # body model selection: this share of the body's training sequences is set aside, never
     # trained on, and the weights kept are those whose forward-model error on it is lowest,
     # scored every select_every epochs (0: no selection, the last epoch's weights; paper)
-    validation_fraction: float = 0.1
-    select_every: int = 500  # epochs between the selection scores (0: no selection)
-    select_recognition_epochs: int = 200  # recognition of the set-aside motions' Cs(0) at each selection score
-    lr: float = 3e-3  # Adam, body weights and Cs(0) (paper training, `mtrnn=paper`: 1e-3, assumed)
-    pb_lr: float = 1e-2  # Adam, PB values and weights, and recognition
-    body_epochs: int = 3000  # BPTT updates, body phase: full-batch epochs, or mini-batches of body_batch
+    validation_fraction: float = setting(0.1, Range(0.0, 1.0, hi_open=True), key="body")
+    # epochs between the selection scores (0: no selection)
+    select_every: int = setting(500, NON_NEGATIVE, key="body")
+    # recognition of the set-aside motions' Cs(0) at each selection score
+    select_recognition_epochs: int = setting(200, AT_LEAST_1, key="body")
+    # Adam, body weights and Cs(0) (paper training, `mtrnn=paper`: 1e-3, assumed)
+    lr: float = setting(3e-3, POSITIVE, key="body tools")
+    pb_lr: float = setting(1e-2, POSITIVE, key="body tools")  # Adam, PB values and weights, and recognition
+    # BPTT updates, body phase: full-batch epochs, or mini-batches of body_batch
+    body_epochs: int = setting(3000, AT_LEAST_1, key="body")
     # sequences per body update; 0: every training sequence (full batch, the paper's). A fixed
     # batch makes an update cost the same however much babbling there is (mtrnn.body_sequences)
-    body_batch: int = 0
-    pb_epochs: int = 2000  # tools phase
-    recognition_epochs: int = 1000  # recognition of Cs(0) / PB with every weight fixed
-    prefix_steps: int = 5  # held-out scores: recognise from this many steps, predict the rest closed loop
-    tools_cs0: ToolsCs0 = ToolsCs0.shared  # where a tool sequence's Cs(0) comes from
+    body_batch: int = setting(0, NON_NEGATIVE, key="body")
+    pb_epochs: int = setting(2000, AT_LEAST_1, key="tools")  # tools phase
+    # recognition of Cs(0) / PB with every weight fixed
+    recognition_epochs: int = setting(1000, AT_LEAST_1, key="body tools")
+    # held-out scores: recognise from this many steps, predict the rest closed loop
+    prefix_steps: int = setting(5, AT_LEAST_1, key="body tools")
+    tools_cs0: ToolsCs0 = setting(ToolsCs0.shared, key="tools")  # where a tool sequence's Cs(0) comes from
     # the body's weights in the tools phase: frozen (the paper), or tuned on the tools'
     # sequences at mtrnn.lr beside PB (measures what PB alone on a frozen body cannot carry)
-    tools_body: ToolsBody = ToolsBody.frozen
+    tools_body: ToolsBody = setting(ToolsBody.frozen, key="tools")
     # what one PB vector belongs to in phase 2: each training sequence (the paper), or each
     # trained tool (beyond the paper: per-sequence PB also stores how each motion went, which
     # a planner then moves; recognition in phase 3 stays per sequence either way)
-    pb_per: ToolsPb = ToolsPb.sequence
+    pb_per: ToolsPb = setting(ToolsPb.sequence, key="tools")
     # the body learns from its own bare-hand babbling (own), so that PB is fitted on motions it
     # never trained on for every tool, the bare hand included; or from the tools' bare-hand set (shared)
-    body_motions: BodyMotions = BodyMotions.own
+    body_motions: BodyMotions = setting(BodyMotions.own, key="body")
     # which of its bare-hand sequences the body learns from: all of them, so that the paper's
     # Fig. 13 / 14 contrast (babble.select) changes only what PB is fitted on and both
     # conditions share one body; contact: the body learns from the purposeful ones too
-    body_select: Select = Select.all
+    body_select: Select = setting(Select.all, why="enters the body's key in place of babble.select")
     # how many bare-hand sequences the body babbles and learns from (body_motions=own), shared
     # evenly among the initial poses; null: babble.sequences_per_pose per pose (paper: 150)
-    body_sequences: Optional[int] = None
-    pb_tools: list[str] = field(default_factory=lambda: ["bare", "I", "T"])  # trained PB (paper)
-    recognize_tools: list[str] = field(default_factory=lambda: ["L", "J", "Y", "C"])  # PB by recognition
-    seed: int = II("seed")  # initial weights; follows the top-level seed unless set
-    record_sequences: int = 2  # sequences shown in the .rrd
+    body_sequences: Optional[int] = setting(None, AT_LEAST_1,
+                                            why="enters the body's key through its bare-hand babbling's key")
+    pb_tools: list[str] = setting(factory=lambda: ["bare", "I", "T"], key="tools")  # trained PB (paper)
+    recognize_tools: list[str] = setting(factory=lambda: ["L", "J", "Y", "C"], key="tools")  # PB by recognition
+    # initial weights; follows the top-level seed unless set
+    seed: int = setting(II("seed"), NON_NEGATIVE, key="body tools")
+    record_sequences: int = setting(2, NON_NEGATIVE, why="recording only")  # sequences shown in the .rrd
 
 
 # --------------------------------------------------------------------------- tracking
 @dataclass
 class TrackingConfig:
     # MLflow store; conf/config.yaml makes $MLFLOW_TRACKING_URI win over this default
-    uri: str = "sqlite:///mlflow.db"
-    experiment: str = "tba"  # the MLflow experiment every run goes to
-    artifact_location: Optional[str] = None  # None: beside the SQLite file (mlartifacts/)
-    contact_sheet_sequences: int = 8  # rows of the babbling PNG contact sheet
-    record_sequences: int = 4  # babbling sequences shown in full (images, joints, 3-D) in the .rrd
+    uri: str = setting("sqlite:///mlflow.db", why="where runs are logged")
+    experiment: str = setting("tba", why="where runs are logged")  # the MLflow experiment every run goes to
+    # None: beside the SQLite file (mlartifacts/)
+    artifact_location: Optional[str] = setting(None, why="where runs are logged")
+    # rows of the babbling PNG contact sheet
+    contact_sheet_sequences: int = setting(8, AT_LEAST_1, why="figure only")
+    # babbling sequences shown in full (images, joints, 3-D) in the .rrd
+    record_sequences: int = setting(4, NON_NEGATIVE, why="recording only")
 
 
 @dataclass
@@ -407,7 +497,8 @@ class ReportConfig:
 
 @dataclass
 class PathsConfig:
-    cache: str = "cache"  # stage results, one folder per stage and cache key ($TBA_CACHE_DIR wins)
+    # stage results, one folder per stage and cache key ($TBA_CACHE_DIR wins)
+    cache: str = setting("cache", why="where entries are stored")
 
 
 # --------------------------------------------------------------------------- planning and evaluation
@@ -420,29 +511,30 @@ class PlanConfig:
     # the default because it won on goals of another seed (2000003; bare, T, L, 50 each; within
     # 2 / 4 px): cs0 21 % / 47 %, motion 11 % / 40 %
     space: PlanSpace = PlanSpace.cs0
-    candidates: int = 64  # motion: candidate motions per CEM iteration, per goal
-    cem_iterations: int = 4  # motion: CEM iterations (the first is random shooting)
-    elite: int = 8  # motion: the best candidates the next iteration's Gaussian is fitted to
+    candidates: int = setting(64, AT_LEAST_1)  # motion: candidate motions per CEM iteration, per goal
+    cem_iterations: int = setting(4, AT_LEAST_1)  # motion: CEM iterations (the first is random shooting)
+    elite: int = setting(8, AT_LEAST_1)  # motion: the best candidates the next iteration's Gaussian is fitted to
 
     # cs0 planner: Adam steps per goal, few on purpose. Tuned on goals of another seed (2000003): more
     # steps fit the model's prediction ever better and the executed outcome worse (300: success
     # within 4 px 0.35 for T, L, bare together, 25: 0.42), the model being the weak link
-    iterations: int = 25
-    lr: float = 0.05  # Adam learning rate on Cs(0) and PB (assumed)
-    restarts: int = 4  # starting points per goal, the best kept (assumed; GLean-style)
+    iterations: int = setting(25, NON_NEGATIVE)
+    lr: float = setting(0.05, POSITIVE)  # Adam learning rate on Cs(0) and PB (assumed)
+    restarts: int = setting(4, AT_LEAST_1)  # starting points per goal, the best kept (assumed; GLean-style)
     optimise: list[str] = field(default_factory=lambda: ["cs0", "pb"])  # what BPTT changes: cs0 and/or pb
-    loss_steps: int = 1  # the last this many predicted frames must match the goal (1: the final one)
+    # the last this many predicted frames must match the goal (1: the final one)
+    loss_steps: int = setting(1, AT_LEAST_1)
     # weight of the prior that keeps Cs(0) and PB near the values training produced (a squared
     # z-score per dimension, tba/model/plan.py); 0: free search (the paper). Tuned on goals of
     # another seed (2000003; bare, T, L, 50 each), the paper's planner within 2 / 4 px: 0 14 % /
     # 45 %, 0.1 21 % / 47 %, 1 18 % / 39 %
-    prior: float = 0.1
-    batch: int = 100  # goals planned at once (one batch of batch x restarts rollouts)
+    prior: float = setting(0.1, NON_NEGATIVE)
+    batch: int = setting(100, AT_LEAST_1)  # goals planned at once (one batch of batch x restarts rollouts)
     # method `replan`: after every replan_every samples of the motion are executed, the camera
     # frames and joints seen so far re-fit Cs(0) and PB (replan_iterations Adam steps) and the
     # rest of the motion is planned again; replan_every >= babble.samples - 1: one plan, no re-planning
-    replan_every: int = 5  # samples executed between two looks (assumed)
-    replan_iterations: int = 25  # Adam steps per look (the planner's own count, assumed)
+    replan_every: int = setting(5, AT_LEAST_1)  # samples executed between two looks (assumed)
+    replan_iterations: int = setting(25, NON_NEGATIVE)  # Adam steps per look (the planner's own count, assumed)
 
 
 @dataclass
@@ -452,50 +544,58 @@ class EvalConfig:
     # babbling seed of the goal episodes; must differ from `seed`. By default 1,000,003 + seed,
     # so each replicate scores its own goal set and the intervals over seeds include goal
     # sampling; set it to score every seed on one goal set
-    goal_seed: int = II("tba_goal_seed:${seed}")
-    goals_per_tool: int = 20  # goals per evaluated tool (paper scale: 100)
-    min_displacement_px: float = 2.0  # an episode is a goal when its object moved at least this far
+    goal_seed: int = setting(II("tba_goal_seed:${seed}"), NON_NEGATIVE, key="generate")
+    goals_per_tool: int = setting(20, AT_LEAST_1, key="generate")  # goals per evaluated tool (paper scale: 100)
+    # an episode is a goal when its object moved at least this far
+    min_displacement_px: float = setting(2.0, NON_NEGATIVE, key="generate")
     # ... and its object starts and ends at least this many px inside the visible area (the
     # paper scores goals "in the visible area"): null, the object's radius in px (1.45 in the
     # default scene); 0, its centre inside the frame; negative, every goal kept, in view or not
     # (the rule before views were checked)
-    visible_margin_px: Optional[float] = None
+    visible_margin_px: Optional[float] = setting(None, ANY, key="generate")
     # ... and at least this share of the object's silhouette is seen in the goal image, not
     # hidden under the arm or a tool (segmentation render of the last sample; 0: not checked)
-    min_seen_fraction: float = 0.5
+    min_seen_fraction: float = setting(0.5, UNIT, key="generate")
     # metres added to every goal's object start: the paper's Fig. 22 tests untrained positions,
     # at least 3 cm outside the trained region (babble.object_spread around scene.object.pos)
-    object_offset: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    object_offset: list[float] = setting(range=Range(-1.0, 1.0), factory=lambda: [0.0, 0.0], key="generate")
     # half-widths (m) of the goals' object starts around scene.object.pos + object_offset;
     # null: the training babbling's (babble.object_spread). [0, 0] with an offset: one untrained place
-    object_spread: Optional[list[float]] = None
+    object_spread: Optional[list[float]] = setting(None, NON_NEGATIVE, key="generate")
     # initial poses of the goal episodes (rows of moving-joint angles, rad); empty: babble.initial_poses
-    initial_poses: list[list[float]] = field(default_factory=list)
-    tools: list[str] = field(default_factory=lambda: ["bare", "I", "T", "L", "J", "Y", "C"])  # evaluated tools
+    initial_poses: list[list[float]] = setting(range=Range(-math.pi, math.pi), factory=list, key="generate")
+    # evaluated tools
+    tools: list[str] = setting(factory=lambda: ["bare", "I", "T", "L", "J", "Y", "C"], key="generate")
     # success radii (px) of the success-vs-radius curves; metrics spell them r0.5, r1, r1.5, ...
-    radii: list[float] = field(default_factory=lambda: [0.5 * k for k in range(1, 17)])
-    headline_radii: list[float] = field(default_factory=lambda: [2.0, 4.0])  # the table's and the paired tests'
+    radii: list[float] = setting(range=POSITIVE, factory=lambda: [0.5 * k for k in range(1, 17)], key="evaluate")
+    # the table's and the paired tests'
+    headline_radii: list[float] = setting(range=POSITIVE, factory=lambda: [2.0, 4.0], key="evaluate")
     # the methods each goal is attempted with (tba/evaluation/methods/, one module each; or
     # package.module:ATTRIBUTE for one of your own): plan (plan.space's planner, compared with
     # every other), paper and motion (the two planners by name), shoot / shoot<N>x (random
     # shooting at N times the planner's rollout-steps), nearest, none, replay, oracle, outcome_gp
     # (planning through a GP outcome model, beyond the paper), outcome, outcome_px
-    methods: list[str] = field(default_factory=lambda: ["plan", "none", "shoot", "shoot10x", "nearest", "oracle",
-                                                        "replay", "outcome_gp"])
+    methods: list[str] = setting(factory=lambda: ["plan", "none", "shoot", "shoot10x", "nearest", "oracle",
+                                                        "replay", "outcome_gp"], key="generate")
     # methods besides plan compared, paired, with every other method of the run
     # (eval.compare_<method>.<other>.<tool>.r<R>.*), e.g. [outcome_gp]
-    compare_also: list[str] = field(default_factory=list)
-    oracle_candidates: int = 16  # simulator oracle: babbling-style motions tried in the simulator per goal
-    oracle_goals_per_tool: int = 5  # ... on this many goals of each tool (the first ones)
-    outcome_candidates: int = 256  # methods outcome, outcome_px: babbling-style motions per goal (assumed)
-    outcome_trees: int = 300  # ... and the trees of their outcome model (tba/model/outcome.py; assumed)
+    compare_also: list[str] = setting(factory=list, key="evaluate")
+    # simulator oracle: babbling-style motions tried in the simulator per goal
+    oracle_candidates: int = setting(16, NON_NEGATIVE, key="generate")
+    # ... on this many goals of each tool (the first ones)
+    oracle_goals_per_tool: int = setting(5, NON_NEGATIVE, key="generate")
+    # methods outcome, outcome_px: babbling-style motions per goal (assumed)
+    outcome_candidates: int = setting(256, AT_LEAST_1, key="generate")
+    # ... and the trees of their outcome model (tba/model/outcome.py; assumed)
+    outcome_trees: int = setting(300, AT_LEAST_1, key="generate")
     # methods outcome_gp, outcome_gp_pb: babbling-style motions per goal scored through the GP
     # outcome model (tba/model/outcome_gp.py; assumed: the density probe's count)
-    gp_candidates: int = 512
+    gp_candidates: int = setting(512, AT_LEAST_1, key="generate")
     # ... and the weight of the GP's posterior variance in a candidate's score: 1, the expected
     # squared miss under the posterior (chosen a priori; seed 1's goals: 0.3-3 alike, 0 far worse)
-    gp_std_weight: float = 1.0
-    example_goals: int = 3  # goals per tool in the filmstrips, the trajectory figure and the recording
+    gp_std_weight: float = setting(1.0, NON_NEGATIVE, key="generate")
+    # goals per tool in the filmstrips, the trajectory figure and the recording
+    example_goals: int = setting(3, NON_NEGATIVE, key="evaluate")
 
 
 # the pipeline's stages in order (tba/stages/NAME.py; what each consumes: tba/stages/graph.py)
@@ -504,44 +604,26 @@ STAGES = ("babble", "features", "body", "tools", "generate", "evaluate", "report
 
 @dataclass
 class Config:
-    stage: str = "babble"  # one of STAGES, the one to run; it runs or reuses what it needs upstream
+    # one of STAGES, the one to run; it runs or reuses what it needs upstream
+    stage: str = setting("babble", why="which stage runs, not what it computes")
     # set by an experiment file (conf/experiment/): runs are tagged tba.experiment with it, so a
     # report selects a figure's runs by name
-    experiment_name: Optional[str] = None
-    goal_image: Optional[str] = None  # stage=generate: plan for this image file instead of the goal sets
-    seed: int = 0  # drives babbling, the split, the features and the MTRNN
-    tool: ToolConfig = field(default_factory=ToolConfig)
-    scene: SceneConfig = field(default_factory=SceneConfig)
+    experiment_name: Optional[str] = setting(None, why="a tag on the runs")
+    # stage=generate: plan for this image file instead of the goal sets
+    goal_image: Optional[str] = setting(None, why="enters generate's goal-image key as the image's digest")
+    seed: int = setting(0, NON_NEGATIVE, key="babble")  # drives babbling, the split, the features and the MTRNN
+    tool: ToolConfig = setting(factory=ToolConfig, key="babble")
+    scene: SceneConfig = setting(factory=SceneConfig, key="babble")
     babble: BabbleConfig = field(default_factory=BabbleConfig)
-    split: SplitConfig = field(default_factory=SplitConfig)
+    split: SplitConfig = setting(factory=SplitConfig, key="extractor body tools")
     features: FeaturesConfig = field(default_factory=FeaturesConfig)
     mtrnn: MTRNNConfig = field(default_factory=MTRNNConfig)
-    plan: PlanConfig = field(default_factory=PlanConfig)
+    plan: PlanConfig = setting(factory=PlanConfig, key="generate")
     eval: EvalConfig = field(default_factory=EvalConfig)
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
-    report: ReportConfig = field(default_factory=ReportConfig)
+    report: ReportConfig = setting(factory=ReportConfig, why="the report reads MLflow, not the cache")
     paths: PathsConfig = field(default_factory=PathsConfig)
 
-
-# The settings that enter no stage's cache key, and why (a test fails when a setting enters no
-# key and is not named here). Every other setting is in some stage's KEY (tba/stages/*.py).
-KEYLESS = {
-    "stage": "which stage runs, not what it computes",
-    "experiment_name": "a tag on the runs",
-    "goal_image": "enters generate's goal-image key as the image's digest",
-    "babble.workers": "speed only", "babble.chunk": "speed only",
-    "features.eval_tools": "enters the features evaluation's key as those tools' babbling keys",
-    "mtrnn.body_select": "enters the body's key in place of babble.select",
-    "mtrnn.body_sequences": "enters the body's key through its bare-hand babbling's key",
-    # a recording is an output of the run that computed an entry: a cache hit shows that one
-    "features.record_sequences": "recording only", "mtrnn.record_sequences": "recording only",
-    "tracking.record_sequences": "recording only", "tracking.contact_sheet_sequences": "figure only",
-    "tracking.uri": "where runs are logged", "tracking.experiment": "where runs are logged",
-    "tracking.artifact_location": "where runs are logged", "paths.cache": "where entries are stored",
-    "report.name": "the report reads MLflow, not the cache", "report.root": "(report)", "report.experiments": "(report)",
-    "report.seeds": "(report)", "report.commit": "(report)", "report.allow_mixed_commits": "(report)",
-    "report.scale": "(report)", "report.note": "(report)",
-}
 
 GOAL_SEED_BASE = 1_000_003
 # before any config is composed or unpickled (worker processes import this module for its enums)
@@ -555,6 +637,51 @@ def register_configs() -> None:
 def to_container(cfg: DictConfig) -> dict:
     """Plain dict of `cfg`, interpolations resolved and enums as their names."""
     return OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True, enum_to_str=True)
+
+
+def _value_type(hint):
+    """The type a field holds, Optional and lists unwrapped: list[Segment] -> Segment."""
+    if typing.get_origin(hint) is typing.Union:
+        hint = next(a for a in typing.get_args(hint) if a is not type(None))
+    while typing.get_origin(hint) is list:
+        hint = typing.get_args(hint)[0]
+    return hint
+
+
+@functools.lru_cache(maxsize=None)
+def declarations() -> dict[str, dict]:
+    """Every field of the schema by dotted path (list items unnumbered: tool.segments.length):
+    its range, the value type, its own cache-key tags (`own_key`) and the key tags and reason
+    in force for it (`key`, `why`: its own, else its enclosing field's)."""
+    out: dict[str, dict] = {}
+
+    def walk(cls, prefix: str, outer: dict) -> None:
+        hints = typing.get_type_hints(cls)
+        for f in dataclasses.fields(cls):
+            own_key, why = f.metadata.get("key", ()), f.metadata.get("why")
+            declared = bool(own_key or why)
+            d = {"range": f.metadata.get("range"), "type": _value_type(hints[f.name]), "own_key": own_key,
+                 "key": own_key if declared else outer["key"], "why": why if declared else outer["why"]}
+            out[prefix + f.name] = d
+            if dataclasses.is_dataclass(d["type"]):
+                walk(d["type"], f"{prefix}{f.name}.", d)
+
+    walk(Config, "", {"key": (), "why": None})
+    return out
+
+
+def keyed(stage: str) -> list[str]:
+    """The settings whose values `stage`'s cache key hashes, as select() takes them: every field
+    declaring a tag that is `stage` or a prefix of it (`extractor` and `extractor.dnn` for
+    `extractor.dnn.adam`), a whole subtree where the subtree's field declares it."""
+    return [path for path, d in declarations().items()
+            if any(stage == tag or stage.startswith(tag + ".") for tag in d["own_key"])]
+
+
+def range_of(key: str) -> Optional[Range]:
+    """The declared range of a dotted config key, list indices allowed (tool.segments.1.width)."""
+    d = declarations().get(re.sub(r"\.\d+", "", key))
+    return None if d is None else d["range"]
 
 
 def select(cfg: DictConfig, paths: list[str]) -> dict:

@@ -2,122 +2,21 @@
 with a message naming its key and what is allowed.
 
 Two kinds of checks:
-- RANGES: the allowed range of every number in the config, by dotted key (`*` matches any
-  list index). A test makes sure every numeric setting has a rule here.
+- ranges: every number in the config within the range its schema field declares
+  (tba/config.py, `setting(default, range)`); a test makes sure every number has one.
 - checks that relate several values (a SOM's size and the feature count, a tool that must
   fit the scene, stage names, the tracking store), below.
 """
 
 from __future__ import annotations
 
-import fnmatch
 import functools
-import math
 import re
-from dataclasses import dataclass
 from typing import Iterator
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
-from tba.config import STAGES, ConfigError, Kind, to_container
-
-
-@dataclass(frozen=True)
-class Range:
-    lo: float = -math.inf
-    hi: float = math.inf
-    lo_open: bool = False  # lo itself is not allowed
-    hi_open: bool = False
-
-    def admits(self, v: float) -> bool:
-        if not math.isfinite(v):
-            return False
-        above = v > self.lo if self.lo_open else v >= self.lo
-        below = v < self.hi if self.hi_open else v <= self.hi
-        return above and below
-
-    def describe(self) -> str:
-        lo = "" if self.lo == -math.inf else f"{'>' if self.lo_open else '>='} {self.lo:g}"
-        hi = "" if self.hi == math.inf else f"{'<' if self.hi_open else '<='} {self.hi:g}"
-        return " and ".join(p for p in (lo, hi) if p) or "finite"
-
-
-ANY = Range()
-POSITIVE = Range(0.0, lo_open=True)
-NON_NEGATIVE = Range(0.0)
-AT_LEAST_1 = Range(1)
-UNIT = Range(0.0, 1.0)  # a brightness or a share
-FRACTION = Range(0.0, 1.0, lo_open=True, hi_open=True)
-
-RANGES: dict[str, Range] = {
-    "seed": NON_NEGATIVE,
-    # tool
-    "tool.segments.*.length": POSITIVE, "tool.segments.*.width": POSITIVE,
-    "tool.segments.*.x": ANY, "tool.segments.*.y": ANY, "tool.segments.*.angle": ANY,
-    "tool.thickness": POSITIVE, "tool.height": POSITIVE, "tool.mass": POSITIVE, "tool.gray": UNIT,
-    # scene
-    "scene.arm.shoulder.*": ANY, "scene.arm.upper_arm_length": POSITIVE, "scene.arm.forearm_length": POSITIVE,
-    "scene.arm.hand_length": POSITIVE, "scene.arm.hand_drop": POSITIVE, "scene.arm.hand_width": POSITIVE, "scene.arm.gray": UNIT, "scene.arm.hand_gray": UNIT, "scene.arm.upper_arm_radius": POSITIVE,
-    "scene.arm.forearm_radius": POSITIVE, "scene.arm.link_mass.*": POSITIVE, "scene.arm.damping": NON_NEGATIVE,
-    "scene.arm.armature": NON_NEGATIVE,
-    "scene.arm.joints.*.axis.*": ANY, "scene.arm.joints.*.range.*": Range(-math.pi, math.pi),
-    "scene.arm.joints.*.fixed": ANY, "scene.arm.joints.*.kp": POSITIVE, "scene.arm.joints.*.kv": NON_NEGATIVE,
-    "scene.camera.pos.*": ANY, "scene.camera.target.*": ANY, "scene.camera.fovy": Range(1.0, 170.0),
-    "scene.camera.width": Range(4, 1024), "scene.camera.height": Range(4, 1024),
-    "scene.camera.supersample": Range(1, 16),
-    "scene.object.pos.*": ANY, "scene.object.radius": POSITIVE, "scene.object.height": POSITIVE,
-    "scene.object.mass": POSITIVE, "scene.object.friction": POSITIVE, "scene.object.gray": UNIT,
-    "scene.desk.center.*": ANY, "scene.desk.half_size.*": POSITIVE, "scene.desk.thickness": POSITIVE,
-    "scene.desk.floor_z": Range(hi=0.0, hi_open=True), "scene.desk.gray": UNIT,
-    "scene.physics.timestep": Range(1e-5, 0.05),
-    # babbling
-    "babble.sequences_per_pose": AT_LEAST_1, "babble.initial_poses.*.*": ANY, "babble.pose_low.*": ANY,
-    "babble.pose_high.*": ANY, "babble.random_poses": AT_LEAST_1, "babble.samples": Range(2),
-    "babble.sample_period_s": POSITIVE, "babble.control_period_s": POSITIVE, "babble.workers": NON_NEGATIVE,
-    "babble.chunk": AT_LEAST_1, "babble.object_spread.*": NON_NEGATIVE, "babble.select_min_px": NON_NEGATIVE,
-    "split.heldout_fraction": FRACTION, "split.seed": NON_NEGATIVE,
-    # features
-    "features.n_features": AT_LEAST_1, "features.hidden.*": AT_LEAST_1, "features.hf.iterations": AT_LEAST_1, "features.adam.epochs": AT_LEAST_1,
-    "features.time_budget_s": NON_NEGATIVE, "features.eval_every": AT_LEAST_1, "features.seed": NON_NEGATIVE,
-    "features.record_sequences": NON_NEGATIVE,
-    "features.hf.damping": POSITIVE, "features.hf.max_cg": AT_LEAST_1, "features.hf.cg_eps": POSITIVE,
-    "features.hf.warm_decay": UNIT, "features.hf.precond_exponent": UNIT, "features.hf.backtrack": Range(1.0, lo_open=True),
-    "features.hf.weight_decay": NON_NEGATIVE, "features.hf.boost": Range(1.0, lo_open=True),
-    "features.hf.drop": FRACTION, "features.hf.armijo": FRACTION, "features.hf.line_search_steps": NON_NEGATIVE,
-    "features.hf.line_search_shrink": FRACTION, "features.hf.grad_batch": NON_NEGATIVE,
-    "features.hf.curv_batch": AT_LEAST_1, "features.hf.precond_cases": NON_NEGATIVE,
-    "features.adam.lr": POSITIVE, "features.adam.batch": AT_LEAST_1, "features.adam.weight_decay": NON_NEGATIVE,
-    "features.som.rows": AT_LEAST_1, "features.som.cols": AT_LEAST_1, "features.som.iterations": AT_LEAST_1,
-    "features.som.sigma_start": NON_NEGATIVE, "features.som.sigma_end": POSITIVE,
-    "features.spatial.keypoints": AT_LEAST_1, "features.spatial.channels.*": AT_LEAST_1,
-    "features.spatial.sigma_px": POSITIVE, "features.spatial.epochs": AT_LEAST_1, "features.spatial.lr": POSITIVE,
-    "features.spatial.batch": AT_LEAST_1,
-    # MTRNN
-    "mtrnn.fast": AT_LEAST_1, "mtrnn.slow": AT_LEAST_1, "mtrnn.pb": AT_LEAST_1,
-    "mtrnn.tau_io": Range(1.0), "mtrnn.tau_fast": Range(1.0), "mtrnn.tau_slow": Range(1.0),
-    "mtrnn.feedback": Range(0.0, 1.0, hi_open=True), "mtrnn.feedback_features": UNIT,
-    "mtrnn.joint_weight": POSITIVE, "mtrnn.cs0_penalty": NON_NEGATIVE, "mtrnn.input_noise": NON_NEGATIVE,
-    "mtrnn.object_weight": NON_NEGATIVE,
-    "mtrnn.validation_fraction": Range(0.0, 1.0, hi_open=True), "mtrnn.select_every": NON_NEGATIVE,
-    "mtrnn.select_recognition_epochs": AT_LEAST_1, "mtrnn.body_sequences": AT_LEAST_1,
-    "mtrnn.body_batch": NON_NEGATIVE,
-    "mtrnn.lr": POSITIVE, "mtrnn.pb_lr": POSITIVE,
-    "mtrnn.body_epochs": AT_LEAST_1, "mtrnn.pb_epochs": AT_LEAST_1, "mtrnn.recognition_epochs": AT_LEAST_1,
-    "mtrnn.prefix_steps": AT_LEAST_1, "mtrnn.seed": NON_NEGATIVE, "mtrnn.record_sequences": NON_NEGATIVE,
-    # planning and evaluation
-    "plan.iterations": NON_NEGATIVE, "plan.lr": POSITIVE, "plan.restarts": AT_LEAST_1, "plan.loss_steps": AT_LEAST_1,
-    "plan.batch": AT_LEAST_1, "plan.replan_every": AT_LEAST_1, "plan.replan_iterations": NON_NEGATIVE,
-    "plan.prior": NON_NEGATIVE, "plan.candidates": AT_LEAST_1,
-    "plan.cem_iterations": AT_LEAST_1, "plan.elite": AT_LEAST_1, "eval.object_spread.*": NON_NEGATIVE, "eval.radii.*": POSITIVE,
-    "eval.headline_radii.*": POSITIVE, "eval.oracle_candidates": NON_NEGATIVE, "eval.outcome_candidates": AT_LEAST_1,
-    "eval.outcome_trees": AT_LEAST_1, "eval.gp_candidates": AT_LEAST_1, "eval.gp_std_weight": NON_NEGATIVE,
-    "eval.oracle_goals_per_tool": NON_NEGATIVE, "eval.example_goals": NON_NEGATIVE,
-    "eval.goal_seed": NON_NEGATIVE, "eval.goals_per_tool": AT_LEAST_1, "eval.min_displacement_px": NON_NEGATIVE,
-    "eval.min_seen_fraction": UNIT, "eval.visible_margin_px": ANY,
-    "eval.object_offset.*": Range(-1.0, 1.0), "eval.initial_poses.*.*": Range(-math.pi, math.pi),
-    # tracking
-    "tracking.contact_sheet_sequences": AT_LEAST_1, "tracking.record_sequences": NON_NEGATIVE,
-}
+from tba.config import STAGES, ConfigError, Kind, range_of, to_container
 
 
 def numeric_leaves(cfg: DictConfig, prefix: str = "") -> Iterator[tuple[str, object]]:
@@ -131,13 +30,6 @@ def numeric_leaves(cfg: DictConfig, prefix: str = "") -> Iterator[tuple[str, obj
             yield key, v
 
 
-def rule_for(key: str) -> Range | None:
-    for pattern, rule in RANGES.items():
-        if fnmatch.fnmatchcase(key, pattern) and key.count(".") == pattern.count("."):
-            return rule
-    return None
-
-
 def display(key: str) -> str:
     """'tool.segments.1.width' -> 'tool.segments[1].width', as a user writes it in YAML terms."""
     return re.sub(r"\.(\d+)", r"[\1]", key)
@@ -145,7 +37,7 @@ def display(key: str) -> str:
 
 def check_ranges(cfg: DictConfig, context: str = "") -> None:
     for key, value in numeric_leaves(cfg):
-        rule = rule_for(key)
+        rule = range_of(key)
         if rule is not None and not rule.admits(float(value)):
             raise ConfigError(f"{display(key)} must be {rule.describe()}, got {value}{context}")
 

@@ -4,13 +4,17 @@ an edit outside every closure moves none. Hashes only: no stage runs."""
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+from enum import Enum
 from pathlib import Path
 
 import numpy as np
 import pytest
+from omegaconf import OmegaConf
 
 from tba import cache
-from tba.config import KEYLESS
+from tba.config import declarations
 from tba.evaluation import execution
 from tba.stages import babble, body, evaluate, features, generate, graph, tools
 
@@ -103,16 +107,93 @@ def test_a_stage_key_does_not_hash_the_stages_built_on_it():
     assert not [m for m in cache.closure(("tba.stages.evaluate",)) if m.startswith(("tba.report", "tba.bench"))]
 
 
-def test_every_setting_enters_a_cache_key_or_says_why_not():
-    cfg = compose_config("scale=tiny")
-    from tba.config import to_container
+def test_every_setting_declares_the_cache_keys_it_enters_or_why_none():
+    undeclared = [p for p, d in declarations().items() if not dataclasses.is_dataclass(d["type"])
+                  and not d["key"] and not d["why"]]
+    assert not undeclared, f"declare key=... or why=... for these in tba/config.py (setting()): {undeclared}"
+    assert "extractor.dnn" in declarations()["features.eval_every"]["key"]  # it shapes the stored learning curve
 
-    def leaves(d, p=""):
-        for k, v in d.items():
-            yield from leaves(v, f"{p}{k}.") if isinstance(v, dict) else [p + k]
 
-    keyed = (babble.KEY + body.KEY + features.KEY_DNN + features.KEY_SOM + features.KEY_SPATIAL
-             + ["features.hf", "features.adam"] + tools.KEY + generate.KEY + evaluate.KEY)
-    unkeyed = {s for s in leaves(to_container(cfg)) if not any(s == k or s.startswith(k + ".") for k in keyed)}
-    assert unkeyed == set(KEYLESS), f"declare these in tba.config.KEYLESS or key them: {sorted(unkeyed ^ set(KEYLESS))}"
-    assert "features.eval_every" not in KEYLESS  # it shapes the stored learning curve and spends the time budget
+# the base configs a setting's key tag is checked on: the extractor it belongs to selected
+BASES = {"extractor.som": ("features=som",), "extractor.spatial": ("features=spatial",),
+         "extractor.dnn.hf": ("features.optimizer=hf",)}
+STAGE_OF_TAG = {"babble": "babble", "body": "body", "tools": "tools", "generate": "generate", "evaluate": "evaluate"}
+
+
+def _changed(value):
+    """Another value of the same type, or None where there is none simple (None, an empty list)."""
+    if isinstance(value, bool):
+        return not value
+    if isinstance(value, Enum):
+        return next(m for m in type(value) if m != value)
+    if isinstance(value, int):
+        return value + 1
+    if isinstance(value, float):
+        return value * 1.5 + 0.1
+    if isinstance(value, str):
+        return value + "_other"
+    if isinstance(value, list) and value:  # the first number changed, or the last name dropped
+        if isinstance(value[0], str):  # names (tools, methods): one fewer
+            return value[:-1] if len(value) > 1 else None
+        return [_changed(value[0]), *value[1:]]
+    return None
+
+
+@functools.lru_cache(maxsize=None)
+def _base(extra: tuple[str, ...]):
+    cfg = compose_config("scale=tiny", "stage=evaluate", "eval.methods=[plan,nearest,oracle,outcome_gp]", *extra)
+    return cfg, _keys(cfg)
+
+
+def _keys(cfg) -> dict[str, str]:
+    # babble's key of the tools' data sets beside all_keys' (the body's own, which sets babble.motions)
+    return {**all_keys(cfg), "babble": babble.cache_key(cfg)}
+
+
+def _settings() -> list[str]:
+    """Every leaf setting but the scene's and the tool's (their files' values: one of each)."""
+    out = [p for p, d in declarations().items() if not dataclasses.is_dataclass(d["type"])
+           and p.split(".")[0] not in ("scene", "tool")]
+    return out + ["scene.object.mass", "tool.mass"]
+
+
+def _one_of_each(paths: list[str]) -> list[str]:
+    """The first setting of each declared key tag and of each reason for none (but those that
+    enter a key indirectly, as their reason says)."""
+    seen, out = set(), []
+    for p in paths:
+        d = declarations()[p]
+        kind = d["key"][:1] or d["why"]
+        if kind not in seen and not (d["why"] or "").startswith("enters"):
+            seen.add(kind)
+            out.append(p)
+    return out
+
+
+def _check(path: str) -> None:
+    d = declarations()[path]
+    tag = (d["key"] or ("",))[0]
+    base, before = _base(next((v for k, v in BASES.items() if tag == k or tag.startswith(k + ".")), ()))
+    got = OmegaConf.select(base, path, throw_on_missing=False)
+    value = _changed(OmegaConf.to_container(got) if OmegaConf.is_config(got) else got)
+    if value is None or (d["why"] or "").startswith("enters"):
+        pytest.skip(f"{path}: no simple other value, or it enters a key indirectly (its reason says how)")
+    edited = base.copy()
+    OmegaConf.update(edited, path, value, force_add=False)
+    after = _keys(edited)
+    if d["key"]:
+        stage = STAGE_OF_TAG.get(tag, "extractor")
+        assert after[stage] != before[stage], f"{path} is declared key={tag!r} but {stage}'s key ignores it"
+    else:
+        assert after == before, f"{path} is declared {d['why']!r} but moves a cache key"
+
+
+@pytest.mark.parametrize("path", _one_of_each(_settings()))
+def test_a_setting_declared_in_a_key_moves_that_key_and_one_declared_in_none_moves_no_key(path):
+    _check(path)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", [p for p in _settings() if p not in _one_of_each(_settings())])
+def test_every_other_setting_moves_the_keys_it_declares_and_no_other(path):
+    _check(path)

@@ -11,8 +11,8 @@ from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
 from tba import experiments
-from tba.config import CONF_DIR, Config, ConfigError
-from tba.validate import numeric_leaves, rule_for, validate
+from tba.config import CONF_DIR, Config, ConfigError, range_of
+from tba.validate import numeric_leaves, validate
 
 # groups whose option files describe one choice each; scale (and experiment) files override,
 # and so do mtrnn's variants (`mtrnn=paper`: the paper's training over the schema's defaults)
@@ -56,8 +56,8 @@ def test_every_schema_field_is_documented_where_it_is_declared():
 def test_every_number_in_the_config_has_an_allowed_range(make_cfg):
     for overrides in ((), ("features=som",), ("features=spatial",), ("tool=C",)):
         cfg = make_cfg(*overrides)
-        missing = [k for k, _ in numeric_leaves(cfg) if rule_for(k) is None]
-        assert not missing, f"add these keys to tba.validate.RANGES: {missing}"
+        missing = [k for k, _ in numeric_leaves(cfg) if range_of(k) is None]
+        assert not missing, f"declare a range for these in tba/config.py (setting(default, RANGE)): {missing}"
 
 
 def test_the_top_level_seed_drives_every_stage_unless_a_stage_seed_is_set(make_cfg):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from tba.sim import babble, dataset, signal
@@ -41,7 +40,8 @@ def test_paper_scale_tools_change_the_outcome_of_identical_motions(babbled):
     assert signal.outcome_differs(data["I"], data["T"]) >= 0.3
     assert signal.outcome_differs(data["bare"], data["T"]) >= 0.3
     assert signal.outcome_differs(data["bare"], data["I"]) >= 0.3
-    # and the cameras see the tool: identical motions' images differ between tools, most where
-    # the tool differs most from a bare hand (T's crossbar against I's stick)
+    # and the camera sees the tool: identical motions' images differ between tools (seed 0: mean
+    # squared difference 0.0037 bare-I, 0.0055 bare-T, 0.0034 I-T), most where the tool differs
+    # most from a bare hand (T's crossbar against I's stick)
     msd = {(a, b): signal.image_msd(data[a], data[b]) for a, b in (("bare", "I"), ("bare", "T"), ("I", "T"))}
-    assert min(msd.values()) > 1e-4 and msd["bare", "T"] > msd["bare", "I"], msd
+    assert min(msd.values()) > 1e-3 and msd["bare", "T"] > msd["bare", "I"], msd

@@ -16,7 +16,7 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from tba import artifacts, cache, progress, tracking
-from tba.config import select
+from tba.config import keyed, select
 from tba.sim import babble as sim_babble
 from tba.sim import dataset, physics, show
 from tba.sim import pool as sim_pool
@@ -27,9 +27,7 @@ from tba.validate import validate
 STAGE = "babble"
 # what determines the data: the seed, the scene, the tool and the protocol; never worker
 # counts, chunk sizes or the selection later stages apply
-KEY = ["seed", "scene", "tool", "babble.sequences_per_pose", "babble.initial_poses", "babble.pose_low",
-       "babble.pose_high", "babble.random_poses", "babble.object_spread", "babble.samples", "babble.sample_period_s",
-       "babble.control_period_s", "babble.motions"]
+KEY = keyed(STAGE)  # the settings declared key="babble" in tba/config.py
 
 
 @dataclass

@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from tba import cache, figures, tracking
-from tba.config import BodyMotions, ConfigError, Motions, select
+from tba.config import BodyMotions, ConfigError, Motions, keyed, select
 from tba.model import body_scores, body_training, checkpoint, fit, teacher
 from tba.model import show as model_show
 from tba.model.mtrnn import MTRNN, Sizes
@@ -30,11 +30,7 @@ from tba.validate import validate
 
 STAGE = "body"
 VERSION = 2
-KEY = ["mtrnn.fast", "mtrnn.slow", "mtrnn.pb", "mtrnn.tau_io", "mtrnn.tau_fast", "mtrnn.tau_slow", "mtrnn.residual", "mtrnn.zero_cs0",
-       "mtrnn.cs0_encoder", "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.cs0_penalty", "mtrnn.input_noise", "mtrnn.object_weight",
-       "mtrnn.validation_fraction", "mtrnn.select_every", "mtrnn.select_recognition_epochs", "mtrnn.body_batch", "mtrnn.body_motions",
-       "mtrnn.lr", "mtrnn.body_epochs", "mtrnn.recognition_epochs", "mtrnn.pb_lr", "mtrnn.prefix_steps",
-       "mtrnn.seed", "babble.select", "babble.select_min_px", "split"]
+KEY = keyed(STAGE)  # the settings declared key="body" in tba/config.py
 
 
 @dataclass
@@ -84,8 +80,8 @@ def selection(cfg):
 def cache_key(cfg) -> str:
     def compute():
         payload = select(cfg, KEY)
-        # the selection the body learns within stands where babble.select stood before
-        # mtrnn.body_select existed: bodies made then keep their keys
+        # the selection the body learns within (mtrnn.body_select) stands where babble.select
+        # stood before mtrnn.body_select existed: bodies made then keep their keys
         payload["babble"]["select"] = selection(cfg).select
         return cache.key(STAGE, VERSION, payload, upstream(cfg), [__name__])
 

@@ -20,7 +20,7 @@ from typing import Optional
 import numpy as np
 
 from tba import artifacts, cache, tracking
-from tba.config import select
+from tba.config import keyed, select
 from tba.evaluation import attribution, chain, execution, scoring
 from tba.evaluation import figures as eval_figures
 from tba.evaluation import methods as methods_
@@ -34,7 +34,7 @@ from tba.validate import validate
 
 STAGE = "evaluate"
 VERSION = 2
-KEY = ["eval.radii", "eval.headline_radii", "eval.example_goals", "eval.compare_also"]
+KEY = keyed(STAGE)  # the settings declared key="evaluate" in tba/config.py
 
 
 def cache_key(cfg) -> str:

@@ -23,7 +23,7 @@ import numpy as np
 import torch
 
 from tba import artifacts, cache, tracking
-from tba.config import ConfigError, Kind, select
+from tba.config import ConfigError, Kind, keyed, select
 from tba.features import evaluate as fe
 from tba.features import extractor as fx
 from tba.features import readout, show
@@ -38,12 +38,7 @@ from tba.validate import validate
 STAGE = "features"
 EXTRACTOR = "extractor"
 VERSION = 2
-KEY_DNN = ["features.kind", "features.tools", "features.n_features", "features.hidden", "features.linear_code",
-           "features.optimizer", "features.init", "features.time_budget_s", "features.eval_every", "features.seed", "split"]  # + the optimizer's
-KEY_SOM = ["features.kind", "features.tools", "features.n_features", "features.seed", "features.som", "split"]
-KEY_SPATIAL = ["features.kind", "features.tools", "features.n_features", "features.time_budget_s", "features.eval_every",
-               "features.seed",
-               "features.spatial", "split"]
+
 
 
 @dataclass
@@ -70,8 +65,8 @@ def babble_keys(cfg, names: list[str]) -> list[tuple[str, str]]:
 def cache_key(cfg) -> str:
     """The extractor's key: what trains it, never what it is evaluated on."""
     f = cfg.features
-    fields = {Kind.dnn: KEY_DNN + [f"features.{f.optimizer.value}"], Kind.som: KEY_SOM,
-              Kind.spatial: KEY_SPATIAL}[f.kind]
+    # the settings declared key="extractor", "extractor.KIND" or (a DNN's) "extractor.dnn.OPTIMIZER"
+    fields = keyed(f"extractor.{f.kind.value}" + (f".{f.optimizer.value}" if f.kind == Kind.dnn else ""))
     return graph.memo(EXTRACTOR, cfg, lambda: cache.key(EXTRACTOR, VERSION, select(cfg, fields),
                                                         babble_keys(cfg, tools(cfg)[0]), [__name__]))
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from tba import artifacts, cache, tracking
 from tba.artifacts import load_arrays
-from tba.config import select
+from tba.config import keyed, select
 from tba.evaluation import goal_image as goal_image_io
 from tba.evaluation import known as known_
 from tba.evaluation import methods as methods_
@@ -39,10 +39,7 @@ from tba.validate import validate
 STAGE = "generate"
 VERSION = 2
 FORMAT = "tba.generate"
-KEY = ["plan", "eval.goal_seed", "eval.goals_per_tool", "eval.min_displacement_px", "eval.visible_margin_px",
-       "eval.min_seen_fraction", "eval.object_offset",
-       "eval.object_spread", "eval.initial_poses", "eval.tools", "eval.methods", "eval.oracle_candidates",
-       "eval.oracle_goals_per_tool", "eval.outcome_candidates", "eval.outcome_trees", "eval.gp_candidates", "eval.gp_std_weight"]
+KEY = keyed(STAGE)  # the settings declared key="generate" in tba/config.py
 
 
 @dataclass

@@ -21,7 +21,7 @@ import torch
 
 from tba import artifacts, cache, tracking
 from tba.artifacts import ArtifactError, load_arrays
-from tba.config import ToolsBody, ToolsPb, select
+from tba.config import ToolsBody, ToolsPb, keyed, select
 from tba.model import pb as pb_analysis
 from tba.model import pb_phases, pb_space
 from tba.model import show as model_show
@@ -37,9 +37,7 @@ from tba.validate import validate
 STAGE = "tools"
 VERSION = 2
 FORMAT = "tba.tools"
-KEY = ["mtrnn.pb_epochs", "mtrnn.pb_lr", "mtrnn.tools_cs0", "mtrnn.tools_body", "mtrnn.pb_per", "mtrnn.lr", "mtrnn.recognition_epochs",
-       "mtrnn.feedback", "mtrnn.feedback_features", "mtrnn.joint_weight", "mtrnn.prefix_steps", "mtrnn.seed", "mtrnn.pb_tools",
-       "mtrnn.recognize_tools", "babble.select", "babble.select_min_px", "split"]
+KEY = keyed(STAGE)  # the settings declared key="tools" in tba/config.py
 
 
 @dataclass
