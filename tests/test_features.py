@@ -12,6 +12,7 @@ from tba.artifacts import ArtifactError
 from tba.config import ConfigError
 from tba.features import extractor as fx
 from tba.features import probe, som
+from tba.features import train as features_train
 from tba.recording import entity_rows
 from tba.stages import features as stage
 from tba.validate import validate
@@ -63,7 +64,7 @@ def test_extract_save_load_extract_gives_identical_features(trained, tmp_path):
     assert before.shape == (*images.shape[:2], 25) and before.dtype == np.float32
     assert np.array_equal(before, again)
     # every feature spans exactly [0.1, 0.9] on the training images (held-out sequences excluded)
-    train_seqs, _ = stage.splits(cfg, result.data)
+    train_seqs, _ = features_train.split(cfg, result.arrays)
     train_images = np.concatenate([result.data[t].arrays["images"][s] for t, s in train_seqs.items()])
     f = fx.extract(result.extractor, train_images).reshape(-1, 25)
     assert np.allclose(f.min(0), 0.1, atol=1e-5) and np.allclose(f.max(0), 0.9, atol=1e-5)
@@ -96,7 +97,7 @@ def test_the_features_stage_logs_per_tool_metrics_figures_and_a_recording(traine
     run = client.get_run(result.run_id)
     assert run.info.status == "FINISHED" and run.data.tags["tba.stage"] == "features"
     m = run.data.metrics
-    train_seqs, heldout = stage.splits(cfg, result.data)
+    train_seqs, heldout = features_train.split(cfg, result.arrays)
     mean = np.concatenate([result.data[t].arrays["images"][s] for t, s in train_seqs.items()]).mean((0, 1)) / 255
     for t in ("bare", "I", "T", "L", "C"):
         images = result.data[t].arrays["images"][heldout[t]] / 255.0

@@ -11,13 +11,13 @@ import torch
 
 from tba import artifacts, cache
 from tba.artifacts import ArtifactError
+from tba.features import train as features_train
 from tba.model import decomposition, pb_phases, teacher
 from tba.model import pb as pb_analysis
 from tba.recording import entity_rows
 from tba.sim import dataset, physics
 from tba.stages import babble as babble_stage
 from tba.stages import body as body_stage
-from tba.stages import features as features_stage
 from tba.stages import tools as tools_stage
 
 
@@ -159,7 +159,7 @@ def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg
     for t in ("bare", "I", "T"):  # a contact selection actually selects
         kept = len(dataset.selected(feat.data[t].arrays, cfg.babble))
         assert 0 < kept < 16 or select == "all"
-    f_train, f_held = features_stage.splits(cfg, feat.data)
+    f_train, f_held = features_train.split(cfg, feat.arrays)
     used = {  # tool -> stage -> (trained on, held out)
         t: {"features": (set(f_train[t]), set(f_held[t])),
             "tools": (set(tools.seq[(tools.tool == t) & (tools.role == "train")]),

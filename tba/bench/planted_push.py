@@ -68,7 +68,7 @@ def score(m, train: dict, held: dict) -> dict[str, float]:
     aside = max(1, int(round(m.validation_fraction * len(x)))) if m.select_every else 0
     start = time.perf_counter()
     disc = torch.from_numpy(train["disc"][aside:]).float()  # (B, T, 2) in frame widths: the object loss's unit
-    model, _, _ = body_training.train(m, sizes, x[aside:], x[:aside] if aside else None, label="planted push",
+    model, _, _ = body_training.train_body(m, sizes, x[aside:], x[:aside] if aside else None, label="planted push",
                                       object_xy=disc)
     seconds = time.perf_counter() - start
     disc = held["disc"]

@@ -18,7 +18,7 @@ import time
 
 import tba  # noqa: F401
 from tba.bench.babble import ALL, compose
-from tba.sim import babble, dataset, signal
+from tba.sim import babble, dataset, signal, visibility
 from tba.sim.pool import make_pool
 from tba.stages import babble as babble_stage
 
@@ -35,7 +35,7 @@ def measure(tools: list[str], overrides: list[str], workers: int) -> tuple[dict,
             data[t] = arrays
             m = babble_stage.summarize(arrays)
             m["purposeful"] = float(dataset.purposeful(arrays, cfg.babble.select_min_px).mean())
-            per_tool[t] = {**m, **babble_stage.view(cfg)}
+            per_tool[t] = {**m, **visibility.view(cfg)}
     finally:
         if pool is not None:
             pool.shutdown()

@@ -21,6 +21,7 @@ from sklearn.pipeline import Pipeline, make_pipeline
 from sklearn.preprocessing import StandardScaler
 
 from tba.features import extractor as fx
+from tba.features.train import split
 
 HIDDEN = (256, 256)  # (assumed; measured against smaller nets and neighbours, above)
 
@@ -47,3 +48,9 @@ def from_training_frames(ex: fx.Extractor, data: dict, train: dict) -> tuple[Pip
     feats = np.concatenate([fx.extract(ex, data[t]["images"][s]).reshape(-1, ex.n_features) for t, s in train.items()])
     px = np.concatenate([data[t]["object_px"][s].reshape(-1, 2) for t, s in train.items()])
     return fit(feats, px), px.mean(0)
+
+
+def for_extractor(cfg, ex: fx.Extractor, data: dict) -> tuple[Pipeline, np.ndarray]:
+    """(the readout of extractor `ex`, the object's usual place), fitted on the frames `ex`
+    trained on: the trained tools' training sequences of `data` (tool -> babbling arrays)."""
+    return from_training_frames(ex, data, split(cfg, data)[0])

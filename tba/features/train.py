@@ -1,5 +1,6 @@
 """Training loops for the feature extractors: the autoencoder with HF or Adam, the spatial
-autoencoder with Adam, and the SOM.
+autoencoder with Adam, and the SOM; which images an extractor learns from (`split`), and the
+extractor of cfg.features fitted on them (`extractor`).
 
 Each returns the trained parameters and a learning curve, a list of rows
 {step, epochs, seconds, train_loss, heldout_mse}. `epochs` counts training images that went
@@ -12,10 +13,14 @@ from __future__ import annotations
 import time
 from typing import Callable, Optional
 
+import numpy as np
 import torch
 
 from tba import progress
+from tba.config import ConfigError, Kind
 from tba.features import autoencoder, hessian_free, som, spatial
+from tba.features import extractor as fx
+from tba.sim.dataset import partition
 
 Report = Callable[[dict], None]
 
@@ -170,3 +175,42 @@ def train_som(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
     if report:
         report(row)
     return w, tau, [row]
+
+
+def tools(cfg) -> tuple[list[str], list[str]]:
+    """(trained tools, evaluated-only tools) in the order the config gives them."""
+    trained = list(cfg.features.tools)
+    return trained, [t for t in cfg.features.eval_tools if t not in trained]
+
+
+def split(cfg, arrays: dict) -> tuple[dict, dict]:
+    """(train, held-out) sequence indices per tool of `arrays` (tool -> babbling arrays): the one
+    split for trained tools, every sequence held out for the unseen ones. Features learn from
+    all babbling (no selection)."""
+    trained, unseen = tools(cfg)
+    train_seqs, heldout = {}, {}
+    for t in trained:
+        train_seqs[t], heldout[t] = partition(arrays[t], cfg.split)
+    for t in unseen:
+        heldout[t] = np.arange(arrays[t]["joints"].shape[0])
+    return train_seqs, heldout
+
+
+def extractor(cfg, train_x: torch.Tensor, held_x: torch.Tensor) -> tuple[fx.Extractor, list[dict]]:
+    """The extractor cfg.features asks for (DNN, spatial autoencoder or SOM), trained on the
+    images train_x (N, 1, H, W), scored on held_x, and its learning curve."""
+    f = cfg.features
+    shape = (cfg.scene.camera.height, cfg.scene.camera.width)
+    if f.kind == Kind.som and len(train_x) < f.som.rows * f.som.cols:
+        raise ConfigError(f"a {f.som.rows}x{f.som.cols} SOM needs at least {f.som.rows * f.som.cols} training "
+                          f"images, the training sequences hold {len(train_x)}: babble more "
+                          f"(babble.sequences_per_pose) or shrink features.som.rows/cols")
+    torch.manual_seed(f.seed)
+    if f.kind == Kind.dnn:
+        theta, lay, curve = train_dnn(f, train_x, held_x)
+        return fx.fit("dnn", theta, lay, 0.0, shape, train_x, f.linear_code), curve
+    if f.kind == Kind.spatial:
+        params, arch, curve = train_spatial(f, train_x, held_x, shape)
+        return fx.fit("spatial", params, [], 0.0, shape, train_x, arch=arch), curve
+    w, tau, curve = train_som(f, train_x, held_x)
+    return fx.fit("som", w, [], tau, shape, train_x), curve

@@ -25,18 +25,31 @@ from tba.sim.scene import compile_scene
 REASONS = ("still", "start_outside", "end_outside", "end_hidden")
 
 
-def object_radius_px(cfg) -> float:
-    """The object's radius in image pixels at its central start (computed once per scene and
-    tool: every goal set asks)."""
-    return _radius_px(OmegaConf.to_yaml(cfg.scene, resolve=True), OmegaConf.to_yaml(cfg.tool, resolve=True))
+def cm_per_px(cfg) -> float:
+    """Desk centimetres per image pixel at the object's central start (computed once per scene
+    and tool: every goal set asks)."""
+    return _cm_per_px(OmegaConf.to_yaml(cfg.scene, resolve=True), OmegaConf.to_yaml(cfg.tool, resolve=True))
 
 
 @functools.lru_cache(maxsize=8)
-def _radius_px(scene_yaml: str, tool_yaml: str) -> float:
+def _cm_per_px(scene_yaml: str, tool_yaml: str) -> float:
     scene = OmegaConf.create(scene_yaml)
     sim = physics.make_sim(compile_scene(scene, OmegaConf.create(tool_yaml)), scene)
     mujoco.mj_forward(sim.model, sim.data)
-    return 100 * scene.object.radius / physics.cm_per_px(sim, [*scene.object.pos, 0.0])
+    return physics.cm_per_px(sim, [*scene.object.pos, 0.0])
+
+
+def object_radius_px(cfg) -> float:
+    """The object's radius in image pixels at its central start."""
+    return 100 * cfg.scene.object.radius / cm_per_px(cfg)
+
+
+def view(cfg) -> dict[str, float]:
+    """How large the camera sees things: desk cm per pixel at the object's central start, and
+    the tool's narrowest segment in pixels there (no such metric for the bare hand)."""
+    scale = cm_per_px(cfg)
+    widths = [s.width for s in cfg.tool.segments]
+    return {"babble.cm_per_px": scale, **({"babble.tool_width_px": 100 * min(widths) / scale} if widths else {})}
 
 
 def margin_px(cfg) -> float:

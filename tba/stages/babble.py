@@ -11,16 +11,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
-import mujoco
 import numpy as np
 from omegaconf import OmegaConf
 
 from tba import artifacts, cache, progress, tracking
 from tba.config import keyed, select
 from tba.sim import babble as sim_babble
-from tba.sim import dataset, physics, show
+from tba.sim import dataset, show, visibility
 from tba.sim import pool as sim_pool
-from tba.sim.scene import compile_scene
 from tba.stages import graph, runner
 from tba.validate import validate
 
@@ -73,16 +71,6 @@ def summarize(arrays: dict[str, np.ndarray]) -> dict[str, float]:
     return {k: float(v) for k, v in m.items()}
 
 
-def view(cfg) -> dict[str, float]:
-    """How large the camera sees things: desk cm per pixel at the object's central start, and
-    the tool's narrowest segment in pixels there (no such metric for the bare hand)."""
-    sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
-    mujoco.mj_forward(sim.model, sim.data)
-    scale = physics.cm_per_px(sim, [*cfg.scene.object.pos, 0.0])
-    widths = [s.width for s in cfg.tool.segments]
-    return {"babble.cm_per_px": scale, **({"babble.tool_width_px": 100 * min(widths) / scale} if widths else {})}
-
-
 def progress_bar(label: str):
     """A babble.simulate progress callback drawing a tqdm bar (silent off a terminal)."""
     state = {}
@@ -118,7 +106,7 @@ def _simulate(cfg, st: runner.Stage, pool) -> tuple[dict, dict]:
     show.record(st.output("recordings", f"babble_{tool}.rrd"), cfg, data, meta, st.run.run_id)
     artifacts.write_text(st.output("dataset", "config.yaml"), OmegaConf.to_yaml(cfg, resolve=True))
     # how fast it was made stays out of the data set, so the same config gives the same bytes
-    st.save_metrics({**summarize(data), **view(cfg), "babble.seconds": seconds, "babble.frames_per_s": n * t / seconds,
+    st.save_metrics({**summarize(data), **visibility.view(cfg), "babble.seconds": seconds, "babble.frames_per_s": n * t / seconds,
                      "babble.workers": float(sim_pool.worker_count(cfg.babble))})
     dataset.save(st.main, data, meta)  # last: the entry is complete once dataset.npz exists
     return data, meta

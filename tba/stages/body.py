@@ -7,6 +7,7 @@ Held-out scores (tba/model/body_scores.py): the closed loop after a prefix of
 mtrnn.prefix_steps steps (`body.heldout_mse`) beside holding the prefix's last frame, and the
 forward model on held-out motions, joints given, in feature error and pixels.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -14,14 +15,13 @@ from pathlib import Path
 from typing import Optional
 
 import numpy as np
-import torch
 
 from tba import cache, figures, tracking
-from tba.config import BodyMotions, ConfigError, Motions, keyed, select
-from tba.model import body_scores, body_training, checkpoint, fit, teacher
+from tba.config import BodyMotions, Motions, keyed, select
+from tba.features import readout
+from tba.model import body_training, checkpoint
 from tba.model import show as model_show
 from tba.model.mtrnn import MTRNN, Sizes
-from tba.sim.dataset import partition, split_sequences
 from tba.stages import babble as babble_stage
 from tba.stages import data as datasets
 from tba.stages import features as features_stage
@@ -88,40 +88,16 @@ def cache_key(cfg) -> str:
     return graph.memo(STAGE, cfg, compute)
 
 
-def validation_split(train: np.ndarray, fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """(trained on, set aside for model selection) among the training indices `train`."""
-    if fraction <= 0 or len(train) < 2:
-        return train, train[:0]
-    keep, aside = split_sequences(len(train), fraction, seed)
-    return train[keep], train[aside]
-
-
-def _train(cfg, st: runner.Stage, feat, bare: dict) -> tuple[MTRNN, torch.Tensor, np.ndarray, np.ndarray, list]:
-    m, ex = cfg.mtrnn, feat.extractor
-    train, held = partition(bare, cfg.split, selection(cfg))
-    train, aside = validation_split(train, m.validation_fraction if m.select_every else 0.0, m.seed)
-    if len(train) < 1 or len(held) < 1:
-        raise ConfigError(f"mtrnn.body_select={m.body_select.value} leaves {len(train)} training and {len(held)} "
-                          f"held-out bare-hand sequences: babble more (babble.sequences_per_pose)")
-    train_x, held_x = teacher.make(ex, bare, train), teacher.make(ex, bare, held)
-    aside_x = teacher.make(ex, bare, aside) if len(aside) else None
-    model, cs0, curve = body_training.train(m, Sizes.from_config(cfg), train_x, aside_x,
-                                            object_xy=teacher.object_position(bare, train))
-    feedback = fit.training_feedback(m, model.sizes)
-    reader, _ = features_stage.pixel_readout(cfg, feat)
-    metrics, full_cs0 = body_scores.scores(cfg, model, train_x, held_x, cs0, feedback, reader,
-                                            bare["object_px"][held])
-    metrics.update({"body.train_seconds": curve[-1]["seconds"], "body.sequences.train": float(len(train)),
-                    "body.sequences.validation": float(len(aside)), "body.sequences.heldout": float(len(held))})
-    best = min((r for r in curve if "score" in r), key=lambda r: r["score"], default=None)
-    if best is not None:
-        metrics.update({"body.selected_epoch": float(best["step"]), "body.selection_score": best["score"]})
-    st.save_metrics(metrics)
+def _train(cfg, st: runner.Stage, feat, bare: dict) -> body_training.BodyFit:
+    reader, _ = readout.for_extractor(cfg, feat.extractor, feat.arrays)
+    b = body_training.fit_body(cfg, feat.extractor, bare, selection(cfg), reader)
+    st.save_metrics(b.metrics)
     figures.learning_curve(st.output("figures", "body_learning_curve.png"),
-                           [([r["step"] for r in curve], [r["loss"] for r in curve], "epoch")], "training prediction MSE")
-    model_show.predictions(st.output("recordings", "body.rrd"), model, ex, held_x, full_cs0,
-                          m.record_sequences, st.run.run_id)
-    return model, cs0, train, held, curve
+                           [([r["step"] for r in b.curve], [r["loss"] for r in b.curve], "epoch")],
+                           "training prediction MSE")
+    model_show.predictions(st.output("recordings", "body.rrd"), b.model, feat.extractor, b.held_x, b.held_cs0,
+                          cfg.mtrnn.record_sequences, st.run.run_id)
+    return b
 
 
 def load(cfg) -> Optional[BodyResult]:
@@ -158,8 +134,8 @@ def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> BodyResult:
             arrays, meta = checkpoint.load(st.main, model)
             cs0, train, held, curve = arrays["cs0"], arrays["train"], arrays["heldout"], meta["curve"]
         else:
-            model, cs0, train, held, curve = _train(cfg, st, feat, bare.arrays)
-            cs0 = cs0.numpy()
+            b = _train(cfg, st, feat, bare.arrays)
+            model, cs0, train, held, curve = b.model, b.cs0.numpy(), b.train, b.held, b.curve
             checkpoint.save(st.main, model, {"cs0": cs0, "train": train, "heldout": held},
                             {"cache_key": key, "curve": curve})
         st.publish()

@@ -25,9 +25,9 @@ from tba.evaluation import attribution, chain, execution, scoring
 from tba.evaluation import figures as eval_figures
 from tba.evaluation import methods as methods_
 from tba.evaluation.record import record
-from tba.sim import execute
+from tba.features import readout
+from tba.sim import execute, visibility
 from tba.stages import babble as babble_stage
-from tba.stages import features as features_stage
 from tba.stages import generate as generate_stage
 from tba.stages import graph, runner
 from tba.validate import validate
@@ -43,7 +43,7 @@ def cache_key(cfg) -> str:
 
 
 def _evaluate(cfg, st: runner.Stage, gen, methods: list) -> None:
-    scale = babble_stage.view(cfg)["babble.cm_per_px"]
+    scale = visibility.cm_per_px(cfg)
     with execute.pool_on_demand(cfg) as pool_for:
         worlds = {t: babble_stage.cache_payload(gc) for t, gc in gen.goal_cfgs.items()}
         final, outcomes, simulated = execution.execute_methods(cfg, gen, methods, pool_for, worlds)
@@ -62,7 +62,7 @@ def _evaluate(cfg, st: runner.Stage, gen, methods: list) -> None:
     outside = scoring.distance_to_trained_cm(cfg, gen.arrays["object_xy"])
     metrics["eval.start_outside_trained_cm.min"] = float(outside.min())
     metrics["eval.start_outside_trained_cm.median"] = float(np.median(outside))
-    reader, usual = features_stage.pixel_readout(cfg, gen.tools.body.features)
+    reader, usual = readout.for_extractor(cfg, gen.tools.body.features.extractor, gen.tools.body.features.arrays)
     pos, own = chain.positions(reader, gen.tools.model, gen.arrays, cfg.mtrnn.recognition_epochs, cfg.mtrnn.pb_lr)
     per_goal.update(chain.columns(pos, usual, gen.arrays["start_px"], gen.arrays["goal_px"], final["plan"]))
     per_goal.update(chain.feature_columns(own, gen.arrays["goal_teacher"], attribution.mean_training_features(gen.tools)))

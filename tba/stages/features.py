@@ -19,14 +19,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
-import numpy as np
 import torch
 
 from tba import artifacts, cache, tracking
-from tba.config import ConfigError, Kind, keyed, select
+from tba.config import Kind, keyed, select
 from tba.features import evaluate as fe
 from tba.features import extractor as fx
-from tba.features import readout, show
+from tba.features import show
 from tba.features import train
 from tba.sim import signal
 from tba.sim.dataset import partition
@@ -51,11 +50,10 @@ class FeaturesResult:
     metrics: dict
     data: dict  # tool -> BabbleResult, trained and evaluated tools
 
-
-def tools(cfg) -> tuple[list[str], list[str]]:
-    """(trained tools, evaluated-only tools) in the order the config gives them."""
-    trained = list(cfg.features.tools)
-    return trained, [t for t in cfg.features.eval_tools if t not in trained]
+    @property
+    def arrays(self) -> dict:
+        """tool -> its babbling arrays."""
+        return {t: r.arrays for t, r in self.data.items()}
 
 
 def babble_keys(cfg, names: list[str]) -> list[tuple[str, str]]:
@@ -68,50 +66,13 @@ def cache_key(cfg) -> str:
     # the settings declared key="extractor", "extractor.KIND" or (a DNN's) "extractor.dnn.OPTIMIZER"
     fields = keyed(f"extractor.{f.kind.value}" + (f".{f.optimizer.value}" if f.kind == Kind.dnn else ""))
     return graph.memo(EXTRACTOR, cfg, lambda: cache.key(EXTRACTOR, VERSION, select(cfg, fields),
-                                                        babble_keys(cfg, tools(cfg)[0]), [__name__]))
+                                                        babble_keys(cfg, train.tools(cfg)[0]), [__name__]))
 
 
 def eval_key(cfg) -> str:
-    trained, unseen = tools(cfg)
+    trained, unseen = train.tools(cfg)
     return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, VERSION, {}, [("extractor", cache_key(cfg))]
                                                     + babble_keys(cfg, trained + unseen), [__name__]))
-
-
-def splits(cfg, data: dict) -> tuple[dict, dict]:
-    """(train, held-out) sequence indices per tool: the one split for trained tools, every
-    sequence held out for the unseen ones. Features learn from all babbling (no selection)."""
-    trained, unseen = tools(cfg)
-    train_seqs, heldout = {}, {}
-    for t in trained:
-        train_seqs[t], heldout[t] = partition(data[t].arrays, cfg.split)
-    for t in unseen:
-        heldout[t] = np.arange(data[t].arrays["joints"].shape[0])
-    return train_seqs, heldout
-
-
-def pixel_readout(cfg, feat: FeaturesResult):
-    """(the pixel readout of this extractor, the object's usual place): fitted on the
-    features' training frames (tba/features/readout.py)."""
-    return readout.from_training_frames(feat.extractor, {t: r.arrays for t, r in feat.data.items()},
-                                        splits(cfg, feat.data)[0])
-
-
-def _train(cfg, train_x: torch.Tensor, held_x: torch.Tensor) -> tuple[fx.Extractor, list[dict]]:
-    f = cfg.features
-    shape = (cfg.scene.camera.height, cfg.scene.camera.width)
-    if f.kind == Kind.som and len(train_x) < f.som.rows * f.som.cols:
-        raise ConfigError(f"a {f.som.rows}x{f.som.cols} SOM needs at least {f.som.rows * f.som.cols} training "
-                          f"images, the training sequences hold {len(train_x)}: babble more "
-                          f"(babble.sequences_per_pose) or shrink features.som.rows/cols")
-    torch.manual_seed(f.seed)
-    if f.kind == Kind.dnn:
-        theta, lay, curve = train.train_dnn(f, train_x, held_x)
-        return fx.fit("dnn", theta, lay, 0.0, shape, train_x, f.linear_code), curve
-    if f.kind == Kind.spatial:
-        params, arch, curve = train.train_spatial(f, train_x, held_x, shape)
-        return fx.fit("spatial", params, [], 0.0, shape, train_x, arch=arch), curve
-    w, tau, curve = train.train_som(f, train_x, held_x)
-    return fx.fit("som", w, [], tau, shape, train_x), curve
 
 
 def extractor(cfg, data: dict, train_seqs: dict, heldout: dict) -> tuple[fx.Extractor, list[dict], bool]:
@@ -125,7 +86,7 @@ def extractor(cfg, data: dict, train_seqs: dict, heldout: dict) -> tuple[fx.Extr
         shape = (cfg.scene.camera.height, cfg.scene.camera.width)
         to_x = lambda t, s: fx.as_pixels(data[t].arrays["images"][s], shape)  # noqa: E731
         trained = list(train_seqs)
-        ex, curve = _train(cfg, torch.cat([to_x(t, train_seqs[t]) for t in trained]),
+        ex, curve = train.extractor(cfg, torch.cat([to_x(t, train_seqs[t]) for t in trained]),
                            torch.cat([to_x(t, heldout[t]) for t in trained]))
         artifacts.write_text(entry / "curve.json", json.dumps(curve))
         fx.save(path, ex)
@@ -137,7 +98,7 @@ def load(cfg) -> Optional[FeaturesResult]:
     path = cache.entry(cfg.paths.cache, EXTRACTOR, cache_key(cfg)) / "extractor.npz"
     if not path.exists():
         return None
-    data = {t: babble_stage.load(tool_cfg(cfg, t)) for t in tools(cfg)[0] + tools(cfg)[1]}
+    data = {t: babble_stage.load(tool_cfg(cfg, t)) for t in sum(train.tools(cfg), [])}
     if any(r is None for r in data.values()):
         return None
     return FeaturesResult(fx.load(path), path, cache_key(cfg), True, None, {}, data)
@@ -147,17 +108,17 @@ def load(cfg) -> Optional[FeaturesResult]:
 def run(cfg, quiet: bool = False, parent: Optional[str] = None) -> FeaturesResult:
     validate(cfg)
     f = cfg.features
-    trained, unseen = tools(cfg)
+    trained, unseen = train.tools(cfg)
     label = f"{f.kind.value}" + (f" / {f.optimizer.value}" if f.kind == Kind.dnn else "")
     with runner.begin(cfg, STAGE, eval_key(cfg), "evaluation.json", run_name=f"features-{f.kind.value}",
                       parent=parent) as st:
         tracking.set_tag(st.run, "tba.extractor_key", cache_key(cfg))
         data = load_data(cfg, trained + unseen, st.run.run_id) if st.hit else \
             babble_all(cfg, trained + unseen, st.run.run_id)
-        train_seqs, heldout = splits(cfg, data)
+        arrays = {t: r.arrays for t, r in data.items()}
+        train_seqs, heldout = train.split(cfg, arrays)
         ex, curve, _ = extractor(cfg, data, train_seqs, heldout)
         if not st.hit:
-            arrays = {t: r.arrays for t, r in data.items()}
             id_split = {t: partition(arrays[t], cfg.split) for t in trained + unseen}
             metrics = fe.evaluate(ex, arrays, train_seqs, heldout, id_split)
             data_signal = signal.tool_signal(arrays)  # do the tools differ in this data at all?

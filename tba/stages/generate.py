@@ -26,12 +26,12 @@ from tba.evaluation import known as known_
 from tba.evaluation import methods as methods_
 from tba.evaluation import motions
 from tba.evaluation.methods import plan as plan_method
+from tba.features import readout
 from tba.model import pb_phases, teacher
 from tba.sim import babble as sim_babble
 from tba.sim import execute, goals, visibility
 from tba.stages import babble as babble_stage
 from tba.stages import data as datasets
-from tba.stages import features as features_stage
 from tba.stages import graph, runner
 from tba.stages import tools as tools_stage
 from tba.validate import validate
@@ -98,7 +98,7 @@ def _goals(tc, ti: int, tr, parent: Optional[str]) -> tuple[methods_.Goals, dict
 
 
 def _generate(cfg, tr, kn: known_.Known, methods: list, pool_for, parent: Optional[str]) -> tuple[dict, dict, dict]:
-    readout = functools.cache(lambda: features_stage.pixel_readout(cfg, tr.body.features))
+    readout = functools.cache(lambda: readout.for_extractor(cfg, tr.body.features.extractor, tr.body.features.arrays))
     ctx = methods_.Context(cfg, tr.model, kn, plan_method.rollout_steps(cfg), pool_for, tr.body.features.extractor,
                            readout)
     rows: dict[str, list] = {}

@@ -22,6 +22,7 @@ import torch
 from tba import artifacts, cache, tracking
 from tba.artifacts import ArtifactError, load_arrays
 from tba.config import ToolsBody, ToolsPb, keyed, select
+from tba.features import readout
 from tba.model import pb as pb_analysis
 from tba.model import pb_phases, pb_space
 from tba.model import show as model_show
@@ -30,7 +31,6 @@ from tba.sim import dataset
 from tba.stages import babble as babble_stage
 from tba.stages import body as body_stage
 from tba.stages import data as datasets
-from tba.stages import features as features_stage
 from tba.stages import graph, runner
 from tba.validate import validate
 
@@ -83,7 +83,7 @@ def _fit(cfg, st: runner.Stage, body, data: dict) -> dict:
                **selection_shares(cfg, data)}
     metrics.update(pb_phases.scores(cfg, model, f))
     metrics.update(pb_phases.explained(cfg, frozen, model, f))
-    metrics.update(pb_phases.forward_fidelity(cfg, model, f, data, features_stage.pixel_readout(cfg, body.features)[0]))
+    metrics.update(pb_phases.forward_fidelity(cfg, model, f, data, readout.for_extractor(cfg, ex, body.features.arrays)[0]))
     st.save_metrics(metrics)
     coords, _, explained = pb_analysis.pca(pbv)
     centroids = {t: s["centroid"] for t, s in pb_analysis.per_tool(coords, f.tool).items()}
