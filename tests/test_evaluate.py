@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from tba.config import ConfigError
-from tba.evaluation import execution, goal_image, motions, scoring, stats
+from tba.evaluation import execution, goal_image, motions, proposals, scoring, stats
 from tba.evaluation import methods as methods_
 from tba.evaluation.methods import motion, oracle, paper
 from tba.recording import entity_rows
@@ -215,7 +215,7 @@ def test_replaying_a_goal_episode_from_its_samples_reaches_its_goal(make_cfg):
     # the paper's 30 samples: the tiny scale's 10 squeeze a motion into 2 s (see test_babble)
     cfg = make_cfg("tool=T", "babble.samples=30", "eval.goals_per_tool=8")
     arrays, idx, _ = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
-    gc = generate_stage.goal_cfg(cfg, arrays)
+    gc = proposals.goal_config(cfg, arrays)
 
     starts = sim_babble.plan(gc)[2]
     jobs = [execute.Job(arrays["joints"][i, 0], arrays["joints"][i], starts[i]) for i in idx]
@@ -515,7 +515,8 @@ def test_replan_that_never_looks_again_is_the_papers_plan(evaluated):
     c = cfg.copy()
     c.plan.replan_every = c.babble.samples  # no sample at which to look again
     tr = gen.tools
-    g, _, _, _ = generate_stage._goals(generate_stage.tool_cfgs(c)["T"], TOOLS.index("T"), tr, None)
+    g, _, _, _ = proposals.goal_batch(generate_stage.tool_cfgs(c)["T"], TOOLS.index("T"), tr.body.features.extractor,
+                                    lambda c: babble_stage.run(c, quiet=True).arrays)
     kn = generate_stage.known(c, tr, None, TOOLS)
     ctx = methods_.Context(c, tr.model, kn, 0, lambda jobs: None, tr.body.features.extractor)
     got = methods_.resolve("replan").propose(ctx, g, "replan")

@@ -35,7 +35,7 @@ from tba.evaluation import motions
 from tba.sim import babble as sim_babble
 from tba.model import outcome_gp
 from tba.sim import execute, goals
-from tba.stages.generate import goal_cfg
+from tba.evaluation.proposals import goal_config as goal_cfg
 
 
 def outcomes(gc, start_poses: np.ndarray, object_xy: np.ndarray, via: np.ndarray, pool) -> np.ndarray:

@@ -35,7 +35,7 @@ def main() -> None:
 
     from tba.cli import CONF_DIR
     from tba.config import register_configs
-    from tba.evaluation import motions
+    from tba.evaluation import motions, proposals
     from tba.evaluation.methods import paper, shoot
     from tba.sim import execute, goals
     from tba.stages import babble as babble_stage
@@ -49,7 +49,7 @@ def main() -> None:
     tr = tools_stage.run(cfg, quiet=True)
     kn = generate_stage.known(cfg, tr, None, [args.tool])
     arrays, idx, _ = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
-    gc = generate_stage.goal_cfg(cfg, arrays)
+    gc = proposals.goal_config(cfg, arrays)
     from tba.sim import babble as sim_babble
 
     starts = sim_babble.plan(gc)[2][idx]
