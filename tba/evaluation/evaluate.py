@@ -1,0 +1,67 @@
+"""Every generated motion executed in the simulator and scored (docs/method.md, "Evaluation"):
+the per-goal table, success against radius, paired comparisons, cost, where the error comes
+from (attribution, the chain in pixels) and Figs 17-23; the evaluate stage stores them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from tba.config import keyed, select
+from tba.evaluation import attribution, chain, execution, scoring
+from tba.evaluation import figures as eval_figures
+from tba.features import readout
+from tba.sim import execute, visibility
+
+
+def evaluate(cfg, gen, methods: list, output) -> tuple[dict, pd.DataFrame, pd.DataFrame, dict]:
+    """(eval.* metrics, the per-goal table, the success curves, the executed outcomes) of the
+    generated motions gen (the generate stage's result); figures are written through
+    output(folder, name) -> path."""
+    scale = visibility.cm_per_px(cfg)
+    with execute.pool_on_demand(cfg) as pool_for:
+        worlds = {t: select(gc, keyed("babble")) for t, gc in gen.goal_cfgs.items()}  # babble's key payload
+        final, outcomes, simulated = execution.execute_methods(cfg, gen, methods, pool_for, worlds)
+        table = scoring.goal_table(cfg, gen, final, scale)
+        if "replan" in gen.methods:  # goals the first plan missed and re-planning reached, as filmstrips
+            recovery(output("figures", "replan_recovery.png"), cfg, gen, table, pool_for)
+    metrics, curves = scoring.success_metrics(cfg, table)
+    metrics.update(scoring.paired_metrics(cfg, table))
+    metrics.update(scoring.cost_metrics(table))
+    metrics.update({f"eval.simulated.{m}": float(n) for m, n in simulated.items()})  # 0: outcomes reused
+    attr, per_goal = attribution.attribution(cfg, gen, outcomes["images"])
+    metrics.update(attr)
+    metrics["eval.cm_per_px"] = scale
+    metrics.update(scoring.left_out_metrics(gen.metrics, list(cfg.eval.tools)))
+    metrics["eval.visible_margin_px"] = gen.metrics["generate.visible_margin_px"]
+    outside = scoring.distance_to_trained_cm(cfg, gen.arrays["object_xy"])
+    metrics["eval.start_outside_trained_cm.min"] = float(outside.min())
+    metrics["eval.start_outside_trained_cm.median"] = float(np.median(outside))
+    feat = gen.tools.body.features
+    reader, usual = readout.for_extractor(cfg, feat.extractor, feat.arrays)
+    pos, own = chain.positions(reader, gen.tools.model, gen.arrays, cfg.mtrnn.recognition_epochs, cfg.mtrnn.pb_lr)
+    per_goal.update(chain.columns(pos, usual, gen.arrays["start_px"], gen.arrays["goal_px"], final["plan"]))
+    per_goal.update(chain.feature_columns(own, gen.arrays["goal_teacher"], attribution.mean_training_features(gen.tools)))
+    for k, v in per_goal.items():  # the per-goal attribution and chain beside the planner's rows
+        table.loc[table.method == "plan", k] = v
+    metrics.update(chain.metrics(table[table.method == "plan"]))
+    metrics.update(chain.predicted_metrics(table))
+    metrics["eval.trajectory_distance_rad.median"] = eval_figures.draw(output, cfg, gen, curves, outcomes)
+    return metrics, table, curves, outcomes
+
+
+def recovery(path, cfg, gen, table, pool_for) -> None:
+    """Filmstrips of the goals the first plan missed and re-planning reached."""
+    r = cfg.eval.headline_radii[0]
+    rows = eval_figures.recovered(table, gen.arrays, r, cfg.eval.example_goals)
+    if not rows:
+        return
+    seen = execution.frames(gen, rows, ["plan", "replan"], pool_for)
+    err = table.set_index(["method", "tool", "goal"]).error_px
+    a = gen.arrays
+    labels = [f"{a['tool'][i]} goal {a['goal'][i]} ({err['plan', a['tool'][i], a['goal'][i]]:.1f} -> "
+              f"{err['replan', a['tool'][i], a['goal'][i]]:.1f} px)" for i in rows]
+    eval_figures.recovery(path, a["goal_image"][rows], seen["plan"], seen["replan"], labels, cfg.babble.sample_period_s,
+                          f"the first plan missed by more than {r:g} px, re-planning every {cfg.plan.replan_every} "
+                          f"samples reached the goal")
