@@ -67,10 +67,14 @@ def tiny_pipeline(tmp_path_factory, tracking_uri):
     stage tests: unseen tools L and C only, to keep it short."""
     from tba.stages import tools
 
-    tmp = tmp_path_factory.mktemp("pipeline")
-    cfg = compose_config("stage=tools", "scale=tiny", "babble.workers=1", f"paths.cache={tmp / 'cache'}",
-                         f"tracking.uri={tracking_uri}", "mtrnn.recognize_tools=[L,C]", "features.eval_tools=[L,C]")
+    cfg = tiny_pipeline_config(tmp_path_factory.mktemp("pipeline") / "cache", tracking_uri)
     return cfg, tools.run(cfg, quiet=True)
+
+
+def tiny_pipeline_config(cache: Path, tracking_uri: str):
+    """The tiny pipeline's config (tests/golden.py stores its results from this one too)."""
+    return compose_config("stage=tools", "scale=tiny", "babble.workers=1", f"paths.cache={cache}",
+                          f"tracking.uri={tracking_uri}", "mtrnn.recognize_tools=[L,C]", "features.eval_tools=[L,C]")
 
 
 def pytest_collection_modifyitems(items):

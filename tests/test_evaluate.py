@@ -21,22 +21,28 @@ from tba.sim import execute, goals, visibility
 from tba.stages import babble as babble_stage
 from tba.stages import evaluate as evaluate_stage
 from tba.stages import generate as generate_stage
+from tests import golden
 
 TOOLS = ["bare", "T", "L", "J"]  # trained, trained, recognised by the tools stage, recognised here
 
 
 @pytest.fixture(scope="module")
 def evaluated(tiny_pipeline):
-    cfg, _ = tiny_pipeline
-    cfg = cfg.copy()
+    cfg = evaluated_config(tiny_pipeline[0])
+    st = evaluate_stage.run(cfg, quiet=True)
+    return cfg, st
+
+
+def evaluated_config(pipeline_cfg):
+    """The tiny pipeline's config switched to evaluating every method on TOOLS."""
+    cfg = pipeline_cfg.copy()
     cfg.stage = "evaluate"
     cfg.eval.tools = TOOLS
     cfg.plan.space = "motion"  # both planners: the motion planner as `plan`, the paper's as `paper`
     cfg.eval.methods = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "oracle", "replay", "outcome",
                         "outcome_px", "outcome_gp", "outcome_gp_pb"]
     cfg.eval.compare_also = ["outcome_gp"]
-    st = evaluate_stage.run(cfg, quiet=True)
-    return cfg, st
+    return cfg
 
 
 def _table(cfg, st) -> pd.DataFrame:
@@ -572,3 +578,13 @@ def test_a_users_own_yaml_tool_is_babbled_recognised_planned_and_scored(evaluate
     trained = set(gen.tools.tool)
     assert "rake" not in trained and np.isfinite(gen.arrays["tool_pb"]).all()  # its PB recognised here
     assert not np.allclose(gen.arrays["tool_pb"][0], np.zeros_like(gen.arrays["tool_pb"][0]))
+
+
+def test_the_tiny_pipeline_gives_the_stored_results_bit_for_bit(evaluated):
+    # tests/golden.py stored them before the stages became declarations over one runner
+    table, metrics = golden.results(evaluated[1])
+    want_table, want_metrics = golden.stored()
+    pd.testing.assert_frame_equal(table, want_table, check_exact=True)
+    assert metrics.keys() == want_metrics.keys()
+    same = lambda a, b: a == b or (np.isnan(a) and np.isnan(b))  # noqa: E731
+    assert [k for k in metrics if not same(metrics[k], want_metrics[k])] == []
