@@ -21,12 +21,9 @@ from tba.config import CONF_DIR, ConfigError, register_configs
 
 
 def run_stage(cfg: DictConfig):
-    import importlib
+    from tba import pipeline
 
-    from tba.validate import validate
-
-    validate(cfg)
-    return importlib.import_module(f"tba.stages.{cfg.stage}").run(cfg)
+    return pipeline.run(pipeline.requested(cfg), cfg)
 
 
 def _terminated(signum, frame) -> None:

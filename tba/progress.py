@@ -67,3 +67,17 @@ def bar(total: int, desc: str, unit: str = "it"):
     if on_terminal():
         return tqdm(total=total, desc=desc, unit=unit, leave=False, dynamic_ncols=True)
     return Lines(total, desc, unit)
+
+
+def counter(label: str, unit: str = "sequence"):
+    """A progress callback report(done, total), e.g. babble.simulate's, drawing a tqdm bar (silent off a terminal)."""
+    state = {}
+
+    def report(done: int, total: int) -> None:
+        if "bar" not in state:
+            state["bar"] = bar(total, label, unit=unit)
+        state["bar"].update(done - state["bar"].n)
+        if done >= total:
+            state["bar"].close()
+
+    return report

@@ -10,6 +10,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 import tba  # noqa: F401  (GL settings first)
+from tba import pipeline
 from tba.cli import CONF_DIR
 from tba.config import register_configs
 
@@ -65,10 +66,9 @@ def make_cfg(tmp_path: Path, tracking_uri: str):
 def tiny_pipeline(tmp_path_factory, tracking_uri):
     """One tiny run of the tools stage (and so of babble, features and body) shared by the
     stage tests: unseen tools L and C only, to keep it short."""
-    from tba.stages import tools
 
     cfg = tiny_pipeline_config(tmp_path_factory.mktemp("pipeline") / "cache", tracking_uri)
-    return cfg, tools.run(cfg, quiet=True)
+    return cfg, pipeline.run("tools", cfg, quiet=True)
 
 
 def tiny_pipeline_config(cache: Path, tracking_uri: str):

@@ -17,6 +17,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from tba import pipeline
+
 STORED = Path(os.environ.get("TBA_GOLDEN_DIR", Path(__file__).parent / "data" / "golden_tiny"))
 # metrics that measure the machine, not the result
 UNSTABLE = ("seconds", "minutes", "cost", "time")
@@ -36,14 +38,13 @@ def stored() -> tuple[pd.DataFrame, dict[str, float]]:
 
 def main() -> None:
     import tba  # noqa: F401  (GL settings first)
-    from tba.stages import evaluate, tools
     from tests.conftest import tiny_pipeline_config
     from tests.test_evaluate import evaluated_config
 
     with tempfile.TemporaryDirectory() as tmp:
         cfg = tiny_pipeline_config(Path(tmp) / "cache", f"sqlite:///{tmp}/mlflow.db")
-        tools.run(cfg, quiet=True)  # as the tests' session fixture runs it first
-        table, metrics = results(evaluate.run(evaluated_config(cfg), quiet=True))
+        pipeline.run("tools", cfg, quiet=True)  # as the tests' session fixture runs it first
+        table, metrics = results(pipeline.run("evaluate", evaluated_config(cfg), quiet=True))
     STORED.mkdir(parents=True, exist_ok=True)
     table.to_csv(STORED / "goals.csv", index=False)
     (STORED / "metrics.json").write_text(json.dumps(metrics, indent=1) + "\n")

@@ -6,10 +6,10 @@ import mujoco
 import numpy as np
 import pytest
 
+from tba import pipeline
 from tba.sim import babble, dataset, physics
 from tba.sim.scene import compile_scene
 from tba.sim.trajectory import quintic, reference
-from tba.stages import babble as stage
 
 
 def test_quintic_legs_start_and_end_at_rest():
@@ -63,11 +63,11 @@ def test_both_initial_poses_are_babbled_and_sequences_differ(make_cfg):
 
 
 def test_same_config_and_seed_give_a_byte_identical_data_set(make_cfg, tmp_path):
-    a = stage.run(make_cfg("tool=T", f"paths.cache={tmp_path / 'a'}"), quiet=True)
-    b = stage.run(make_cfg("tool=T", f"paths.cache={tmp_path / 'b'}"), quiet=True)
+    a = pipeline.run("babble", make_cfg("tool=T", f"paths.cache={tmp_path / 'a'}"), quiet=True)
+    b = pipeline.run("babble", make_cfg("tool=T", f"paths.cache={tmp_path / 'b'}"), quiet=True)
     assert not a.cache_hit and not b.cache_hit and a.path != b.path
     assert a.path.read_bytes() == b.path.read_bytes()
-    c = stage.run(make_cfg("tool=T", "seed=7", f"paths.cache={tmp_path / 'c'}"), quiet=True)
+    c = pipeline.run("babble", make_cfg("tool=T", "seed=7", f"paths.cache={tmp_path / 'c'}"), quiet=True)
     assert c.cache_key != a.cache_key
     assert not np.array_equal(c.arrays["joints"], a.arrays["joints"])
 
@@ -97,7 +97,7 @@ def test_the_object_moves_when_the_tool_is_driven_through_it(make_cfg):
 
 
 def test_data_set_file_loads_without_pickle_and_keeps_its_config(make_cfg):
-    result = stage.run(make_cfg("tool=I"), quiet=True)
+    result = pipeline.run("babble", make_cfg("tool=I"), quiet=True)
     with np.load(result.path, allow_pickle=False) as npz:
         assert set(dataset.SCHEMA) <= set(npz.files)
         assert npz["images"].dtype == np.uint8 and npz["images"].shape == (4, 10, 24, 32)
@@ -109,14 +109,14 @@ def test_data_set_file_loads_without_pickle_and_keeps_its_config(make_cfg):
 
 
 def test_rerunning_a_finished_stage_is_a_cache_hit(make_cfg):
-    first = stage.run(make_cfg("tool=bare"), quiet=True)
+    first = pipeline.run("babble", make_cfg("tool=bare"), quiet=True)
     mtime = first.path.stat().st_mtime_ns
     # worker count and chunk size only change speed: still the same entry
-    again = stage.run(make_cfg("tool=bare", "babble.workers=2", "babble.chunk=3"), quiet=True)
+    again = pipeline.run("babble", make_cfg("tool=bare", "babble.workers=2", "babble.chunk=3"), quiet=True)
     assert again.cache_hit and again.path == first.path and again.cache_key == first.cache_key
     assert first.path.stat().st_mtime_ns == mtime
     assert np.array_equal(again.arrays["images"], first.arrays["images"])
-    changed = stage.run(make_cfg("tool=bare", "babble.samples=11"), quiet=True)
+    changed = pipeline.run("babble", make_cfg("tool=bare", "babble.samples=11"), quiet=True)
     assert not changed.cache_hit and changed.cache_key != first.cache_key
 
 
@@ -129,7 +129,7 @@ def test_the_data_set_summary_counts_touches_and_moves_per_sequence():
     arrays["object_px"][1, -1] = [3.0, 4.0]  # ... and pushed it 5 px
     arrays["object_px"][2, -1] = [0.5, 0.0]  # another drifted 0.5 px: not "moved"
     arrays["object_pos"][3, -1, 2] = -0.5  # and one fell off the desk
-    m = stage.summarize(arrays)
+    m = dataset.summarize(arrays)
     assert m["babble.contact_fraction"] == 0.25 and m["babble.moved_fraction"] == 0.25
     assert m["babble.contact_fraction.pose0"] == 0.5 and m["babble.contact_fraction.pose1"] == 0.0
     assert m["babble.median_displacement_px"] == 0.25 and m["babble.off_desk_fraction"] == 0.25

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from tba.stages import body as body_stage
+from tba import pipeline
 
 # features that carry the arm (20 epochs), and enough motions for a held-out score
 SMALL = ("stage=body", "babble.sequences_per_pose=15", "split.heldout_fraction=0.2", "features.eval_tools=[]",
@@ -22,7 +22,7 @@ def bodies(tmp_path_factory, tracking_uri):
 
     cache = tmp_path_factory.mktemp("body") / "cache"
     common = ("scale=tiny", "babble.workers=1", f"paths.cache={cache}", f"tracking.uri={tracking_uri}", *SMALL)
-    return {name: body_stage.run(compose_config(*common, *extra), quiet=True)
+    return {name: pipeline.run("body", compose_config(*common, *extra), quiet=True)
             for name, extra in (("default", ()), ("paper", ("mtrnn=paper",)), ("eipl", ("mtrnn=eipl",)),
                                 ("zero_cs0", ("mtrnn.zero_cs0=true",)), ("object", ("mtrnn=object",)),
                                 ("cs0_encoder", ("mtrnn=cs0_encoder",)))}

@@ -13,11 +13,10 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from tba import cache
-from tba.config import declarations
+from tba import cache, pipeline
+from tba.config import declarations, keyed, select
 from tba.evaluation import execution
-from tba.stages import babble, body, evaluate, features, generate, graph, tools
-
+from tba.stages import body, graph
 from tests.conftest import compose_config, planted_edit
 
 ORDER = ["babble", "extractor", "features", "body", "tools", "generate", "evaluate"]
@@ -27,10 +26,10 @@ ORDER = ["babble", "extractor", "features", "body", "tools", "generate", "evalua
 def all_keys(cfg) -> dict[str, str]:
     bare = body.data_cfg(cfg)
     arrays = np.zeros((1, 3), np.float32)
-    return {"babble": babble.cache_key(bare), "extractor": features.cache_key(cfg), "features": features.eval_key(cfg),
-            "body": body.cache_key(cfg), "tools": tools.cache_key(cfg), "generate": generate.cache_key(cfg),
-            "evaluate": evaluate.cache_key(cfg),
-            "executed": execution.key(babble.cache_payload(bare), arrays, arrays[None], arrays[:, :2])}
+    return {"babble": pipeline.key("babble", bare), "extractor": pipeline.key("features", cfg),
+            "features": pipeline.entry_key("features", cfg),
+            **{s: pipeline.key(s, cfg) for s in ("body", "tools", "generate", "evaluate")},
+            "executed": execution.key(select(bare, keyed("babble")), arrays, arrays[None], arrays[:, :2])}
 
 
 @pytest.fixture(scope="module")
@@ -147,7 +146,7 @@ def _base(extra: tuple[str, ...]):
 
 def _keys(cfg) -> dict[str, str]:
     # babble's key of the tools' data sets beside all_keys' (the body's own, which sets babble.motions)
-    return {**all_keys(cfg), "babble": babble.cache_key(cfg)}
+    return {**all_keys(cfg), "babble": pipeline.key("babble", cfg)}
 
 
 def _settings() -> list[str]:

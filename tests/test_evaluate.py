@@ -11,16 +11,24 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tba.config import ConfigError
-from tba.evaluation import execution, goal_image, motions, proposals, scoring, stats
+from tba import pipeline
+from tba.config import ConfigError, keyed, select
+from tba.evaluation import (
+    execution,
+    goal_image,
+    known,
+    motions,
+    proposals,
+    scoring,
+    stats,
+)
 from tba.evaluation import methods as methods_
 from tba.evaluation.methods import motion, oracle, paper
 from tba.recording import entity_rows
 from tba.sim import babble as sim_babble
 from tba.sim import execute, goals, visibility
-from tba.stages import babble as babble_stage
-from tba.stages import evaluate as evaluate_stage
 from tba.stages import generate as generate_stage
+from tba.stages.data import tool_cfg
 from tests import golden
 
 TOOLS = ["bare", "T", "L", "J"]  # trained, trained, recognised by the tools stage, recognised here
@@ -29,7 +37,7 @@ TOOLS = ["bare", "T", "L", "J"]  # trained, trained, recognised by the tools sta
 @pytest.fixture(scope="module")
 def evaluated(tiny_pipeline):
     cfg = evaluated_config(tiny_pipeline[0])
-    st = evaluate_stage.run(cfg, quiet=True)
+    st = pipeline.run("evaluate", cfg, quiet=True)
     return cfg, st
 
 
@@ -144,9 +152,9 @@ def test_doing_nothing_succeeds_exactly_on_goals_whose_object_moved_less_than_r(
 
 def test_the_outcome_is_scored_from_the_simulator_not_from_the_model(evaluated):
     cfg, _ = evaluated
-    gen = generate_stage.run(cfg, quiet=True)
+    gen = pipeline.run("generate", cfg, quiet=True)
     with execute.pool_on_demand(cfg) as pool_for:
-        worlds = {t: babble_stage.cache_payload(gc) for t, gc in gen.goal_cfgs.items()}
+        worlds = {t: select(gc, keyed("babble")) for t, gc in gen.goal_cfgs.items()}
         final, _, _ = execution.execute_methods(cfg, gen, methods_.selected(cfg), pool_for, worlds)
     table = scoring.goal_table(cfg, gen, final, 0.5)
     # nonsense predictions change no score: the table reads the executed outcome only
@@ -163,11 +171,16 @@ def test_the_outcome_is_scored_from_the_simulator_not_from_the_model(evaluated):
     assert not np.array_equal(final["plan"], final["none"])  # the planned motions did move something
 
 
+def _known(cfg, tr) -> known.Known:
+    """What the model knows of TOOLS (J, which the tools stage never saw, recognised on its babbling)."""
+    return known.with_new_tools(cfg, tr, TOOLS, lambda t: pipeline.run("babble", tool_cfg(cfg, t), quiet=True).arrays)
+
+
 def _tool_goals(cfg, tool: str):
     """(generated arrays, rows of `tool`, the planners' arguments for its goals)."""
-    gen = generate_stage.run(cfg, quiet=True)
+    gen = pipeline.run("generate", cfg, quiet=True)
     a = gen.arrays
-    kn = generate_stage.known(cfg, gen.tools, None, TOOLS)
+    kn = _known(cfg, gen.tools)
     sel = a["tool"] == tool
     return a, sel, (gen.tools.model, kn, tool, a["start_frame"][sel], a["goal_features"][sel], a["goal_joints"][sel, 0])
 
@@ -220,7 +233,7 @@ def test_the_chain_metrics_are_the_medians_of_the_per_goal_table(evaluated):
 def test_replaying_a_goal_episode_from_its_samples_reaches_its_goal(make_cfg):
     # the paper's 30 samples: the tiny scale's 10 squeeze a motion into 2 s (see test_babble)
     cfg = make_cfg("tool=T", "babble.samples=30", "eval.goals_per_tool=8")
-    arrays, idx, _ = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
+    arrays, idx, _ = goals.goal_episodes(cfg, lambda c: pipeline.run("babble", c, quiet=True).arrays)
     gc = proposals.goal_config(cfg, arrays)
 
     starts = sim_babble.plan(gc)[2]
@@ -248,12 +261,12 @@ def test_a_goal_image_file_is_planned_for_and_the_motion_written(evaluated, tmp_
     from PIL import Image
 
     cfg, _ = evaluated
-    gen = generate_stage.run(cfg, quiet=True)
+    gen = pipeline.run("generate", cfg, quiet=True)
     big = np.kron(gen.arrays["goal_image"][0], np.ones((2, 2), np.uint8))  # 64x48: resized to 32x24
     Image.fromarray(big).save(tmp_path / "goal.png")
     c = cfg.copy()
     c.stage, c.goal_image = "generate", str(tmp_path / "goal.png")
-    r = generate_stage.run(c, quiet=True)
+    r = pipeline.run(pipeline.requested(c), c, quiet=True)  # `tba stage=generate goal_image=PATH`
     assert np.array_equal(r.arrays["goal_image"], gen.arrays["goal_image"][0])
     motion = pd.read_csv(r.path.parent / "outputs" / "tables" / "planned_motion.csv")
     assert list(motion.columns) == ["time_s", "shoulder_yaw", "elbow", "wrist_yaw"] and len(motion) == cfg.babble.samples
@@ -287,7 +300,7 @@ def test_an_unknown_evaluated_tool_is_refused_listing_the_known_ones(make_cfg):
 
 
 def test_the_object_spread_of_babbling_is_part_of_its_cache_key(make_cfg):
-    assert babble_stage.cache_key(make_cfg()) != babble_stage.cache_key(make_cfg("babble.object_spread=[0.0,0.0]"))
+    assert pipeline.key("babble", make_cfg()) != pipeline.key("babble", make_cfg("babble.object_spread=[0.0,0.0]"))
 
 
 def test_success_statistics_match_their_definitions():
@@ -366,7 +379,7 @@ def test_evaluation_works_from_an_untrained_object_start_and_a_pose_between_the_
     c.eval.goals_per_tool = 2
     c.eval.object_offset, c.eval.object_spread = [0.0, 0.18], [0.0, 0.0]
     c.eval.initial_poses = [[-0.5, 1.1, 0.0]]
-    st = evaluate_stage.run(c, quiet=True)
+    st = pipeline.run("evaluate", c, quiet=True)
     m = st.metrics
     assert m["eval.goals.T"] == 2 and m["eval.start_outside_trained_cm.min"] == pytest.approx(4.0)
     assert (st.outputs / "figures" / "fig22_untrained_start_T.png").exists()
@@ -389,7 +402,7 @@ def test_goal_set_results_run_once_and_another_planner_reuses_them(evaluated, mo
     other = cfg.copy()
     other.plan.iterations = cfg.plan.iterations + 1  # another planner: new plans, the same goals
     other.eval.tools = TOOLS[:2]  # two of the goal sets are enough to show the reuse
-    again = evaluate_stage.run(other, quiet=True)
+    again = pipeline.run("evaluate", other, quiet=True)
     assert not again.hit
     # only the methods that use the model ran episodes: no oracle candidate, no replay or none
     uses_model = [m.name for m in methods_.selected(cfg) if m.uses_model]
@@ -452,7 +465,7 @@ def test_a_method_defined_in_a_test_file_runs_in_evaluate_beside_the_built_in_on
     c.eval.methods = ["plan", "none", f"{__name__}:STAY", "replan"]
     c.eval.compare_also = []
     c.plan.replan_every = 4  # tiny scale's 10 samples: re-planned after samples 4 and 8
-    st = evaluate_stage.run(c, quiet=True)
+    st = pipeline.run("evaluate", c, quiet=True)
     table = _table(c, st)
     replan = table[table.method == "replan"]
     assert len(replan) == 3 and (replan.sim_episodes == 2 + 1).all()  # two looks, then its execution
@@ -490,7 +503,7 @@ def test_a_cached_evaluate_computes_every_upstream_key_once(evaluated, monkeypat
     made = []
     real = cache.key
     monkeypatch.setattr(cache, "key", lambda *a, **k: made.append(real(*a, **k)) or made[-1])
-    again = evaluate_stage.run(cfg, quiet=True)
+    again = pipeline.run("evaluate", cfg, quiet=True)
     assert again.hit and again.key == st.key
     stages = Counter(a for a in made)
     assert max(stages.values()) == 1, [k for k, n in stages.items() if n > 1]  # no key computed twice
@@ -500,7 +513,7 @@ def test_a_cached_evaluate_computes_every_upstream_key_once(evaluated, monkeypat
 
 def test_the_printed_summary_fits_100_columns_and_names_the_full_table(evaluated, capsys):
     cfg, st = evaluated
-    evaluate_stage.run(cfg)  # a cache hit prints the same summary
+    pipeline.run("evaluate", cfg)  # a cache hit prints the same summary
     out = capsys.readouterr().out
     blocks = [b.splitlines() for b in out[out.index("\ntool "):out.index("chain, median")].strip().split("\n\n")]
     # twelve methods: in blocks of at most 100 columns, every method in one of them
@@ -517,13 +530,13 @@ def test_the_printed_summary_fits_100_columns_and_names_the_full_table(evaluated
 
 def test_replan_that_never_looks_again_is_the_papers_plan(evaluated):
     cfg, _ = evaluated
-    gen = generate_stage.run(cfg, quiet=True)  # the evaluated goals' plans, `paper` among them
+    gen = pipeline.run("generate", cfg, quiet=True)  # the evaluated goals' plans, `paper` among them
     c = cfg.copy()
     c.plan.replan_every = c.babble.samples  # no sample at which to look again
     tr = gen.tools
     g, _, _, _ = proposals.goal_batch(generate_stage.tool_cfgs(c)["T"], TOOLS.index("T"), tr.body.features.extractor,
-                                    lambda c: babble_stage.run(c, quiet=True).arrays)
-    kn = generate_stage.known(c, tr, None, TOOLS)
+                                    lambda c: pipeline.run("babble", c, quiet=True).arrays)
+    kn = _known(c, tr)
     ctx = methods_.Context(c, tr.model, kn, 0, lambda jobs: None, tr.body.features.extractor)
     got = methods_.resolve("replan").propose(ctx, g, "replan")
     assert np.allclose(got["samples"], gen.arrays["paper.samples"][gen.arrays["tool"] == "T"], atol=1e-6)
@@ -537,7 +550,7 @@ def test_a_second_extractor_scored_on_the_same_goals_simulates_no_oracle_none_or
     before = {e.name: (e / "oracle.npz").stat().st_mtime_ns for e in root.iterdir()}
     som = cfg.copy()
     som.features = compose_som_features(cfg)
-    again = evaluate_stage.run(som, quiet=True)
+    again = pipeline.run("evaluate", som, quiet=True)
     assert again.key != st.key  # another extractor, body, PB and plans: the same goal sets
     assert all(again.metrics[f"eval.simulated.{m}"] == 0 for m in ("oracle", "none", "replay"))
     assert again.metrics["eval.simulated.plan"] > 0
@@ -569,12 +582,12 @@ def test_a_users_own_yaml_tool_is_babbled_recognised_planned_and_scored(evaluate
     c.tool = OmegaConf.merge(OmegaConf.structured(ToolConfig), OmegaConf.create(RAKE))  # as tool=rake composes it
     c.eval.tools, c.eval.goals_per_tool, c.eval.methods = ["rake"], 2, ["plan", "none", "nearest"]
     c.eval.compare_also = []
-    st = evaluate_stage.run(c, quiet=True)
+    st = pipeline.run("evaluate", c, quiet=True)
     m = st.metrics
     rake = _table(c, st).query("method == 'plan' and tool == 'rake'")
     assert m["eval.goals.rake"] == 2 == len(rake)
     assert m["eval.success.rake.r4"] == (rake.error_px <= 4.0).mean()  # scored from its own episodes
-    gen = generate_stage.run(c, quiet=True)
+    gen = pipeline.run("generate", c, quiet=True)
     trained = set(gen.tools.tool)
     assert "rake" not in trained and np.isfinite(gen.arrays["tool_pb"]).all()  # its PB recognised here
     assert not np.allclose(gen.arrays["tool_pb"][0], np.zeros_like(gen.arrays["tool_pb"][0]))

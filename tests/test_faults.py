@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from hydra.errors import ConfigCompositionException, MissingConfigException
 
-from tba import artifacts, cache
+from tba import artifacts, cache, pipeline
 from tba.artifacts import ArtifactError
 from tba.config import ConfigError
 from tba.sim import dataset
@@ -58,7 +58,7 @@ def test_a_user_tool_from_an_own_config_dir_needs_no_code(make_cfg, tmp_path):
         "  - {length: 0.16, width: 0.02, x: 0.18, y: -0.08, angle: 90}\n"
         "  - {length: 0.04, width: 0.02, x: 0.18, y: 0.08, angle: 180}\n")
     cfg = make_cfg("tool=rake", f"hydra.searchpath=[file://{tmp_path}]")
-    result = stage.run(cfg, quiet=True)
+    result = pipeline.run("babble", cfg, quiet=True)
     assert result.meta["tool"] == "rake" and result.arrays["images"].shape[0] == 4
 
 
@@ -67,14 +67,14 @@ def test_a_non_positive_segment_size_fails_before_any_simulation(make_cfg, key, 
     cfg = make_cfg("tool=T", f"tool.segments.1.{key}={value}")
     before = _runs(cfg.tracking.uri)
     with pytest.raises(ConfigError, match=rf"tool\.segments\[1\]\.{key}"):
-        stage.run(cfg, quiet=True)
+        pipeline.run("babble", cfg, quiet=True)
     assert _runs(cfg.tracking.uri) == before  # nothing was started
     assert not Path(cfg.paths.cache).exists()
 
 
 def test_bad_babble_timing_names_the_key(make_cfg):
     with pytest.raises(ConfigError, match="babble.control_period_s"):
-        stage.run(make_cfg("babble.control_period_s=0.003"), quiet=True)
+        pipeline.run("babble", make_cfg("babble.control_period_s=0.003"), quiet=True)
 
 
 def _write_slowly(path: str) -> None:
@@ -88,7 +88,7 @@ def _write_slowly(path: str) -> None:
 
 def test_a_killed_writer_leaves_nothing_that_passes_for_a_data_set(make_cfg):
     cfg = make_cfg("tool=I")
-    entry = cache.entry(cfg.paths.cache, stage.STAGE, stage.cache_key(cfg))
+    entry = cache.entry(cfg.paths.cache, stage.STAGE, pipeline.key("babble", cfg))
     target = entry / "dataset.npz"
     child = mp.get_context("spawn").Process(target=_write_slowly, args=(str(target),))
     child.start()
@@ -99,7 +99,7 @@ def test_a_killed_writer_leaves_nothing_that_passes_for_a_data_set(make_cfg):
     child.join()
     assert list(entry.glob(".*.tmp")), "the writer should have died mid-write"
     assert not target.exists()
-    result = stage.run(cfg, quiet=True)  # no complete entry: simulate afresh
+    result = pipeline.run("babble", cfg, quiet=True)  # no complete entry: simulate afresh
     assert not result.cache_hit and target.exists()
     assert not list(entry.glob(".*.tmp")), "stale temporaries are cleared"
     dataset.load(target)
@@ -107,14 +107,14 @@ def test_a_killed_writer_leaves_nothing_that_passes_for_a_data_set(make_cfg):
 
 def test_a_corrupt_data_set_is_a_clear_error_and_its_run_is_marked_failed(make_cfg):
     cfg = make_cfg("tool=bare")
-    result = stage.run(cfg, quiet=True)
+    result = pipeline.run("babble", cfg, quiet=True)
     data = result.path.read_bytes()
     result.path.write_bytes(data[: len(data) // 2])  # truncated, as by a full disk
     with pytest.raises(ArtifactError, match="corrupt or truncated") as err:
         dataset.load(result.path)
     assert str(result.path) in str(err.value)
     with pytest.raises(ArtifactError):
-        stage.run(cfg, quiet=True)
+        pipeline.run("babble", cfg, quiet=True)
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
     exp = client.get_experiment_by_name("tba")
     last = client.search_runs([exp.experiment_id], order_by=["attributes.start_time DESC"], max_results=1)[0]
@@ -122,7 +122,7 @@ def test_a_corrupt_data_set_is_a_clear_error_and_its_run_is_marked_failed(make_c
 
 
 def test_a_data_set_with_a_wrong_array_is_refused(make_cfg, tmp_path):
-    result = stage.run(make_cfg("tool=bare"), quiet=True)
+    result = pipeline.run("babble", make_cfg("tool=bare"), quiet=True)
     arrays, meta = dataset.load(result.path)
     arrays["images"] = arrays["images"].astype(np.float32)
     artifacts.save_arrays(tmp_path / "bad.npz", arrays, meta)
@@ -139,20 +139,19 @@ def test_a_user_tool_without_segments_is_an_error_naming_the_field(make_cfg, tmp
     (tmp_path / "tool" / "stub.yaml").write_text("name: stub\n")
     cfg = make_cfg("tool=stub", f"hydra.searchpath=[file://{tmp_path}]")
     with pytest.raises(ConfigError, match="no `segments`.*segments: \\[\\]"):
-        stage.run(cfg, quiet=True)
+        pipeline.run("babble", cfg, quiet=True)
 
 
 def test_an_autoencoder_without_hidden_layers_is_refused_naming_the_key(make_cfg):
-    from tba.stages import features
 
     with pytest.raises(ConfigError, match=r"features\.hidden=\[\]"):
-        features.run(make_cfg("features=dnn", "features.hidden=[]"), quiet=True)
+        pipeline.run("features", make_cfg("features=dnn", "features.hidden=[]"), quiet=True)
 
 
 def _open_a_run_and_die(cfg) -> None:
     from tba.stages import runner
 
-    with runner.begin(cfg, stage.STAGE, stage.cache_key(cfg), "dataset.npz"):
+    with runner.begin(cfg, stage.STAGE, pipeline.key("babble", cfg), "dataset.npz"):
         os.kill(os.getpid(), signal.SIGKILL)
 
 
@@ -165,12 +164,12 @@ def test_a_run_whose_process_was_killed_is_marked_killed_when_its_stage_next_run
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
     exp = client.get_experiment_by_name("tba").experiment_id
     ghost = [r for r in client.search_runs([exp], "attributes.status = 'RUNNING'")
-             if r.data.tags.get("tba.cache_key") == stage.cache_key(cfg)]
+             if r.data.tags.get("tba.cache_key") == pipeline.key("babble", cfg)]
     assert len(ghost) == 1
-    stage.run(cfg, quiet=True)
+    pipeline.run("babble", cfg, quiet=True)
     after = client.get_run(ghost[0].info.run_id)
     assert after.info.status == "KILLED" and "killed" in after.data.tags["tba.error"]
-    statuses = {r.info.status for r in client.search_runs([exp]) if r.data.tags.get("tba.cache_key") == stage.cache_key(cfg)}
+    statuses = {r.info.status for r in client.search_runs([exp]) if r.data.tags.get("tba.cache_key") == pipeline.key("babble", cfg)}
     assert statuses == {"KILLED", "FINISHED"}
 
 

@@ -8,13 +8,13 @@ import pytest
 import torch
 from hydra.errors import ConfigCompositionException
 
+from tba import pipeline
 from tba.artifacts import ArtifactError
 from tba.config import ConfigError
 from tba.features import extractor as fx
 from tba.features import probe, som
 from tba.features import train as features_train
 from tba.recording import entity_rows
-from tba.stages import features as stage
 from tba.validate import validate
 
 
@@ -125,7 +125,7 @@ def test_the_autoencoder_reconstructs_better_than_the_mean_image(make_cfg):
     # 6 sequences per pose: with the tiny scale's 2 the 108 training images cannot generalise
     cfg = make_cfg("stage=features", "features.optimizer=adam", "features.adam.epochs=100", "features.adam.lr=3e-3",
                    "features.eval_tools=[L]", "babble.sequences_per_pose=6")
-    m = stage.run(cfg, quiet=True).metrics
+    m = pipeline.run("features", cfg, quiet=True).metrics
     for t in ("bare", "I", "T", "L"):
         assert m[f"features.recon_mse.{t}"] < 0.8 * m[f"features.mean_image_mse.{t}"], t
 
@@ -134,13 +134,13 @@ def test_rerunning_the_features_stage_is_a_cache_hit(trained):
     cfg, result = trained
     feature_cfg = cfg.copy()
     feature_cfg.stage = "features"
-    again = stage.run(feature_cfg, quiet=True)
+    again = pipeline.run("features", feature_cfg, quiet=True)
     assert again.cache_hit and again.cache_key == result.cache_key
     assert torch.equal(again.extractor.params, result.extractor.params)
     # evaluating another tool reuses the trained extractor
     more = feature_cfg.copy()
     more.features.eval_tools = ["L", "C", "J"]
-    other = stage.run(more, quiet=True)
+    other = pipeline.run("features", more, quiet=True)
     assert not other.cache_hit and other.cache_key == result.cache_key and "features.recon_mse.J" in other.metrics
     assert torch.equal(other.extractor.params, result.extractor.params)
 
@@ -153,7 +153,7 @@ def own_babbling(tmp_path_factory) -> str:
 
 def test_the_som_stage_logs_its_reference_vectors_and_decodes_its_features(make_cfg, own_babbling):
     cfg = make_cfg("stage=features", "features=som", "features.eval_tools=[L]", f"paths.cache={own_babbling}")
-    result = stage.run(cfg, quiet=True)
+    result = pipeline.run("features", cfg, quiet=True)
     assert not result.cache_hit and result.extractor.kind == "som" and result.extractor.params.shape == (25, 768)
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
     figures = {a.path for a in client.list_artifacts(result.run_id, "figures")}
@@ -212,7 +212,7 @@ def test_the_moved_object_probe_beats_the_start_only_when_the_features_carry_the
 
 def test_the_hessian_free_extractor_logs_why_cg_stopped(make_cfg, own_babbling):
     cfg = make_cfg("stage=features", "features.optimizer=hf", "features.eval_tools=[L]", f"paths.cache={own_babbling}")
-    result = stage.run(cfg, quiet=True)
+    result = pipeline.run("features", cfg, quiet=True)
     assert not result.cache_hit
     m = result.metrics
     assert m["features.hf_iterations"] == cfg.features.hf.iterations and m["features.seconds_per_iteration"] > 0
@@ -227,12 +227,11 @@ def test_hf_leaves_the_mean_image_plateau_where_the_settings_before_it_stalled(m
     # issue 8 (logistic code layer, lambda 1, full-batch gradient) barely leave the error of
     # predicting the mean image; the defaults (linear code, lambda 10, mini-batches) do
     from tba.features import train
-    from tba.stages import babble
 
     images = []
     for tool in ("bare", "I", "T"):
         cfg = make_cfg(f"tool={tool}", "babble.sequences_per_pose=10")
-        images.append(babble.run(cfg, quiet=True).arrays["images"].reshape(-1, 768))
+        images.append(pipeline.run("babble", cfg, quiet=True).arrays["images"].reshape(-1, 768))
     x = torch.tensor(np.concatenate(images), dtype=torch.float32) / 255
     x = x[torch.randperm(len(x), generator=torch.Generator().manual_seed(0))]
     train_x, held_x = x[:500], x[500:]
@@ -303,14 +302,14 @@ def test_the_spatial_autoencoders_keypoints_follow_a_planted_object(make_cfg):
 
 def test_the_spatial_features_stage_trains_saves_and_reloads_its_extractor(make_cfg, tmp_path):
     cfg = make_cfg("stage=features", "features=spatial", "features.eval_tools=[L]")
-    result = stage.run(cfg, quiet=True)
+    result = pipeline.run("features", cfg, quiet=True)
     ex = result.extractor
     assert ex.kind == "spatial" and ex.n_features == 24 and ex.arch["keypoints"] == 12
     images = result.data["L"].arrays["images"]
     f = fx.extract(ex, images)
     fx.save(tmp_path / "ex.npz", ex)
     assert np.array_equal(fx.extract(fx.load(tmp_path / "ex.npz"), images), f)
-    dnn_key = stage.cache_key(make_cfg("stage=features", "features.eval_tools=[L]"))
+    dnn_key = pipeline.key("features", make_cfg("stage=features", "features.eval_tools=[L]"))
     assert result.cache_key != dnn_key
     curve = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri).get_metric_history(result.run_id,
                                                                                    "features.curve.heldout_mse")

@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tba import pipeline
 from tba.config import ConfigError
 from tba.sim import dataset, goals, physics, visibility
 from tba.sim.scene import compile_scene
-from tba.stages import babble as babble_stage
 from tba.validate import validate
 
 
 def _babble(cfg):
-    return babble_stage.run(cfg, quiet=True).arrays
+    return pipeline.run("babble", cfg, quiet=True).arrays
 
 
 def test_goals_are_moved_episodes_of_their_own_seed_taken_from_every_pose(make_cfg):

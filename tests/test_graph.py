@@ -3,10 +3,13 @@ restructuring that introduced it."""
 
 from __future__ import annotations
 
+import ast
+from pathlib import Path
+
 import pytest
 
-from tba.stages import babble, body, features, graph, tools
-
+from tba import pipeline
+from tba.stages import graph
 from tests.conftest import compose_config
 
 # The keys of the tiny scale's upstream stages with their code hash held fixed: what each key
@@ -26,20 +29,21 @@ def test_upstream_keys_hash_the_same_settings_and_upstream_as_before(monkeypatch
 
     monkeypatch.setattr(cache, "code_hash", lambda roots, package=None: "code")
     cfg = compose_config("scale=tiny", "stage=tools")
-    got = {"babble": babble.cache_key(cfg), "extractor": features.cache_key(cfg), "features": features.eval_key(cfg),
-           "body": body.cache_key(cfg), "tools": tools.cache_key(cfg)}
+    got = {"babble": pipeline.key("babble", cfg), "extractor": pipeline.key("features", cfg),
+           "features": pipeline.entry_key("features", cfg), "body": pipeline.key("body", cfg),
+           "tools": pipeline.key("tools", cfg)}
     assert got == BEFORE
 
 
 def test_within_an_invocation_a_key_is_computed_once_and_outside_every_time():
     cfg = compose_config("scale=tiny", "stage=tools")
     graph.computed.clear()
-    tools.cache_key(cfg), tools.cache_key(cfg)
+    pipeline.key("tools", cfg), pipeline.key("tools", cfg)
     outside = graph.computed["tools"]
 
     @graph.invocation
     def twice():
-        return tools.cache_key(cfg), tools.cache_key(cfg), body.cache_key(cfg)
+        return pipeline.key("tools", cfg), pipeline.key("tools", cfg), pipeline.key("body", cfg)
 
     graph.computed.clear()
     a, b, _ = twice()
@@ -47,11 +51,34 @@ def test_within_an_invocation_a_key_is_computed_once_and_outside_every_time():
     # another config object is another config: computed again, even inside
     graph.computed.clear()
     other = compose_config("scale=tiny", "stage=tools", "mtrnn.pb_epochs=7")
-    assert graph.invocation(lambda: tools.cache_key(other))() != a
+    assert graph.invocation(lambda: pipeline.key("tools", other))() != a
 
 
 @pytest.mark.parametrize("stage", sorted(graph.UPSTREAM))
-def test_every_stage_is_in_the_graph_and_its_upstream_are_stages(stage):
+def test_every_stage_declares_what_the_runner_needs_and_reads_only_the_upstream_the_graph_gives_it(stage):
     from tba.config import STAGES
 
-    assert set(graph.UPSTREAM) == set(STAGES) and set(graph.UPSTREAM[stage]) <= set(STAGES)
+    assert set(STAGES) <= set(graph.UPSTREAM)  # every stage a user can name runs through the graph
+    m = pipeline.module(stage)
+    if hasattr(m, "run"):  # uncached (report): the runner only validates and calls it
+        return
+    assert [a for a in ("STAGE", "VERSION", "MAIN", "inputs", "compute", "load", "summary") if not hasattr(m, a)] == []
+    assert m.STAGE == stage
+    ins = pipeline.declared(stage, compose_config("scale=tiny", "stage=evaluate"))
+    assert {s for s, _ in ins.values()} <= set(graph.UPSTREAM[stage])
+
+
+def test_a_stage_reading_an_upstream_the_graph_does_not_give_it_is_refused_by_name(monkeypatch):
+    monkeypatch.setitem(graph.UPSTREAM, "body", ("babble",))
+    with pytest.raises(RuntimeError, match="stage body reads \\['features'\\]"):
+        pipeline.declared("body", compose_config("scale=tiny", "stage=body"))
+
+
+def test_no_stage_module_imports_another_stage():
+    stages = Path(graph.__file__).parent
+    for f in stages.glob("*.py"):
+        tree = ast.parse(f.read_text())
+        names = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module} | \
+                {f"{n.module}.{a.name}" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module
+                 for a in n.names}
+        assert not {f"tba.stages.{s}" for s in graph.UPSTREAM} & names, f.name

@@ -9,16 +9,14 @@ import numpy as np
 import pytest
 import torch
 
-from tba import artifacts, cache
+from tba import artifacts, cache, pipeline
 from tba.artifacts import ArtifactError
 from tba.features import train as features_train
 from tba.model import decomposition, pb_phases, teacher
 from tba.model import pb as pb_analysis
 from tba.recording import entity_rows
 from tba.sim import dataset, physics
-from tba.stages import babble as babble_stage
 from tba.stages import body as body_stage
-from tba.stages import tools as tools_stage
 
 
 def _children(client, run_id: str) -> list:
@@ -90,7 +88,7 @@ def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tiny_pipelin
 
 def test_the_tools_phase_leaves_every_body_weight_bit_identical(tiny_pipeline, monkeypatch):
     cfg, _ = tiny_pipeline
-    body = body_stage.run(cfg, quiet=True)
+    body = pipeline.run("body", cfg, quiet=True)
     stored = body.path.read_bytes()
     calls = []
     from tba.model import fit
@@ -106,7 +104,7 @@ def test_the_tools_phase_leaves_every_body_weight_bit_identical(tiny_pipeline, m
     monkeypatch.setattr(fit, "fit", spy)
     c = cfg.copy()
     c.mtrnn.pb_epochs = 61  # a new tools entry: PB training runs again (body is a cache hit)
-    tools_stage.run(c, quiet=True)
+    pipeline.run("tools", c, quiet=True)
     assert len(calls) >= 3  # PB training, recognition, prefix recognition
     assert all(call["W"] and call["b"] for call in calls)
     assert any(not call["V"] for call in calls)  # ... while the PB weights did learn
@@ -123,7 +121,7 @@ def test_a_cache_hit_redoes_no_work_and_babbles_nothing(tiny_pipeline, monkeypat
     for module, name in ((fit, "fit"), (fx, "extract"), (sim_babble, "simulate")):
         real = getattr(module, name)
         monkeypatch.setattr(module, name, lambda *a, _n=name, _r=real, **k: calls.append(_n) or _r(*a, **k))
-    again = tools_stage.run(cfg, quiet=True)
+    again = pipeline.run("tools", cfg, quiet=True)
     assert calls == []
     assert again.cache_hit and again.cache_key == result.cache_key and np.array_equal(again.pb, result.pb)
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
@@ -154,7 +152,7 @@ def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg
                    "mtrnn.recognize_tools=[L]", "features.eval_tools=[L]", "babble.sequences_per_pose=8",
                    "split.heldout_fraction=0.3", "mtrnn.pb_epochs=5", "mtrnn.body_epochs=5",
                    "mtrnn.recognition_epochs=5", "features.adam.epochs=1")
-    tools = tools_stage.run(cfg, quiet=True)
+    tools = pipeline.run("tools", cfg, quiet=True)
     body, feat = tools.body, tools.body.features
     for t in ("bare", "I", "T"):  # a contact selection actually selects
         kept = len(dataset.selected(feat.data[t].arrays, cfg.babble))
@@ -176,7 +174,7 @@ def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg
         assert trained and held and not trained & held, (t, stages)
     # the unseen tool is only ever recognised: no weight, the body's included, learns from it
     assert not (tools.role[tools.tool == "L"] == "train").any()
-    tuned = not torch.equal(tools.model.W, body_stage.load(cfg).model.W)  # against the body as the body stage left it
+    tuned = not torch.equal(tools.model.W, pipeline.load("body", cfg).model.W)  # against the body as the body stage left it
     assert tuned == (recipe == "with_tools")
     # the body learns within its own selection (mtrnn.body_select), whatever PB is fitted on
     kept = set(dataset.selected(body.data.arrays, body_stage.selection(cfg)))
@@ -191,39 +189,39 @@ def test_cache_keys_keep_the_order_of_tools_and_a_hit_checks_what_it_holds(tiny_
     cfg, result = tiny_pipeline
     swapped = cfg.copy()
     swapped.mtrnn.recognize_tools = ["C", "L"]
-    assert tools_stage.cache_key(swapped) != result.cache_key
+    assert pipeline.key("tools", swapped) != result.cache_key
     # an entry whose contents disagree with the config is refused, naming what differs
     arrays, meta = artifacts.load_arrays(result.path)
     tampered = cfg.copy()
     tampered.paths.cache = str(result.path.parents[3] / "tampered")
-    target = cache.entry(tampered.paths.cache, "tools", tools_stage.cache_key(tampered)) / "tools.npz"
+    target = cache.entry(tampered.paths.cache, "tools", pipeline.key("tools", tampered)) / "tools.npz"
     artifacts.save_arrays(target, arrays, {**meta, "unseen": ["C", "L"]})
     for name in ("features", "body", "babble", "extractor"):  # the upstream entries, shared by copying
         shutil.copytree(result.path.parents[2] / name, target.parents[2] / name, dirs_exist_ok=True)
     with pytest.raises(ArtifactError, match=r"holds unseen=\['C', 'L'\] but the config asks for \['L', 'C'\]"):
-        tools_stage.run(tampered, quiet=True)
+        pipeline.run("tools", tampered, quiet=True)
 
 
 def test_the_body_key_is_built_from_what_determines_the_body_only(make_cfg):
-    base = body_stage.cache_key(make_cfg("stage=tools"))
+    base = pipeline.key("body", make_cfg("stage=tools"))
     # babble.select is the Fig. 13 / 14 condition PB is fitted in: both conditions share one body
     for later in ("babble.select=contact", "mtrnn.pb_epochs=7", "mtrnn.recognize_tools=[L]", "mtrnn.tools_cs0=learn",
                   "tracking.record_sequences=1", "features.eval_tools=[C]", "mtrnn.record_sequences=0",
                   "babble.workers=2"):
-        assert body_stage.cache_key(make_cfg("stage=tools", later)) == base, later
+        assert pipeline.key("body", make_cfg("stage=tools", later)) == base, later
     for own in ("mtrnn.fast=7", "split.seed=3", "mtrnn.body_select=contact", "seed=1", "features.adam.epochs=4",
                 "mtrnn.joint_weight=2", "mtrnn.feedback_features=0.5", "mtrnn.body_sequences=8", "mtrnn.body_batch=2",
                 "mtrnn.select_every=10"):
-        assert body_stage.cache_key(make_cfg("stage=tools", own)) != base, own
+        assert pipeline.key("body", make_cfg("stage=tools", own)) != base, own
 
 
 def test_a_tuned_tools_phase_fits_the_tools_better_and_stores_the_weights_it_changed(tiny_pipeline):
     cfg, frozen = tiny_pipeline
-    body = body_stage.run(cfg, quiet=True)
+    body = pipeline.run("body", cfg, quiet=True)
     stored, learnt = body.path.read_bytes(), body.model.W.detach().clone().numpy()
     c = cfg.copy()
     c.mtrnn.tools_body = "tuned"
-    tuned = tools_stage.run(c, quiet=True)
+    tuned = pipeline.run("tools", c, quiet=True)
     assert tuned.cache_key != frozen.cache_key
     # W and b moved, the body's own entry did not; the tools entry keeps what the phase made
     arrays, _ = artifacts.load_arrays(tuned.path, what="tools result")
@@ -234,7 +232,7 @@ def test_a_tuned_tools_phase_fits_the_tools_better_and_stores_the_weights_it_cha
     # weights that also learn fit the tools' training sequences better than PB alone
     assert tuned.metrics["pb.train_mse"] < frozen.metrics["pb.train_mse"]
     # a cache hit puts the tuned weights back into the model it hands on
-    again = tools_stage.run(c, quiet=True)
+    again = pipeline.run("tools", c, quiet=True)
     assert again.cache_hit and np.array_equal(again.model.W.detach().numpy(), arrays["W"])
 
 
@@ -242,7 +240,7 @@ def test_pb_per_tool_gives_each_trained_tool_one_pb_and_scores_only_the_recognis
     cfg, per_sequence = tiny_pipeline
     c = cfg.copy()
     c.mtrnn.pb_per = "tool"
-    r = tools_stage.run(c, quiet=True)
+    r = pipeline.run("tools", c, quiet=True)
     assert r.cache_key != per_sequence.cache_key
     tr = r.role == "train"
     shared = {t: r.pb[tr & (r.tool == t)] for t in ("bare", "I", "T")}
@@ -278,7 +276,7 @@ def test_each_tools_cs0_mode_gives_cs0_as_documented(tiny_pipeline):
     for mode in ("learn", "body"):
         c = cfg.copy()
         c.mtrnn.tools_cs0 = mode
-        r = tools_stage.run(c, quiet=True)
+        r = pipeline.run("tools", c, quiet=True)
         same = [np.allclose(r.cs0[r.seq == k], r.cs0[r.seq == k][0]) for k in motions]
         # learn: each sequence its own Cs(0); body: the bare-hand twin's, the same for every tool
         assert (not any(same)) if mode == "learn" else all(same), mode
@@ -287,7 +285,7 @@ def test_each_tools_cs0_mode_gives_cs0_as_documented(tiny_pipeline):
 
 def test_purposeful_selection_keeps_distinctive_touches_and_real_pushes(make_cfg):
     cfg = make_cfg("tool=T", "babble.select=contact", "babble.select_min_px=4")
-    arrays = babble_stage.run(cfg, quiet=True).arrays
+    arrays = pipeline.run("babble", cfg, quiet=True).arrays
     arrays["contact_parts"][:] = 0
     arrays["object_px"][:] = 10.0
     arrays["contact_parts"][0, 3] = physics.part_bit("tool_1")  # the crossbar grazed it: kept

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from tba import pipeline
 from tba.model import outcome
 
 
@@ -33,14 +34,13 @@ def test_the_outcome_model_learns_a_planted_push_and_tells_the_tools_apart_by_pb
 
 
 def test_an_edit_to_the_outcome_model_moves_the_generate_key_only_where_an_outcome_method_runs(tmp_path, monkeypatch):
-    from tba.stages import generate
 
     from tests.conftest import compose_config, planted_edit
 
     cfgs = {m: compose_config("scale=tiny", "stage=generate", f"eval.methods=[plan,{m}]")
             for m in ("nearest", "outcome", "outcome_px")}
-    before = {m: generate.cache_key(c) for m, c in cfgs.items()}
+    before = {m: pipeline.key("generate", c) for m, c in cfgs.items()}
     planted_edit(tmp_path, monkeypatch, "tba.model.outcome")
-    after = {m: generate.cache_key(c) for m, c in cfgs.items()}
+    after = {m: pipeline.key("generate", c) for m, c in cfgs.items()}
     assert after["nearest"] == before["nearest"]
     assert after["outcome"] != before["outcome"] and after["outcome_px"] != before["outcome_px"]

@@ -12,14 +12,16 @@ from pathlib import Path
 import mlflow
 import pytest
 
+from tba import pipeline
 from tba.recording import entity_rows
+from tba.sim import dataset
 from tba.stages import babble as stage
 
 
 @pytest.fixture
 def finished(make_cfg):
     cfg = make_cfg("tool=T")
-    result = stage.run(cfg, quiet=True)
+    result = pipeline.run("babble", cfg, quiet=True)
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
     return cfg, result, client, client.get_run(result.run_id)
 
@@ -40,7 +42,7 @@ def test_babble_run_logs_config_tags_and_metrics(finished):
     for name in ("babble.frames_per_s", "babble.contact_fraction", "babble.moved_fraction"):
         assert name in m
     assert m["babble.frames"] == 40 and m["babble.frames_per_s"] > 0
-    assert m == pytest.approx({**stage.summarize(result.arrays), **{k: m[k] for k in m if k.startswith(
+    assert m == pytest.approx({**dataset.summarize(result.arrays), **{k: m[k] for k in m if k.startswith(
         ("babble.seconds", "babble.frames_per_s", "babble.workers", "babble.cm_per_px", "babble.tool_width_px",
          "run."))}})
     # the run's own cost: CPU beside wall time (this babbling ran in one process)
@@ -68,7 +70,7 @@ def test_babble_run_logs_contact_sheet_and_recording(finished):
 
 def test_a_cache_hit_is_still_one_run_tagged_as_such(finished, make_cfg):
     cfg, result, client, _ = finished
-    again = stage.run(make_cfg("tool=T"), quiet=True)
+    again = pipeline.run("babble", make_cfg("tool=T"), quiet=True)
     run = client.get_run(again.run_id)
     assert again.run_id != result.run_id
     assert run.data.tags["tba.cache_hit"] == "true" and run.info.status == "FINISHED"

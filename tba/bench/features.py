@@ -23,8 +23,8 @@ import json
 import pandas as pd
 
 import tba  # noqa: F401
+from tba import pipeline
 from tba.bench.babble import compose
-from tba.stages import features as stage
 
 TOOLS = ["bare", "I", "T", "L", "J", "Y", "C"]
 
@@ -75,7 +75,7 @@ def main() -> None:
     for name, overrides in variants(args.budget_s).items():
         cfg = compose("T", [f"scale={args.scale}", "stage=features", *overrides])
         print(f"== {name}", flush=True)
-        r = stage.run(cfg, quiet=True)
+        r = pipeline.run("features", cfg, quiet=True)
         results[name] = r.metrics
         curves[name] = json.loads((r.path.parent / "curve.json").read_text())
         print(f"   MLflow run {r.run_id}{' (cache hit)' if r.cache_hit else ''}", flush=True)

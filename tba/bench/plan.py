@@ -19,6 +19,8 @@ import numpy as np
 import torch
 
 import tba  # noqa: F401
+from tba import pipeline
+from tba.evaluation import known
 from tba.model import teacher
 
 
@@ -38,17 +40,16 @@ def main() -> None:
     from tba.evaluation import motions, proposals
     from tba.evaluation.methods import paper, shoot
     from tba.sim import execute, goals
-    from tba.stages import babble as babble_stage
-    from tba.stages import generate as generate_stage
-    from tba.stages import tools as tools_stage
+    from tba.stages.data import tool_cfg
 
     register_configs()
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=[f"scale={args.scale}", f"tool={args.tool}",
                                            f"eval.goals_per_tool={args.goals}", *args.overrides])
-    tr = tools_stage.run(cfg, quiet=True)
-    kn = generate_stage.known(cfg, tr, None, [args.tool])
-    arrays, idx, _ = goals.goal_episodes(cfg, lambda c: babble_stage.run(c, quiet=True).arrays)
+    tr = pipeline.run("tools", cfg, quiet=True)
+    kn = known.with_new_tools(cfg, tr, [args.tool],
+                              lambda t: pipeline.run("babble", tool_cfg(cfg, t), quiet=True).arrays)
+    arrays, idx, _ = goals.goal_episodes(cfg, lambda c: pipeline.run("babble", c, quiet=True).arrays)
     gc = proposals.goal_config(cfg, arrays)
     from tba.sim import babble as sim_babble
 

@@ -20,7 +20,6 @@ import tba  # noqa: F401
 from tba.bench.babble import ALL, compose
 from tba.sim import babble, dataset, signal, visibility
 from tba.sim.pool import make_pool
-from tba.stages import babble as babble_stage
 
 
 def measure(tools: list[str], overrides: list[str], workers: int) -> tuple[dict, dict, dict]:
@@ -33,7 +32,7 @@ def measure(tools: list[str], overrides: list[str], workers: int) -> tuple[dict,
             arrays = babble.simulate(cfg, pool=pool)
             arrays.pop("seconds")
             data[t] = arrays
-            m = babble_stage.summarize(arrays)
+            m = dataset.summarize(arrays)
             m["purposeful"] = float(dataset.purposeful(arrays, cfg.babble.select_min_px).mean())
             per_tool[t] = {**m, **visibility.view(cfg)}
     finally:

@@ -5,13 +5,14 @@ tool's babbled motions as the simulator recorded them."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable, Optional
 
 import numpy as np
 import torch
 
 from tba.evaluation import motions
 from tba.features import extractor as fx
-from tba.model import pb_space
+from tba.model import pb_phases, pb_space
 from tba.model import plan as planner
 
 
@@ -107,3 +108,15 @@ def restart_points(kn: Known, tool: str, goal_f: np.ndarray, start_joints: np.nd
     own = kn.pb_by_motion.get(tool, {})
     pb = np.stack([[own.get(int(kn.motion[r]), kn.pb[tool]) for r in g] for g in rows])  # (B, k, pb)
     return kn.cs0[rows.T], pb.transpose(1, 0, 2)
+
+
+def with_new_tools(cfg, tr, names: list[str], babble: Optional[Callable[[str], dict]] = None) -> Known:
+    """What the model knows about tools `names`: those the tools stage never saw (a user's own
+    YAML tool) get their PB recognised, like an unseen tool's, on their babbling (`babble(name)`
+    -> its arrays, babbled with the training seed), each sequence at its motion's Cs(0) on the
+    trained tools."""
+    new = [t for t in names if t not in set(tr.tool)]
+    data = {t: babble(t) for t in new}
+    recognised = {t: pb_phases.new_tool_pb(cfg, tr.model, tr.body.features.extractor, data[t], t, tr.seq, tr.cs0,
+                                           tr.role) for t in new}
+    return known(tr, cfg.plan.prior, recognised, data)

@@ -6,7 +6,9 @@ eval.tools its goal episodes (tba/sim/goals.py), what each method sees of a goal
 from __future__ import annotations
 
 import functools
-from typing import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -19,6 +21,23 @@ from tba.features import readout
 from tba.model import teacher
 from tba.sim import babble as sim_babble
 from tba.sim import goals, visibility
+
+
+# the generate stage's stored motions (and the goal_image stage's)
+FORMAT = "tba.generate"
+
+
+@dataclass
+class Generated:
+    arrays: dict  # per goal row: tool, goal meta, each method's joint samples, loss, steps, seconds
+    methods: list[str]
+    path: Path
+    cache_key: str
+    cache_hit: bool
+    run_id: Optional[str]
+    metrics: dict
+    tools: object  # the tools stage's ToolsResult
+    goal_cfgs: dict  # tool -> the babbling config of its goal episodes
 
 
 def goal_config(cfg, arrays: dict):

@@ -10,13 +10,16 @@ size, so HF and Adam are compared on the same footing as well as on wall-clock t
 
 from __future__ import annotations
 
+import json
 import time
+from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Callable, Optional
 
 import numpy as np
 import torch
 
-from tba import progress
+from tba import artifacts, cache, progress
 from tba.config import ConfigError, Kind
 from tba.features import autoencoder, hessian_free, som, spatial
 from tba.features import extractor as fx
@@ -214,3 +217,39 @@ def extractor(cfg, train_x: torch.Tensor, held_x: torch.Tensor) -> tuple[fx.Extr
         return fx.fit("spatial", params, [], 0.0, shape, train_x, arch=arch), curve
     w, tau, curve = train_som(f, train_x, held_x)
     return fx.fit("som", w, [], tau, shape, train_x), curve
+
+
+@dataclass
+class FeaturesResult:
+    """The features stage's result: the extractor and the babbling it was made and scored on."""
+    extractor: fx.Extractor
+    path: Path  # the extractor file
+    cache_key: str  # the extractor's key: what downstream results depend on
+    cache_hit: bool
+    run_id: Optional[str]
+    metrics: dict
+    data: dict  # tool -> BabbleResult, trained and evaluated tools
+    curve: list = field(default_factory=list)  # the extractor's learning curve
+
+    @property
+    def arrays(self) -> dict:
+        """tool -> its babbling arrays."""
+        return {t: r.arrays for t, r in self.data.items()}
+
+
+def cached_extractor(cfg, entry: Path, data: dict, train_seqs: dict, heldout: dict) -> fx.Extractor:
+    """The trained extractor: from its cache entry (extractor.npz, curve.json), or trained on
+    data (tool -> BabbleResult) into it, locked while it trains."""
+    path = entry / "extractor.npz"
+    with cache.lock(entry):
+        if path.exists():
+            return fx.load(path)
+        artifacts.remove_stale_temporaries(entry)
+        shape = (cfg.scene.camera.height, cfg.scene.camera.width)
+        to_x = lambda t, s: fx.as_pixels(data[t].arrays["images"][s], shape)  # noqa: E731
+        trained = list(train_seqs)
+        ex, curve = extractor(cfg, torch.cat([to_x(t, train_seqs[t]) for t in trained]),
+                                    torch.cat([to_x(t, heldout[t]) for t in trained]))
+        artifacts.write_text(entry / "curve.json", json.dumps(curve))
+        fx.save(path, ex)
+        return ex

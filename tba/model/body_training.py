@@ -9,7 +9,8 @@ the scores.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Optional
 
 import numpy as np
@@ -19,6 +20,23 @@ from tba.config import ConfigError
 from tba.model import body_scores, fit, recognition, teacher
 from tba.model.mtrnn import MTRNN, Sizes
 from tba.sim.dataset import partition, split_sequences
+
+
+@dataclass
+class BodyResult:
+    """The body stage's result: a fitted body as stored, with what it was made from."""
+    model: MTRNN
+    cs0: np.ndarray  # (len(train), slow) learnt Cs(0) of the training sequences
+    train: np.ndarray  # babbling indices of the body's data set trained on
+    heldout: np.ndarray  # ... held out (selected ones)
+    path: Path
+    cache_key: str
+    cache_hit: bool
+    run_id: Optional[str]
+    metrics: dict
+    features: object  # the features stage's FeaturesResult
+    data: object  # the BabbleResult of the bare-hand babbling it learnt from
+    curve: list = field(default_factory=list)
 
 
 def train_body(m, sizes: Sizes, train_x: torch.Tensor, aside_x: Optional[torch.Tensor] = None,

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import Callable, Optional
 
 import rerun as rr
 import torch
@@ -38,3 +38,12 @@ def predictions(path: Path, model, ex, data: torch.Tensor, cs0: torch.Tensor, n:
     finally:
         close_recording(rec)
     return path
+
+
+def body_fit(output: Callable[[str, str], Path], fit, ex, n: int, run_id: str) -> None:
+    """A fitted body's (model/body_training.py BodyFit) learning curve and a recording of its
+    first n held-out predictions, written through output(folder, name)."""
+    figures.learning_curve(output("figures", "body_learning_curve.png"),
+                           [([r["step"] for r in fit.curve], [r["loss"] for r in fit.curve], "epoch")],
+                           "training prediction MSE")
+    predictions(output("recordings", "body.rrd"), fit.model, ex, fit.held_x, fit.held_cs0, n, run_id)

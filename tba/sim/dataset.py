@@ -128,3 +128,28 @@ def partition(arrays: dict, split, babble=None) -> tuple[np.ndarray, np.ndarray]
     train, held = split_sequences(n, split.heldout_fraction, split.seed)
     keep = selected(arrays, babble)
     return np.intersect1d(train, keep), np.intersect1d(held, keep)
+
+
+def summarize(arrays: dict[str, np.ndarray]) -> dict[str, float]:
+    """The data set's metrics, named as MLflow logs them (a function of the data alone)."""
+    n, t = arrays["joints"].shape[:2]
+    touched = arrays["contact"].any(axis=1)  # (N,)
+    shift = displacement_px(arrays)  # (N,) final displacement in pixels
+    moved = shift >= 1.0
+    parts = np.bitwise_or.reduce(arrays["contact_parts"], axis=1)  # (N,) what touched it in the sequence
+    m = {
+        "babble.sequences": n,
+        "babble.frames": n * t,
+        "babble.contact_fraction": touched.mean(),
+        "babble.hand_contact_fraction": (parts & 1 > 0).mean(),
+        "babble.distinctive_contact_fraction": (parts & DISTINCTIVE > 0).mean(),
+        "babble.moved_fraction": moved.mean(),
+        "babble.median_displacement_px": float(np.median(shift)),
+        "babble.off_desk_fraction": (arrays["object_pos"][:, -1, 2] < 0).mean(),
+        "babble.max_tracking_error_rad": float(np.abs(arrays["joints"] - arrays["targets"]).max()),
+    }
+    for p in np.unique(arrays["pose_index"]):
+        sel = arrays["pose_index"] == p
+        m[f"babble.contact_fraction.pose{p}"] = touched[sel].mean()
+        m[f"babble.moved_fraction.pose{p}"] = moved[sel].mean()
+    return {k: float(v) for k, v in m.items()}

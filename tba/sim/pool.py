@@ -6,13 +6,15 @@ what they are (tests/test_babble.py checks the single-process result is the same
 
 from __future__ import annotations
 
+import contextvars
 import functools
 import multiprocessing as mp
 import os
 import threading
 import time
 from concurrent.futures import ProcessPoolExecutor
-from typing import Optional
+from contextlib import contextmanager
+from typing import Iterator, Optional
 
 from tba.config import ConfigError
 
@@ -61,3 +63,31 @@ def make_pool(workers: int) -> ProcessPoolExecutor:
     # spawn, not fork: a forked child must not inherit the parent's GL or MLflow threads
     return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
                                initializer=_end_with, initargs=(os.getpid(),))
+
+
+_SHARED: contextvars.ContextVar[Optional[list]] = contextvars.ContextVar("tba_shared_pool", default=None)
+
+
+@contextmanager
+def sharing() -> Iterator[None]:
+    """Within it, every babbling that simulates in parallel uses one pool (shared_pool), made
+    when the first needs it and shut at the end: several tools' data sets, one start-up."""
+    token = _SHARED.set([])
+    try:
+        yield
+    finally:
+        made = _SHARED.get()
+        _SHARED.reset(token)
+        if made:
+            made[0].shutdown()
+
+
+def shared_pool(babble) -> Optional[ProcessPoolExecutor]:
+    """The pool of the enclosing `sharing()` for babble.workers workers (made now if need be);
+    None outside one, or for one worker."""
+    made = _SHARED.get()
+    if made is None or worker_count(babble) <= 1:
+        return None
+    if not made:
+        made.append(make_pool(worker_count(babble)))
+    return made[0]

@@ -1,44 +1,54 @@
 """Stage `evaluate`: every generated motion executed in the simulator and scored
 (docs/method.md, "Evaluation").
 
-Runs or reuses `generate`, then executes each goal's motions of every method of
+Reads the generated motions, then executes each goal's motions of every method of
 eval.methods (tba/evaluation/execution.py) with the goal's tool, start pose and object
 start. The outcome is the object's true final position projected into the image, against
 the goal episode's; never the model's prediction.
 
-Logs (computed by tba/evaluation/evaluate.py): success against radius with Wilson intervals per method and tool (cluster intervals
-over all tools), median final error, paired comparisons of the planner with each other method
-(tba/evaluation/scoring.py), where the error comes from (attribution, the chain in pixels),
-cost per method, a per-goal table (tables/goals.csv) from which every rate can be
+Logs (computed by tba/evaluation/evaluate.py): success against radius with Wilson intervals
+per method and tool (cluster intervals over all tools), median final error, paired
+comparisons of the planner with each other method (tba/evaluation/scoring.py), where the
+error comes from (attribution, the chain in pixels), cost per method, a per-goal table
+(tables/goals.csv) from which every rate can be
 recomputed, Figs 17-23 and a Rerun recording of example goals.
 """
 
 from __future__ import annotations
 
-from typing import Optional
+from dataclasses import dataclass
 
-from tba import artifacts, cache, tracking
-from tba.config import keyed, select
+from tba import artifacts, tracking
 from tba.evaluation import evaluate as evaluation
 from tba.evaluation import methods as methods_
 from tba.evaluation import scoring
 from tba.evaluation.record import record
-from tba.stages import generate as generate_stage
-from tba.stages import graph, runner
-from tba.validate import validate
+from tba.stages import runner
 
 STAGE = "evaluate"
 VERSION = 2
-KEY = keyed(STAGE)  # the settings declared key="evaluate" in tba/config.py
+MAIN = "evaluated.txt"
 
 
-def cache_key(cfg) -> str:
-    return graph.memo(STAGE, cfg, lambda: cache.key(STAGE, VERSION, select(cfg, KEY),
-                                                    [("generate", generate_stage.cache_key(cfg))], [__name__]))
+@dataclass
+class Evaluated:
+    metrics: dict
+    generated: object  # the generate stage's Generated
+    stage: runner.Stage  # its cache entry (dir, outputs) and its MLflow run (run)
+
+    def __getattr__(self, name: str):
+        if name == "stage":  # not yet set (a copy being made): no recursion
+            raise AttributeError(name)
+        return getattr(self.stage, name)
 
 
-def _evaluate(cfg, st: runner.Stage, gen, methods: list) -> None:
-    metrics, table, curves, outcomes = evaluation.evaluate(cfg, gen, methods, st.output)
+def inputs(cfg) -> dict:
+    return {"generate": ("generate", cfg)}
+
+
+def compute(cfg, st: runner.Stage, ins) -> None:
+    gen = ins["generate"]
+    metrics, table, curves, outcomes = evaluation.evaluate(cfg, gen, methods_.selected(cfg), st.output)
     artifacts.write_text(st.output("tables", "success.md"), scoring.summary_table(cfg, metrics, gen.methods))
     artifacts.write_text(st.output("tables", "goals.csv"), table.to_csv(index=False))
     artifacts.write_text(st.output("tables", "curves.csv"), curves.to_csv(index=False))
@@ -47,28 +57,22 @@ def _evaluate(cfg, st: runner.Stage, gen, methods: list) -> None:
     artifacts.write_text(st.main, "done\n")
 
 
-@graph.invocation
-def run(cfg, quiet: bool = False, parent: Optional[str] = None):
-    validate(cfg)
-    methods = methods_.selected(cfg)
-    key = cache_key(cfg)
-    with runner.begin(cfg, STAGE, key, "evaluated.txt", run_name="evaluate", parent=parent) as st:
-        tracking.set_tag(st.run, "tba.goal_set", scoring.goal_set(cfg))
-        for m in methods:  # what each method uses, beside its results
-            tracking.set_tag(st.run, f"tba.method.{m.name}", m.flags())
-        gen = generate_stage.run(cfg, quiet=True, parent=st.run.run_id)
-        if not st.hit:
-            _evaluate(cfg, st, gen, methods)
-        st.publish()
-    if not quiet:
-        m = st.metrics
-        print(runner.summary(st, f"evaluate: {int(m['eval.goals.all'])} goals ({scoring.goal_set(cfg)}), "
-                                 f"{cfg.features.kind.value} features; % of goals within 2 / 4 px of the goal's "
-                                 f"object position, 1 px = {m['eval.cm_per_px']:.2f} cm\n"
-                                 + scoring.compact_table(cfg, m, gen.methods).rstrip()
-                                 + "\n" + scoring.chain_line(m) + scoring.left_out_line(m, list(cfg.eval.tools)).rstrip(),
-                             {"table": st.outputs / "tables" / "success.md",
-                              "goals": st.outputs / "tables" / "goals.csv",
-                              "figure": st.outputs / "figures" / "fig17_success_vs_radius.png",
-                              "recording": st.outputs / "recordings" / "evaluate.rrd"}))
-    return st
+def load(cfg, st: runner.Stage, ins) -> Evaluated:
+    return Evaluated(st.metrics, ins["generate"], st)
+
+
+def log(cfg, st: runner.Stage, r: Evaluated) -> None:
+    tracking.set_tag(st.run, "tba.goal_set", scoring.goal_set(cfg))
+    for m in methods_.selected(cfg):  # what each method uses, beside its results
+        tracking.set_tag(st.run, f"tba.method.{m.name}", m.flags())
+
+
+def summary(cfg, r: Evaluated, st: runner.Stage) -> tuple[str, dict]:
+    m = st.metrics
+    return (f"evaluate: {int(m['eval.goals.all'])} goals ({scoring.goal_set(cfg)}), {cfg.features.kind.value} "
+            f"features; % of goals within 2 / 4 px of the goal's object position, 1 px = {m['eval.cm_per_px']:.2f} cm\n"
+            + scoring.compact_table(cfg, m, r.generated.methods).rstrip()
+            + "\n" + scoring.chain_line(m) + scoring.left_out_line(m, list(cfg.eval.tools)).rstrip(),
+            {"table": st.outputs / "tables" / "success.md", "goals": st.outputs / "tables" / "goals.csv",
+             "figure": st.outputs / "figures" / "fig17_success_vs_radius.png",
+             "recording": st.outputs / "recordings" / "evaluate.rrd"})

@@ -1,12 +1,12 @@
 """The pipeline as a declared graph: which stages' results each stage consumes, and each cache
 key and derived config computed once per invocation.
 
-A stage's key hashes its own config fields (its KEY), its code (its module's import closure,
-tba/cache.py) and the keys of its upstream results (UPSTREAM below); a stage asks for an upstream key through the upstream's
-`cache_key`, which answers from this invocation's memo after the first time. An invocation is
-one outermost stage `run` (`@graph.invocation`): within it configs are not changed (stages
-derive new ones, through `memo` too), so a config object identifies its content, and the memo
-holds every config it saw, so no object id is reused while it lives.
+A stage's key hashes its own config fields, its code (its module's import closure,
+tba/cache.py) and the keys of the upstream results it declares (tba/pipeline.py `key`;
+UPSTREAM below says which stages each may declare). An invocation is one outermost
+`pipeline.run` (`@graph.invocation`): within it configs are not changed (stages derive new
+ones, through `memo` too), so a config object identifies its content, and the memo holds
+every config it saw, so no object id is reused while it lives.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ UPSTREAM = {
     "body": ("features", "babble"),
     "tools": ("body", "babble"),
     "generate": ("tools", "babble"),
+    "goal_image": ("tools", "babble"),  # `stage=generate goal_image=PATH`: one goal image of the user's
     "evaluate": ("generate",),
     "report": (),  # reads MLflow, not the cache
 }

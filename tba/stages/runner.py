@@ -34,8 +34,14 @@ class Stage:
     dir: Path  # the cache entry
     main: Path  # written last: the entry is complete once it exists
     hit: bool
-    run: tracking.StageRun
+    run: Optional[tracking.StageRun]
     metrics: dict = field(default_factory=dict)
+    result_key: str = ""  # the key results built on this one depend on (features: its extractor's), set by the runner
+
+    @property
+    def run_id(self) -> Optional[str]:
+        """The stage's MLflow run; None for a result loaded from the cache without one."""
+        return self.run.run_id if self.run is not None else None
 
     @property
     def outputs(self) -> Path:
@@ -47,16 +53,21 @@ class Stage:
         return self.outputs / folder / name
 
     def save_metrics(self, metrics: dict[str, float]) -> None:
-        self.metrics = {k: float(v) for k, v in metrics.items()}
+        self._replace_metrics({k: float(v) for k, v in metrics.items()})
         artifacts.write_text(self.dir / "metrics.json", json.dumps(self.metrics, indent=1, sort_keys=True))
 
     def load_metrics(self) -> dict[str, float]:
         try:
-            self.metrics = json.loads((self.dir / "metrics.json").read_text())
+            self._replace_metrics(json.loads((self.dir / "metrics.json").read_text()))
         except (OSError, ValueError) as err:
             raise ArtifactError(f"cache entry {self.dir} lacks a readable metrics.json ({err}): "
                                 f"delete the folder and rerun to regenerate it") from err
         return self.metrics
+
+    def _replace_metrics(self, metrics: dict) -> None:
+        # in place: a result made from this entry before its metrics were read holds the same dict
+        self.metrics.clear()
+        self.metrics.update(metrics)
 
     def publish(self) -> None:
         """Log the metrics and every output file of the entry to this stage's run."""

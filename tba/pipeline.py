@@ -1,0 +1,153 @@
+"""The runner: every stage run, loaded and keyed from its declaration, over graph.UPSTREAM.
+
+A stage module (tba/stages/<name>.py) declares, and imports no other stage:
+
+    STAGE, VERSION, MAIN     its name, its format's version, the entry's file written last
+    inputs(cfg)              {label: (stage, config)}: the upstream results it consumes
+    compute(cfg, st, ins)    on a miss: write the entry (st.output(...), st.save_metrics, st.main)
+    load(cfg, st, ins)       the result, read from the entry (after compute, or on a hit)
+    summary(cfg, r, st)      (headline, {label: path}) printed when it ends
+
+and, where the default does not fit, payload(cfg) (the settings its key hashes: by default
+those declared key=STAGE in tba/config.py), code(cfg) (modules besides its own),
+key(cfg, upstream) / entry_key(cfg, upstream, key) (the key downstream results depend on,
+and the entry's where it differs), log(cfg, st, r) (tags, curves), tool(cfg), run_name(cfg).
+An uncached stage (report) declares run(cfg) instead.
+
+run(stage, cfg) validates the config once, derives every key once (graph.memo), opens the
+stage's cache entry and MLflow run (tba/stages/runner.py: lock, FAILED on error) and hands
+compute and load the inputs as a mapping that produces each upstream result when first read:
+on a miss by running it as a nested MLflow run (a cache hit there costs a load), on a hit by
+loading it from the cache without a run (running it only where it cannot be loaded).
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Mapping
+from types import ModuleType
+from typing import Optional
+
+from tba import cache
+from tba.config import keyed, select
+from tba.stages import graph, runner
+from tba.validate import validate
+
+
+def requested(cfg) -> str:
+    """The stage `stage=` names: generate with a goal image of the user's is the goal_image stage."""
+    return "goal_image" if cfg.stage == "generate" and cfg.goal_image else cfg.stage
+
+
+def module(stage: str) -> ModuleType:
+    if stage not in graph.UPSTREAM:
+        raise ValueError(f"unknown stage {stage!r}: the stages are {', '.join(graph.UPSTREAM)}")
+    return importlib.import_module(f"tba.stages.{stage}")
+
+
+def declared(stage: str, cfg) -> dict:
+    """The stage's inputs, each checked to be of a stage graph.UPSTREAM says it consumes."""
+    ins = graph.memo(f"{stage}.inputs", cfg, lambda: module(stage).inputs(cfg))
+    wrong = sorted({s for s, _ in ins.values()} - set(graph.UPSTREAM[stage]))
+    if wrong:
+        raise RuntimeError(f"stage {stage} reads {wrong}, which graph.UPSTREAM does not list for it")
+    return ins
+
+
+def _upstream_keys(stage: str, cfg) -> dict[str, str]:
+    return {label: key(s, c) for label, (s, c) in declared(stage, cfg).items()}
+
+
+def key(stage: str, cfg) -> str:
+    """The cache key of the stage's result: the one results built on it depend on."""
+    m = module(stage)
+
+    def compute() -> str:
+        ups = _upstream_keys(stage, cfg)
+        if hasattr(m, "key"):
+            return m.key(cfg, ups)
+        payload = m.payload(cfg) if hasattr(m, "payload") else select(cfg, keyed(stage))
+        code = [m.__name__, *(m.code(cfg) if hasattr(m, "code") else [])]
+        return cache.key(stage, m.VERSION, payload, list(ups.items()), code)
+
+    return graph.memo(stage, cfg, compute)
+
+
+def entry_key(stage: str, cfg) -> str:
+    """The key of the stage's cache entry (its result's key but where the stage says otherwise)."""
+    m = module(stage)
+    if not hasattr(m, "entry_key"):
+        return key(stage, cfg)
+    return graph.memo(f"{stage}.entry", cfg, lambda: m.entry_key(cfg, _upstream_keys(stage, cfg), key(stage, cfg)))
+
+
+class _Missing(Exception):
+    """An upstream result that a load without a run needs is not in the cache."""
+
+
+class Inputs(Mapping):
+    """A stage's upstream results by label, each produced when first read (see the module's
+    docstring); `result(stage, cfg)` produces a result the stage finds it needs while
+    computing (a goal set's babbling, a tool first named at evaluation)."""
+
+    def __init__(self, cfg, declared_inputs: dict, st: Optional[runner.Stage]):
+        self._declared, self._st, self._got = declared_inputs, st, {}
+
+    def __getitem__(self, label: str):
+        if label not in self._got:
+            self._got[label] = self.result(*self._declared[label])
+        return self._got[label]
+
+    def __iter__(self):
+        return iter(self._declared)
+
+    def __len__(self) -> int:
+        return len(self._declared)
+
+    def result(self, stage: str, cfg):
+        if self._st is None or self._st.hit:
+            r = load(stage, cfg)
+            if r is not None:
+                return r
+            if self._st is None:
+                raise _Missing(stage)
+        return run(stage, cfg, quiet=True, parent=self._st.run.run_id)
+
+
+@graph.invocation
+def run(stage: str, cfg, quiet: bool = False, parent: Optional[str] = None):
+    """The stage's result: computed into its cache entry or found there, logged as one MLflow
+    run (nested under `parent`), its summary printed unless quiet."""
+    if parent is None:  # the outermost call: nested ones run on configs derived from this one
+        validate(cfg)
+    m = module(stage)
+    if hasattr(m, "run"):
+        return m.run(cfg, quiet)
+    tool = m.tool(cfg) if hasattr(m, "tool") else None
+    name = m.run_name(cfg) if hasattr(m, "run_name") else None
+    with runner.begin(cfg, stage, entry_key(stage, cfg), m.MAIN, tool=tool, run_name=name, parent=parent) as st:
+        st.result_key = key(stage, cfg)
+        ins = Inputs(cfg, declared(stage, cfg), st)
+        if not st.hit:
+            m.compute(cfg, st, ins)
+        result = m.load(cfg, st, ins)  # first: a hit's entry is checked before anything is logged from it
+        st.publish()
+        if hasattr(m, "log"):
+            m.log(cfg, st, result)
+    if not quiet:
+        print(runner.summary(st, *m.summary(cfg, result, st)))
+    return result
+
+
+def load(stage: str, cfg):
+    """The stage's cached result with the upstream results it holds, without a run; None where
+    it or one of them is not in the cache."""
+    m = module(stage)
+    entry = cache.entry(cfg.paths.cache, stage, entry_key(stage, cfg))
+    if not (entry / m.MAIN).exists():
+        return None
+    st = runner.Stage(stage, entry_key(stage, cfg), entry, entry / m.MAIN, True, None, result_key=key(stage, cfg))
+    try:
+        return m.load(cfg, st, Inputs(cfg, declared(stage, cfg), None))
+    except _Missing:
+        return None
