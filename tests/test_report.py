@@ -233,6 +233,18 @@ def test_the_forward_model_sweep_gets_one_row_per_recipe_with_its_fidelity_and_s
     assert table.link_b_px.nunique() == 2 and (table.body_train_min > 0).all()  # two bodies, each trained
     assert (folder / "figures" / "forward_model.png").stat().st_size > 1000
     assert "| zero_cs0 |" in (folder / "README.md").read_text()
+    # a row of a store not read here (an earlier session's) is kept, in its place, unless --fresh
+    earlier = table.iloc[[0]].assign(run_id="run-of-another-store", recipe="paper", seed=9)
+    pd.concat([table, earlier]).to_csv(folder / "forward_model.csv", index=False)
+    again = lambda *extra: subprocess.run([sys.executable, "-m", "tba.report.forward_model", "--scale", "tiny",  # noqa
+                                           "--out", str(folder), *extra], cwd=tmp_path, env={**os.environ, **env2},
+                                          capture_output=True, text=True, timeout=600)
+    assert again().returncode == 0
+    kept = pd.read_csv(folder / "forward_model.csv")
+    assert list(kept.recipe) == ["default", "paper", "zero_cs0"] and kept.run_id.iloc[1] == "run-of-another-store"
+    assert "1 of them kept from the previous" in (folder / "README.md").read_text()
+    assert again("--fresh").returncode == 0
+    assert sorted(pd.read_csv(folder / "forward_model.csv").recipe) == ["default", "zero_cs0"]
 
 
 RAKE = ("name: rake\nsegments:\n  - {length: 0.18, width: 0.02}\n"

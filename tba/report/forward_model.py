@@ -91,8 +91,12 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
         rows.append(row)
     if not rows:
         return pd.DataFrame()
-    t = pd.DataFrame(rows)
-    first = t.recipe.map({"default": 0, "paper": 1}).fillna(2)  # this project's training and the paper's first
+    return order(pd.DataFrame(rows))
+
+
+def order(t: pd.DataFrame) -> pd.DataFrame:
+    """Rows by features, then this project's training and the paper's first, then recipe and seed."""
+    first = t.recipe.map({"default": 0, "paper": 1}).fillna(2)
     return t.assign(_first=first).sort_values(["features", "_first", "recipe", "seed"]).drop(columns="_first") \
         .reset_index(drop=True)
 

@@ -15,6 +15,20 @@ from tba import artifacts
 from tba.report import runs as rr
 from tba.report.text import md_table, store_name
 
+
+def with_kept_rows(study: ModuleType, csv: Path, t: pd.DataFrame) -> tuple[pd.DataFrame, int]:
+    """t with the rows of an earlier table (csv) whose runs it lacks: a study grows over
+    sessions whose stores are gone, each row keeping its run id and commit. (table, rows kept)"""
+    if not csv.exists():
+        return t, 0
+    old = pd.read_csv(csv)
+    keep = old[~old.run_id.isin(t.run_id)] if not t.empty else old
+    if keep.empty:
+        return t, 0
+    merged = pd.concat([t, keep], ignore_index=True) if not t.empty else keep.reset_index(drop=True)
+    return (study.order(merged) if hasattr(study, "order") else merged), len(keep)
+
+
 def write_files(study: ModuleType, out: Path, figs: Path, t: pd.DataFrame) -> None:
     artifacts.write_text(out / f"{study.EXPERIMENT}.csv", t.to_csv(index=False))
     study.figure(figs / f"{study.EXPERIMENT}.png", t)
@@ -43,18 +57,22 @@ def main(argv: list[str] | None, study: ModuleType) -> None:
     ap.add_argument("--scale", default="paper")
     ap.add_argument("--out", default=f"reports/{name}")
     ap.add_argument("--experiment", default="tba", help="the MLflow experiment")
+    ap.add_argument("--fresh", action="store_true",
+                    help=f"drop the rows of the existing {name}.csv whose runs this store does not hold")
     args = ap.parse_args(argv)
     uri = os.environ.get("MLFLOW_TRACKING_URI", "sqlite:///mlflow.db")
+    out = Path(args.out)
     t = study.table(rr.search(mlflow.MlflowClient(uri), args.experiment), args.scale)
+    t, kept = (t, 0) if args.fresh else with_kept_rows(study, out / f"{name}.csv", t)
     if t.empty:
         raise SystemExit(str(ConfigError(f"the store {store_name(uri)} holds no finished {name} run at scale "
                                          f"{args.scale}: run `tba -m --config-dir sweeps --config-name {name} "
                                          f"scale={args.scale}` first")))
-    out = Path(args.out)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     write_files(study, out, out / "figures", t)
     commits = ", ".join(sorted(set(t.commit)))
+    earlier = f" ({kept} of them kept from the previous `{name}.csv`, runs of stores not read here)" if kept else ""
     head = [f"# {study.TITLE}\n", f"The `{name}` sweep at scale `{args.scale}`, read from the MLflow store "
-            f"`{store_name(uri)}` alone: {len(t)} runs, commits {commits}.\n"]
+            f"`{store_name(uri)}`: {len(t)} runs{earlier}, commits {commits}.\n"]
     artifacts.write_text(out / "README.md", "\n".join(head + section(study, t)[1:]))
     print(f"{name}: {out / 'README.md'} ({len(t)} runs)")
