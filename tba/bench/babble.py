@@ -7,7 +7,9 @@ Prints, from one run on this machine:
    shadows off, supersampled) and of dm_control's plain default path on the same scene and
    trajectories (Physics.step(nstep) per set-point, Physics.render at 32x24 with the MJCF default
    lighting: shadows on, multisampling), and their ratio;
-2. wall time of paper-scale babbling (75 sequences per initial pose) for the trained tools
+2. single-process episodes/s of executing a motion when the camera renders every sample, the
+   last one only (an evaluated motion) or none (the oracle's candidates);
+3. wall time of paper-scale babbling (75 sequences per initial pose) for the trained tools
    (bare, I, T) and for all seven, using every core, and whether the parallel result is
    bit-identical to a single-process run.
 Nothing is cached or logged: it times the simulation itself, not MLflow or disk.
@@ -82,6 +84,21 @@ def single_process_fps(cfg, points: np.ndarray, starts: np.ndarray) -> float:
     return len(points) * cfg.babble.samples / (time.perf_counter() - start)
 
 
+def episodes_per_s(cfg, points: np.ndarray, starts: np.ndarray) -> dict[str, float]:
+    """Single-process episodes/s of executing motions, by what the camera renders: every
+    sample (babbling, kept episodes), the last (an evaluated motion) or none (the oracle's
+    candidates), each timed on the same motions, interleaved so drift hits all alike."""
+    sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
+    setpoints = [physics.waypoint_setpoints(p, cfg.babble, cfg.scene) for p in points]
+    seconds = {"all": 0.0, "last": 0.0, "none": 0.0}
+    for sp, pts, xy in zip(setpoints, points, starts):
+        for render in seconds:
+            start = time.perf_counter()
+            physics.run_setpoints(sim, pts[0], sp, cfg.babble, cfg.scene, xy, render)
+            seconds[render] += time.perf_counter() - start
+    return {k: len(points) / v for k, v in seconds.items()}
+
+
 def babble_tools(tools: list[str], workers: int) -> tuple[float, dict]:
     """Wall time (pool start-up included) and data of babbling every tool at paper scale."""
     start = time.perf_counter()
@@ -114,6 +131,10 @@ def main() -> None:
     print(f"  tba hot loop (mj_step + Renderer)      {ours:8.0f} frames/s")
     print(f"  dm_control Physics.step + .render      {dmc:8.0f} frames/s")
     print(f"  ratio                                   {ours / dmc:8.1f} x")
+    eps = episodes_per_s(cfg, points[idx], starts[idx])
+    print(f"executing a motion, single process: {eps['all']:.1f} episodes/s rendering every sample, "
+          f"{eps['last']:.1f} the last ({eps['last'] / eps['all']:.2f} x), {eps['none']:.1f} none "
+          f"({eps['none'] / eps['all']:.2f} x)")
 
     workers = worker_count(cfg.babble)
     for tools, target in ((TRAINED, 20.0), (ALL, 45.0)):

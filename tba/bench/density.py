@@ -41,7 +41,7 @@ from tba.evaluation.proposals import goal_config as goal_cfg
 def outcomes(gc, start_poses: np.ndarray, object_xy: np.ndarray, via: np.ndarray, pool) -> np.ndarray:
     """(B, 2) final object pixel of each motion from start_poses (B, J) through via (B, P, J)."""
     samples = motions.through_poses(gc.babble, start_poses, via)
-    jobs = [execute.Job(start_poses[g], samples[g], object_xy[g]) for g in range(len(samples))]
+    jobs = [execute.Job(start_poses[g], samples[g], object_xy[g], final_image=False) for g in range(len(samples))]
     return np.array([o["final_px"] for o in execute.execute(gc, jobs, pool)])
 
 

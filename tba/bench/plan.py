@@ -61,7 +61,7 @@ def main() -> None:
     B, T, K = len(idx), cfg.babble.samples, cfg.plan.restarts
 
     def success(samples: np.ndarray) -> tuple[float, float]:
-        jobs = [execute.Job(q0[g], samples[g], starts[g]) for g in range(B)]
+        jobs = [execute.Job(q0[g], samples[g], starts[g], final_image=False) for g in range(B)]
         pool = execute.worker_pool(cfg, len(jobs))
         try:
             px = np.array([o["final_px"] for o in execute.execute(gc, jobs, pool)])

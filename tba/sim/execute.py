@@ -26,6 +26,7 @@ class Job:
     samples: np.ndarray  # (T, J) joint samples (rad); samples[0] is replaced by `initial`
     object_xy: np.ndarray  # (2,) object start on the desk (m)
     keep: bool = False  # return every sample's arrays (images, joints, object), not only the outcome
+    final_image: bool = True  # render the last frame (an outcome alone needs none: the oracle's candidates)
 
 
 _WORKER_SIMS: dict[str, physics.Sim] = {}
@@ -40,17 +41,21 @@ def _run(xml: str, scene, babble, jobs: list[Job]) -> list[dict]:
     for j in jobs:
         samples = np.array(j.samples, float)
         samples[0] = j.initial  # the arm starts at rest there: no jump to a first set-point
+        render = "all" if j.keep else "last" if j.final_image else "none"
         r = physics.run_setpoints(sim, np.asarray(j.initial, float), physics.sample_setpoints(samples, babble, scene),
-                                  babble, scene, j.object_xy)
+                                  babble, scene, j.object_xy, render)
         summary = {"final_px": r["object_px"][-1], "start_px": r["object_px"][0], "final_pos": r["object_pos"][-1],
-                   "final_image": r["images"][-1], "joints": r["joints"]}
+                   "joints": r["joints"]}
+        if render != "none":
+            summary["final_image"] = r["images"][-1] if render == "all" else r["final_image"]
         out.append({**r, **summary} if j.keep else summary)
     return out
 
 
 def execute(cfg, jobs: list[Job], pool=None, label: str = "") -> list[dict]:
     """Run `jobs` with cfg.tool in cfg.scene; per job {final_px (2,), start_px, final_pos (3,),
-    final_image (H, W), joints (T, J)} and, for kept jobs, physics.run_setpoints' arrays.
+    final_image (H, W) unless the job asks for none, joints (T, J)} and, for kept jobs,
+    physics.run_setpoints' arrays.
     With a `label`, progress is shown as episodes finish (tba/progress.py)."""
     from omegaconf import OmegaConf
 

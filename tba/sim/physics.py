@@ -164,13 +164,15 @@ def run_sequence(sim: Sim, points: np.ndarray, babble, scene, object_xy=None) ->
 
 
 def run_setpoints(sim: Sim, initial: np.ndarray, setpoints: np.ndarray, babble, scene,
-                  object_xy=None) -> dict[str, np.ndarray]:
+                  object_xy=None, render: str = "all") -> dict[str, np.ndarray]:
     """The one stepping loop: from `initial` at rest, follow `setpoints` (controls * (T - 1), J),
     one per control update, and sample every babble.sample_period_s.
 
     The object starts at `object_xy` (default: scene.object.pos). Returns per-sample arrays
     over T = babble.samples samples: the first is the initial pose at rest after the object
     settled; `contact_parts` is the bit mask of what touched the object since the previous sample.
+    The camera renders every sample (render="all": `images`), the last one only ("last":
+    `final_image`, about a quarter of an episode's time saved) or none; the physics is the same.
     """
     m, d = sim.model, sim.data
     steps, controls = timing(babble, scene)
@@ -194,8 +196,9 @@ def run_setpoints(sim: Sim, initial: np.ndarray, setpoints: np.ndarray, babble, 
         "object_pos": np.empty((T, 3), np.float32),
         "object_quat": np.empty((T, 4), np.float32),
         "contact_parts": np.zeros(T, np.uint16),
-        "images": np.empty((T, sim.height, sim.width), np.uint8),
     }
+    if render == "all":
+        out["images"] = np.empty((T, sim.height, sim.width), np.uint8)
     for k in range(T):
         if k > 0:
             parts = 0
@@ -209,7 +212,10 @@ def run_setpoints(sim: Sim, initial: np.ndarray, setpoints: np.ndarray, babble, 
         out["object_pos"][k] = d.qpos[sim.object_qpos:sim.object_qpos + 3]
         out["object_quat"][k] = d.qpos[sim.object_qpos + 3:sim.object_qpos + 7]
         mujoco.mj_kinematics(m, d)  # mj_step leaves geom poses one step behind qpos
-        out["images"][k] = render_gray(sim)
+        if render == "all":
+            out["images"][k] = render_gray(sim)
+        elif render == "last" and k == T - 1:
+            out["final_image"] = render_gray(sim)
     out["contact"] = out["contact_parts"] > 0
     out["object_px"] = project(sim, out["object_pos"]).astype(np.float32)  # (T, 2)
     return out

@@ -40,7 +40,7 @@ def best_motions(ctx: Context, g: Goals, sub: np.ndarray) -> tuple[np.ndarray, n
     t0 = time.perf_counter()
     cands = np.stack([motions.babbling_motions(cfg.babble, g.start_joints[r], n, np.random.default_rng(g.seeds[r]))
                       for r in sub])  # (S, N, T, J)
-    jobs = [execute.Job(g.start_joints[r], s, g.object_xy[r]) for r, c in zip(sub, cands) for s in c]
+    jobs = [execute.Job(g.start_joints[r], s, g.object_xy[r], final_image=False) for r, c in zip(sub, cands) for s in c]
     outs = execute.execute(g.gc, jobs, ctx.pool(len(jobs)), label=f"oracle {g.tool}")
     px = np.array([o["final_px"] for o in outs]).reshape(len(sub), n, 2)
     best = np.linalg.norm(px - g.goal_px[sub, None], axis=-1).argmin(1)  # (S,)
