@@ -76,7 +76,8 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
                "worst_tool_ratio": max(ratios.values(), default=np.nan),
                "worst_tool": max(ratios, key=ratios.get, default=""),
                "gp_predicted_px": m(p, "eval.chain.consistency_px.outcome_gp.all"),
-               "feature_mse_ratio": m(b, "body.fidelity.feature_mse") / m(b, "body.fidelity.baseline.mean_sequence_mse"),
+               "feature_mse_ratio": m(b, "body.fidelity.feature_mse")
+               / m(b, "body.fidelity.baseline.mean_sequence_mse"),
                "goal_feature_mse_ratio": m(p, "eval.chain.fidelity_feature_mse.all")
                / m(p, "eval.chain.fidelity_feature_baseline_mse.all"),
                "silhouette_trained": m(t, "pb.silhouette.trained"), "silhouette_heldout": m(t, "pb.silhouette.heldout"),
@@ -115,15 +116,19 @@ def summary(t: pd.DataFrame) -> pd.DataFrame:
 
 
 def figure(path: Path, t: pd.DataFrame) -> Path:
-    """Two panels, one row of marks per recipe (and features): link (b)'s median px beside "it
-    stays" (open marks) and the GP's own prediction; the paper's planner, the nearest training
-    motion and the GP's planner at 2 and 4 px."""
+    """Two panels, one row of marks per recipe (and features), the mean over its seeds: link
+    (b)'s median px beside "it stays" (open marks) and the GP's own prediction; the paper's
+    planner, the nearest training motion and the GP's planner at 2 and 4 px."""
     from tba.report.figures import seaborn_theme
 
     sns = seaborn_theme()
     plt = figures.pyplot()
-    s = t.groupby(["features", "recipe"], sort=False).mean(numeric_only=True).reset_index()
-    s["label"] = s.recipe.str.replace(" mtrnn.", "\n+ ", regex=False) + " (" + s.features + ")"  # overrides on lines
+    g = t.groupby(["features", "recipe"], sort=False)
+    s = g.mean(numeric_only=True).reset_index()
+    seeds = g.seed.apply(lambda v: ",".join(str(x) for x in sorted(v))).reset_index(drop=True)
+    # overrides on lines of their own; the seeds a row averages, since "it stays" differs by seed
+    s["label"] = s.recipe.str.replace(" mtrnn.", "\n+ ", regex=False) + " (" + s.features + ", " \
+        + seeds.map(lambda v: ("seeds " if "," in v else "seed ") + v) + ")"
     y = np.arange(len(s))
     fig, axes = plt.subplots(1, 2, figsize=(11, 2.2 + 0.4 * len(s)), sharey=True, layout="constrained")
     colors = sns.color_palette()
