@@ -2,6 +2,16 @@
 
 from __future__ import annotations
 
+import os
+
+# Float kernels differ in their last bits between CPUs (torch's AVX-512 kernels against its AVX2
+# ones, MKL's paths on Intel and AMD), and a push in contact grows a last bit into centimetres:
+# the stored tiny results (tests/golden.py) hold on any x86-64 CPU only with the kernels held to
+# AVX2. Set before torch and numpy load; the tests' subprocesses inherit it.
+for _var, _value in {"ATEN_CPU_CAPABILITY": "avx2", "MKL_CBWR": "AVX2", "MKL_ENABLE_INSTRUCTIONS": "AVX2",
+                     "ONEDNN_MAX_CPU_ISA": "AVX2", "NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR"}.items():
+    os.environ.setdefault(_var, _value)
+
 import shutil
 from pathlib import Path
 from typing import Optional

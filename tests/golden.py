@@ -4,7 +4,9 @@ compares a fresh run with them.
 
     OMP_NUM_THREADS=1 python -m tests.golden    # rewrite them from the current code (then say why in the commit)
 
-Timings and cost figures vary from run to run and are left out; everything else the seed fixes.
+Timings and cost figures vary from run to run and are left out; everything else the seed fixes,
+on any x86-64 CPU: tests/conftest.py holds the float kernels to AVX2 (stored on an AMD EPYC
+without AVX-512; an earlier store, made on a CPU with it, did not hold here).
 """
 
 from __future__ import annotations
@@ -15,9 +17,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-import pandas as pd
+from tests import conftest  # first: it holds the float kernels to AVX2 before numpy and torch load
 
-from tba import pipeline
+import pandas as pd  # noqa: E402
+
+from tba import pipeline  # noqa: E402
 
 STORED = Path(os.environ.get("TBA_GOLDEN_DIR", Path(__file__).parent / "data" / "golden_tiny"))
 # metrics that measure the machine, not the result
@@ -37,12 +41,10 @@ def stored() -> tuple[pd.DataFrame, dict[str, float]]:
 
 
 def main() -> None:
-    import tba  # noqa: F401  (GL settings first)
-    from tests.conftest import tiny_pipeline_config
     from tests.test_evaluate import evaluated_config
 
     with tempfile.TemporaryDirectory() as tmp:
-        cfg = tiny_pipeline_config(Path(tmp) / "cache", f"sqlite:///{tmp}/mlflow.db")
+        cfg = conftest.tiny_pipeline_config(Path(tmp) / "cache", f"sqlite:///{tmp}/mlflow.db")
         pipeline.run("tools", cfg, quiet=True)  # as the tests' session fixture runs it first
         table, metrics = results(pipeline.run("evaluate", evaluated_config(cfg), quiet=True))
     STORED.mkdir(parents=True, exist_ok=True)
