@@ -63,9 +63,17 @@ def init_params(lay: Layout, kind: str, generator: torch.Generator) -> torch.Ten
     return torch.cat(parts)
 
 
-def run_layers(theta: torch.Tensor, lay: Layout, h: torch.Tensor, linear_code: bool, first: int, last: int):
-    """Layers first..last-1 applied to h: h_l = act_l(h_{l-1} W_l + b_l)."""
-    layers = unflatten(theta, lay)
+def flatten(layers: list[tuple[torch.Tensor, torch.Tensor]]) -> torch.Tensor:
+    """[(W (in, out), b (out,)), ...] -> theta (P,): unflatten's inverse."""
+    return torch.cat([p.reshape(-1) for W, b in layers for p in (W, b)])
+
+
+def run_layers(theta, lay: Layout, h: torch.Tensor, linear_code: bool, first: int, last: int):
+    """Layers first..last-1 applied to h: h_l = act_l(h_{l-1} W_l + b_l). theta is the flat
+    vector or its unflattened [(W, b), ...]: a first-order optimiser trains the layers as
+    separate tensors, since the backward of every view of one flat vector writes a gradient of
+    the whole vector (2.6x the time per Adam step at batch 128, the same numbers)."""
+    layers = unflatten(theta, lay) if isinstance(theta, torch.Tensor) else theta
     for k in range(first, last):
         W, b = layers[k]
         h = activation(k, lay, linear_code)(h @ W + b)
@@ -82,7 +90,7 @@ def decode_logits(theta: torch.Tensor, lay: Layout, code: torch.Tensor, linear_c
     return run_layers(theta, lay, code, linear_code, len(lay) // 2, len(lay))
 
 
-def logits(theta: torch.Tensor, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
+def logits(theta, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
     """x (B, 768) -> reconstruction logits (B, 768); the reconstruction is sigmoid(logits):
     the output's nonlinearity lives in the matching loss."""
     return run_layers(theta, lay, x, linear_code, 0, len(lay))
@@ -94,7 +102,7 @@ def loss_from_logits(z: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
     return torch.nn.functional.binary_cross_entropy_with_logits(z, x, reduction="sum") / x.shape[0]
 
 
-def loss(theta: torch.Tensor, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
+def loss(theta, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
     return loss_from_logits(logits(theta, lay, x, linear_code), x)
 
 

@@ -96,14 +96,17 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
                 break
     elif fc.optimizer == "adam":
         a = fc.adam
-        theta = theta.clone().requires_grad_(True)
-        opt = torch.optim.Adam([theta], lr=a.lr, weight_decay=a.weight_decay)
+        layers = [(W.clone().requires_grad_(True), b.clone().requires_grad_(True))
+                  for W, b in autoencoder.unflatten(theta, lay)]
+        # foreach: one kernel per step for all tensors, the same numbers as the flat vector's
+        opt = torch.optim.Adam([p for pair in layers for p in pair], lr=a.lr, weight_decay=a.weight_decay,
+                               foreach=True)
         for ep in range(1, budget + 1):
             total, seen = 0.0, 0
             for b in torch.randperm(n, generator=gen).split(a.batch):
                 xb = train_x[b.to(dev)]
                 opt.zero_grad(set_to_none=True)
-                value = autoencoder.loss(theta, lay, xb, linear)
+                value = autoencoder.loss(layers, lay, xb, linear)
                 value.backward()
                 opt.step()
                 total += value.item() * len(b)
@@ -112,10 +115,11 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
                 if out_of_time():
                     break
             if ep % fc.eval_every == 0 or ep == budget or out_of_time():
+                theta = autoencoder.flatten(layers).detach()
                 record(ep, total / seen)
             if out_of_time():
                 break
-        theta = theta.detach()
+        theta = autoencoder.flatten(layers).detach()
     else:
         raise ValueError(f"features.optimizer must be 'hf' or 'adam', got {fc.optimizer!r}")
     bar.close()
