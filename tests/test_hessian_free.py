@@ -112,9 +112,11 @@ def test_backtracking_keeps_an_earlier_cg_iterate_when_later_ones_overshoot():
     # z = sin(X theta): the Gauss-Newton model is linear least squares, whose minimiser lies
     # where the sine has long turned over, so CG's last iterates are worse than earlier ones
     _, _, theta, _ = _ill_conditioned_least_squares()
-    gen = torch.Generator().manual_seed(3)
+    # (a draw whose overshoot is wide, CG's iterate 11 of 21 with native or AVX2-held float
+    # kernels alike: seed 3 with targets 3 y overshot by one kernel set and not by another)
+    gen = torch.Generator().manual_seed(10)
     X = torch.linalg.qr(torch.randn(40, 40, generator=gen))[0][:, :10] @ torch.diag(torch.logspace(0, 2, 10))
-    y = 3 * torch.randn(40, generator=gen)
+    y = 5 * torch.randn(40, generator=gen)
     output = lambda t, batch: torch.sin(X @ t)  # noqa: E731
     loss = lambda z, batch: 0.5 * ((z - y) ** 2).sum() / len(y)  # noqa: E731
     s = settings(max_cg=100, weight_decay=0.0)
