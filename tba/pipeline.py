@@ -118,7 +118,7 @@ class Inputs(Mapping):
 def run(stage: str, cfg, quiet: bool = False, parent: Optional[str] = None):
     """The stage's result: computed into its cache entry or found there, logged as one MLflow
     run (nested under `parent`), its summary printed unless quiet."""
-    if parent is None:  # the outermost call: nested ones run on configs derived from this one
+    if graph.outermost():  # nested calls run on configs derived from this one
         validate(cfg)
     m = module(stage)
     if hasattr(m, "run"):

@@ -82,3 +82,25 @@ def test_no_stage_module_imports_another_stage():
                 {f"{n.module}.{a.name}" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module
                  for a in n.names}
         assert not {f"tba.stages.{s}" for s in graph.UPSTREAM} & names, f.name
+
+
+def test_only_the_first_call_of_an_invocation_is_its_outermost():
+    seen = []
+
+    @graph.invocation
+    def call(depth: int) -> None:
+        seen.append(graph.outermost())
+        if depth:
+            call(depth - 1)
+
+    call(2)
+    call(0)
+    assert seen == [True, False, False, True] and not graph.outermost()
+
+
+def test_a_run_validates_its_config_once_however_many_stages_it_loads(tiny_pipeline, monkeypatch):
+    cfg, _ = tiny_pipeline
+    calls = []
+    monkeypatch.setattr(pipeline, "validate", lambda c: calls.append(c))
+    pipeline.run("tools", cfg, quiet=True)  # tools, body, features and babble, all from the cache
+    assert len(calls) == 1 and calls[0] is cfg

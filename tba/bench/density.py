@@ -144,13 +144,9 @@ def main() -> None:
     rows = {}
     for t in args.tools.split(","):
         cfg = compose(t, [f"seed={args.seed}", f"eval.goals_per_tool={args.goals}", *args.overrides])
-        pool = execute.worker_pool(cfg, 1_000)
-        try:
-            rows[t] = measure(cfg, sigmas, amounts, pool, np.random.default_rng([args.seed, 17]),
+        with execute.pool_on_demand(cfg) as pool_for:
+            rows[t] = measure(cfg, sigmas, amounts, pool_for(1_000), np.random.default_rng([args.seed, 17]),
                               args.gp_motions, args.gp_candidates, weights)
-        finally:
-            if pool is not None:
-                pool.shutdown()
     print(f"seed {args.seed}, {time.perf_counter() - start:.0f} s; medians over each tool's goals, px "
           f"(replaying the goal motion: {max(np.median(r['replay']) for r in rows.values()):.2f} px at most)")
     print("| tool | goals | object stays | " + " | ".join(f"via-poses +- {s} rad" for s in sigmas) + " |")

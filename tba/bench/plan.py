@@ -62,12 +62,8 @@ def main() -> None:
 
     def success(samples: np.ndarray) -> tuple[float, float]:
         jobs = [execute.Job(q0[g], samples[g], starts[g], final_image=False) for g in range(B)]
-        pool = execute.worker_pool(cfg, len(jobs))
-        try:
-            px = np.array([o["final_px"] for o in execute.execute(gc, jobs, pool)])
-        finally:
-            if pool is not None:
-                pool.shutdown()
+        with execute.pool_on_demand(cfg) as pool_for:
+            px = np.array([o["final_px"] for o in execute.execute(gc, jobs, pool_for(len(jobs)))])
         err = np.linalg.norm(px - goal_px, axis=1)
         return float(np.mean(err <= 2)), float(np.mean(err <= 4))
 

@@ -9,9 +9,7 @@ image. Jobs run in babbling's spawned worker processes, one simulator per scene 
 
 from __future__ import annotations
 
-from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Callable, Iterator, Optional
 
 import numpy as np
 
@@ -80,27 +78,6 @@ def execute(cfg, jobs: list[Job], pool=None, label: str = "") -> list[dict]:
     return out
 
 
-def worker_pool(cfg, jobs: int) -> Optional[object]:
-    """babble.workers processes for `jobs` jobs, or None to run in this process."""
-    workers = sim_pool.worker_count(cfg.babble)
-    if workers <= 1 or jobs < 2 * max(1, cfg.babble.chunk):
-        return None
-    return sim_pool.make_pool(workers)
-
-
-@contextmanager
-def pool_on_demand(cfg) -> Iterator[Callable[[int], Optional[object]]]:
-    """Yields pool_for(jobs): the worker pool for about `jobs` jobs, made on the first call
-    (None: run in this process), so a run whose every outcome is cached starts no workers."""
-    made: list = []
-
-    def pool_for(jobs: int):
-        if not made:
-            made.append(worker_pool(cfg, jobs))
-        return made[0]
-
-    try:
-        yield pool_for
-    finally:
-        if made and made[0] is not None:
-            made[0].shutdown()
+def pool_on_demand(cfg):
+    """pool_for(jobs): the simulator's worker pool for about `jobs` episodes (sim/pool.on_demand)."""
+    return sim_pool.on_demand(cfg.babble)

@@ -14,7 +14,7 @@ import threading
 import time
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
-from typing import Iterator, Optional
+from typing import Callable, Iterator, Optional
 
 from tba.config import ConfigError
 
@@ -65,29 +65,43 @@ def make_pool(workers: int) -> ProcessPoolExecutor:
                                initializer=_end_with, initargs=(os.getpid(),))
 
 
-_SHARED: contextvars.ContextVar[Optional[list]] = contextvars.ContextVar("tba_shared_pool", default=None)
-
-
 @contextmanager
-def sharing() -> Iterator[None]:
-    """Within it, every babbling that simulates in parallel uses one pool (shared_pool), made
-    when the first needs it and shut at the end: several tools' data sets, one start-up."""
-    token = _SHARED.set([])
+def on_demand(babble) -> Iterator[Callable[..., Optional[ProcessPoolExecutor]]]:
+    """Yields pool_for(jobs=None): babble.workers processes, made on the first call and shut at
+    the end, so a run whose every result is cached starts none; None (run in this process) for
+    one worker, or when that first call has fewer than two chunks of jobs to share out."""
+    made: list = []
+
+    def pool_for(jobs: Optional[int] = None) -> Optional[ProcessPoolExecutor]:
+        if not made:
+            workers = worker_count(babble)
+            few = jobs is not None and jobs < 2 * max(1, babble.chunk)
+            made.append(make_pool(workers) if workers > 1 and not few else None)
+        return made[0]
+
     try:
-        yield
+        yield pool_for
     finally:
-        made = _SHARED.get()
-        _SHARED.reset(token)
-        if made:
+        if made and made[0] is not None:
             made[0].shutdown()
 
 
-def shared_pool(babble) -> Optional[ProcessPoolExecutor]:
-    """The pool of the enclosing `sharing()` for babble.workers workers (made now if need be);
-    None outside one, or for one worker."""
-    made = _SHARED.get()
-    if made is None or worker_count(babble) <= 1:
-        return None
-    if not made:
-        made.append(make_pool(worker_count(babble)))
-    return made[0]
+_SHARED: contextvars.ContextVar[Optional[Callable]] = contextvars.ContextVar("tba_shared_pool", default=None)
+
+
+@contextmanager
+def sharing(babble) -> Iterator[None]:
+    """Within it, every babbling that simulates in parallel uses one pool (shared_pool), made
+    when the first needs it and shut at the end: several tools' data sets, one start-up."""
+    with on_demand(babble) as pool_for:
+        token = _SHARED.set(pool_for)
+        try:
+            yield
+        finally:
+            _SHARED.reset(token)
+
+
+def shared_pool() -> Optional[ProcessPoolExecutor]:
+    """The pool of the enclosing `sharing()` (made now if need be); None outside one, or for one worker."""
+    pool_for = _SHARED.get()
+    return None if pool_for is None else pool_for()

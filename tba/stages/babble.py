@@ -45,7 +45,7 @@ def inputs(cfg) -> dict:
 
 def compute(cfg, st: runner.Stage, ins) -> None:
     # a stage babbling several tools shares one pool among them (sim_pool.sharing)
-    data = sim_babble.simulate(cfg, pool=sim_pool.shared_pool(cfg.babble),
+    data = sim_babble.simulate(cfg, pool=sim_pool.shared_pool(),
                                progress=progress.counter(f"babble {cfg.tool.name}"))
     seconds = float(data.pop("seconds"))
     n, t = data["joints"].shape[:2]

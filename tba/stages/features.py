@@ -62,7 +62,7 @@ def _label(f) -> str:
 
 def compute(cfg, st: runner.Stage, ins) -> None:
     trained, unseen = train.tools(cfg)
-    with sim_pool.sharing():  # the tools not yet babbled share one worker pool
+    with sim_pool.sharing(cfg.babble):  # the tools not yet babbled share one worker pool
         data = {t: ins[t] for t in trained + unseen}
     arrays = {t: r.arrays for t, r in data.items()}
     train_seqs, heldout = train.split(cfg, arrays)

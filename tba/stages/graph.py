@@ -29,6 +29,7 @@ UPSTREAM = {
 }
 
 _MEMO: contextvars.ContextVar[Optional[dict]] = contextvars.ContextVar("tba_graph_memo", default=None)
+_DEPTH: contextvars.ContextVar[int] = contextvars.ContextVar("tba_invocation_depth", default=0)
 computed: Counter = Counter()  # what was computed (not answered from the memo), by name: the tests count it
 
 
@@ -50,12 +51,21 @@ def invocation(run: Callable) -> Callable:
 
     @functools.wraps(run)
     def wrapped(*args, **kwargs):
-        if _MEMO.get() is not None:
-            return run(*args, **kwargs)
-        token = _MEMO.set({})
+        depth = _DEPTH.set(_DEPTH.get() + 1)
         try:
-            return run(*args, **kwargs)
+            if _MEMO.get() is not None:
+                return run(*args, **kwargs)
+            token = _MEMO.set({})
+            try:
+                return run(*args, **kwargs)
+            finally:
+                _MEMO.reset(token)
         finally:
-            _MEMO.reset(token)
+            _DEPTH.reset(depth)
 
     return wrapped
+
+
+def outermost() -> bool:
+    """Within a decorated run: whether this call is the invocation's first, not one nested in it."""
+    return _DEPTH.get() == 1

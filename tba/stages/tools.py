@@ -48,6 +48,7 @@ class ToolsResult:
     metrics: dict
     body: object  # the body stage's BodyResult: model and extractor
     data: dict  # tool -> BabbleResult
+    curve: list  # [{"step", "loss"}]: the tools phase's learning curve
 
     @property
     def model(self) -> MTRNN:
@@ -87,13 +88,12 @@ def load(cfg, st: runner.Stage, ins) -> ToolsResult:
             if k in arrays:
                 getattr(body.model, k).copy_(torch.from_numpy(arrays[k]))
     return ToolsResult(arrays["pb"], arrays["cs0"], arrays["tool"], arrays["seq"], arrays["role"], arrays["V"],
-                       st.main, st.key, st.hit, st.run_id, st.metrics, body, _data(cfg, ins))
+                       st.main, st.key, st.hit, st.run_id, st.metrics, body, _data(cfg, ins),
+                       [{"step": s, "loss": v} for s, v in zip(arrays["curve_step"], arrays["curve_loss"])])
 
 
 def log(cfg, st: runner.Stage, r: ToolsResult) -> None:
-    arrays, _ = load_arrays(st.main, what="tools result")
-    tracking.log_curve(st.run, [{"step": s, "loss": v} for s, v in zip(arrays["curve_step"], arrays["curve_loss"])],
-                       "pb.curve", ("loss",))
+    tracking.log_curve(st.run, r.curve, "pb.curve", ("loss",))
 
 
 def summary(cfg, r: ToolsResult, st: runner.Stage) -> tuple[str, dict]:
