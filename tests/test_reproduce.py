@@ -1,5 +1,5 @@
-"""`make reproduce`'s schedule: the job run first and the two lanes run every job of the
-sweep files once, so running side by side neither drops nor repeats an experiment."""
+"""`make reproduce`'s schedule: the job run first and the queue run every job of the sweep
+files once, so running side by side neither drops nor repeats an experiment."""
 
 from __future__ import annotations
 
@@ -23,8 +23,8 @@ def jobs(sweep: str, narrowing: tuple[str, ...] = ()) -> list[tuple[str, ...]]:
     return [tuple(job) for job in itertools.product(*axes)]
 
 
-def test_the_first_job_and_the_lanes_run_every_job_of_the_sweeps_exactly_once():
-    scheduled = Counter(job for sweep, narrowing in reproduce.FIRST + sum(reproduce.LANES, ())
+def test_the_first_job_and_the_queue_run_every_job_of_the_sweeps_exactly_once():
+    scheduled = Counter(job for sweep, narrowing in reproduce.FIRST + reproduce.QUEUE
                         for job in jobs(sweep, narrowing))
     expected = Counter(job for sweep in reproduce.SWEEPS for job in jobs(sweep))
     assert scheduled == expected and set(scheduled.values()) == {1}
@@ -34,22 +34,34 @@ def test_the_reproduction_runs_every_paper_experiment_with_each_extractor_the_re
     from tests.conftest import compose_config
 
     default = compose_config().features.kind.value  # a job that names no extractor runs the default's
-    settings = [dict(kv.split("=", 1) for kv in job) for sweep, narrowing in reproduce.FIRST + sum(reproduce.LANES, ())
+    settings = [dict(kv.split("=", 1) for kv in job) for sweep, narrowing in reproduce.FIRST + reproduce.QUEUE
                 for job in jobs(sweep, narrowing)]
     scheduled = {(s["experiment"], s.get("features", default)) for s in settings}
     assert scheduled == {(e.name, f) for e in experiments.PAPER.values() for f in e.features}
 
 
-def test_a_failing_lane_stops_the_other_and_names_the_command():
-    slow = [sys.executable, "-c", "import time; time.sleep(60)"]
+def test_a_failing_job_stops_the_running_one_and_the_queue_and_names_the_command(tmp_path):
+    started = tmp_path / "started"
+    slow = [sys.executable, "-c", f"open({str(started)!r}, 'a').write('x'); import time; time.sleep(60)"]
     failing = [sys.executable, "-c", "raise SystemExit(3)"]
     t0 = time.monotonic()
     with pytest.raises(SystemExit, match="exit 3"):
-        reproduce.run_all([[slow, slow], [failing, slow]], threads=1)
-    assert time.monotonic() - t0 < 30
+        reproduce.run_all([slow, failing, slow, slow], workers=2, threads=1)
+    # the first may be stopped before it writes; the queued two never start
+    assert time.monotonic() - t0 < 30 and (started.read_text() if started.exists() else "") in ("", "x")
+
+
+def test_a_free_worker_takes_the_next_job_while_the_other_still_runs(tmp_path):
+    log = tmp_path / "log"
+
+    def job(name: str, seconds: float) -> list[str]:
+        return [sys.executable, "-c", f"import time; time.sleep({seconds}); open({str(log)!r}, 'a').write({name!r})"]
+
+    reproduce.run_all([job("long ", 3), job("a ", 0.2), job("b ", 0.2), job("c ", 0.2)], workers=2, threads=1)
+    assert log.read_text() == "a b c long "  # the short ones ran one after another beside the long one
 
 
 def test_the_commands_narrow_the_sweep_file_and_pass_the_seed_and_overrides_last():
-    cmd = reproduce.command(reproduce.LANES[0][0], 4, ["scale=tiny"])
+    cmd = reproduce.command(reproduce.QUEUE[0], 4, ["scale=tiny"])
     assert cmd[cmd.index("--config-name") + 1] == "dnn_vs_som"
     assert cmd[-2:] == ["seed=4", "scale=tiny"] and "experiment=fig17" in cmd and "-m" in cmd

@@ -124,7 +124,7 @@ def times_section(times: pd.DataFrame, seeds: list[int]) -> str:
         lines += ["", f"One seed (seed {work.index[0]}): {one:.0f} minutes of stage work against the target of 15: "
                       f"{'met' if one <= 15 else 'missed'}. All {len(work)} seeds: {work.sum():.0f} minutes against "
                       f"{15 * len(work)}: {'met' if work.sum() <= 15 * len(work) else 'missed'}. (Stage work is "
-                      "summed; `make reproduce` runs two lanes side by side, so its wall time is less: its log "
+                      "summed; `make reproduce` runs two jobs at a time, so its wall time is less: its log "
                       "prints each seed's.)"]
     return "\n".join(lines) + "\n"
 
