@@ -12,6 +12,7 @@ sweep becomes its nested child.
 from __future__ import annotations
 
 import atexit
+import ctypes
 import functools
 import logging
 import os
@@ -58,6 +59,10 @@ def terminated(err: BaseException | None) -> bool:
     seen = set()
     while err is not None and id(err) not in seen:
         if isinstance(err, (Terminated, KeyboardInterrupt)):
+            return True
+        # a signal that lands while ctypes converts a foreign call's argument (MuJoCo's) comes
+        # back as an ArgumentError that keeps only the text: "argument 1: Terminated: ..."
+        if isinstance(err, ctypes.ArgumentError) and f" {Terminated.__name__}: " in str(err):
             return True
         seen.add(id(err))
         err = err.__cause__ or err.__context__

@@ -128,3 +128,21 @@ def test_a_termination_wrapped_by_mlflow_still_counts_as_a_termination():
     except MlflowException as wrapped:
         assert terminated(wrapped)
     assert not terminated(MlflowException("database is locked")) and not terminated(None)
+
+
+def test_a_termination_inside_a_foreign_call_still_counts_as_a_termination():
+    import ctypes
+    import ctypes.util
+
+    from tba.tracking import Terminated, terminated
+
+    class Stopped:  # the signal handler raising while ctypes converts an argument
+        @property
+        def _as_parameter_(self):
+            raise Terminated("terminated by signal 15")
+
+    libc = ctypes.CDLL(ctypes.util.find_library("c"))
+    with pytest.raises(ctypes.ArgumentError) as caught:
+        libc.abs(Stopped())
+    assert terminated(caught.value)
+    assert not terminated(ctypes.ArgumentError("argument 1: TypeError: wrong type"))
