@@ -38,12 +38,15 @@ SECTIONS = (
             (Experiment("fig13"), Experiment("fig14"))),
     Section("Figs 15-16: PB of trained and recognised tools",
             "PB of every sequence, trained tools fitted and unseen tools (L, J, Y, C) recognised with the weights "
-            "fixed, and the tools' centroids; the paper's variance table beside this project's.",
+            "fixed; each tool's centroid per seed against the shuffled-label null (Fig. 16); the paper's variance "
+            "table beside this project's.",
             (Experiment("fig15_16"),)),
     Section("Fig. 17: success against radius",
             "Share of goals whose object ends within R px of the goal's position, the planner beside its baselines "
             "(no motion, random shooting with the learned model at 1x and 10x the planner's rollouts, the nearest "
-            "training motion, a simulator oracle, the goal's own motion replayed), DNN and SOM features side by side.",
+            "training motion, a simulator oracle, the goal's own motion replayed), DNN and SOM features side by side. "
+            "The figure draws the planners against no motion, the nearest motion and the oracle, with the paper's "
+            "reported ranges at R = 2 and 4 px; the tables hold every method.",
             (Experiment("fig17", ("dnn", "som")),)),
     Section("Figs 18-22: example motions, and from an untrained start",
             "Goal, predicted and executed frames for each tool (Figs 18-21, from fig17's DNN run), and goals whose "

@@ -11,11 +11,13 @@ import sys
 from pathlib import Path
 
 import mlflow
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
 from tba.experiments import PAPER
+from tba.report.intervals import bounds
 
 # the whole `make reproduce` at tiny scale and five reports: about 6 minutes on 2 cores
 pytestmark = pytest.mark.slow
@@ -82,8 +84,9 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     assert out.returncode == 0, out.stderr[-3000:]
     readme = (folder / "README.md").read_text()
     shown = re.findall(r"!\[[^]]*\]\((figures/[^)]+)\)", readme)
-    expected = {"fig12_features.png", "fig13_14_pb_pca.png", "fig15_pb_all_tools.png", "fig16_pb_variance.png",
-                "fig17_success_vs_radius.png", "fig22_methods.png", "fig10_som_reference_vectors.png",
+    expected = {"fig12_features.png", "fig13_14_pb_pca.png", "fig15_pb_all_tools.png", "fig16_pb_centroids.png",
+                "fig15_16_pb_variance.png", "fig17_success_vs_radius.png", "fig17_success_per_tool.png",
+                "fig22_methods.png", "fig10_som_reference_vectors.png",
                 "fig23_trajectories.png", *(f"fig18_21_filmstrip_{t}.png" for t in ("bare", "I", "T", "L", "J", "Y", "C")),
                 *(f"fig22_untrained_start_{t}.png" for t in ("T", "L", "Y"))}
     assert expected <= {Path(s).name for s in shown}
@@ -105,11 +108,20 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     r = summary[(summary.figure == "fig17") & (summary.quantity == "plan.success.all.r4") & (summary.features == "dnn")]
     per_seed = nums[(nums.figure == "fig17") & (nums.quantity == "plan.success.all.r4") & (nums.features == "dnn")].value
     assert r["mean"].iloc[0] == pytest.approx(per_seed.mean())
-    # Student-t over the two seeds, from the printed table: t(0.975, 1 df) = 12.706, sd/sqrt(2) = |a - b| / 2
-    half = 12.7062 * abs(per_seed.iloc[0] - per_seed.iloc[1]) / 2
-    assert (r.lo.iloc[0], r.hi.iloc[0]) == pytest.approx((per_seed.mean() - half, per_seed.mean() + half), abs=1e-4)
+    # Student-t over the two seeds on the logit scale, from the printed table: t(0.975, 1 df) = 12.706,
+    # sd/sqrt(2) = |a - b| / 2 there, mapped back into (0, 1)
+    y = np.log(per_seed.clip(1e-3, 1 - 1e-3) / (1 - per_seed.clip(1e-3, 1 - 1e-3))).to_numpy()
+    half = 12.7062 * abs(y[0] - y[1]) / 2
+    lo, hi = 1 / (1 + np.exp(-(y.mean() - half))), 1 / (1 + np.exp(-(y.mean() + half)))
+    m = r["mean"].iloc[0]
+    assert (r.lo.iloc[0], r.hi.iloc[0]) == pytest.approx((min(lo, m), max(hi, m)), abs=1e-4)
+    ranges = summary.quantity.map(bounds)  # every interval inside its quantity's range
+    assert (summary.lo.isna() | (summary.lo >= ranges.str[0])).all()
+    assert (summary.hi.isna() | (summary.hi <= ranges.str[1])).all()
     claims = pd.read_csv(folder / "claims.csv")
     assert set(claims.figure) == set(PAPER) and set(claims.holds) <= {"yes", "no", "n/a"}
+    assert claims.threshold.notna().all() and claims.test.notna().all()  # what decides each claim, stated
+    assert readme.index("## Summary") < readme.index("## The paper's claims here")
     for fig in PAPER:  # every figure's runs are listed with their ids
         ids = nums[nums.figure == fig].run_id.unique()
         assert len(ids) == len(SEEDS) * len(PAPER[fig].features) and all(i in readme for i in ids)

@@ -22,6 +22,32 @@ def silhouette(values: np.ndarray, labels: np.ndarray) -> float:
     return float(silhouette_score(values, labels))
 
 
+# the planted tool effect: each centroid this many within-tool SDs from the centre (as clear as the paper's Fig. 14)
+PLANTED_SD = 3.0
+
+
+def planted_silhouette(values: np.ndarray, labels: np.ndarray, sds: float = PLANTED_SD) -> float:
+    """The positive control of a "PB does not cluster by tool" finding: the silhouette of the
+    same rows after planting a tool effect of known size. Each row keeps its scatter about its
+    tool's centroid (values - centroid_t); the K centroids are put on a circle of radius sds * s
+    in the plane of the rows' first two principal axes, s the within-tool RMS distance to the
+    centroid per dimension: x' = x - c_t + c + sds * s * (cos 2 pi k / K u1 + sin 2 pi k / K u2).
+    A silhouette that sees this effect and not the measured one says the tools do not separate;
+    one that misses both says nothing."""
+    labels = np.asarray(labels)
+    tools = list(dict.fromkeys(labels))
+    if len(tools) < 2:
+        return float("nan")
+    cen = {t: values[labels == t].mean(0) for t in tools}
+    scatter = values - np.stack([cen[t] for t in labels])  # (N, P) each row about its tool's centroid
+    s = float(np.sqrt((scatter ** 2).sum(1).mean() / values.shape[1]))
+    _, axes, _ = pca(values, min(2, values.shape[1]))  # (2, P) principal axes
+    u1, u2 = axes[0], axes[1] if len(axes) > 1 else np.zeros_like(axes[0])
+    angle = {t: 2 * np.pi * k / len(tools) for k, t in enumerate(tools)}
+    offset = np.stack([np.cos(angle[t]) * u1 + np.sin(angle[t]) * u2 for t in labels])  # (N, P)
+    return silhouette(values.mean(0) + scatter + sds * s * offset, labels)
+
+
 def per_tool(values: np.ndarray, labels: np.ndarray) -> dict[str, dict]:
     """{tool: {n, centroid, variance}}; variance = total variance (trace of the covariance)."""
     out = {}

@@ -5,6 +5,7 @@ finished folder in)."""
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -13,6 +14,7 @@ import pandas as pd
 from tba import artifacts
 from tba.report import claims as cl
 from tba.report import figures as rf
+from tba.report import findings
 from tba.report import own_tools, studies, study
 from tba.report import runs as rr
 from tba.report.readme import readme
@@ -23,7 +25,7 @@ from tba.report.sections import Downloads, configs_yaml
 IMAGES = [("fig10_12", "som", "figures/som_reference_vectors.png", "fig10_som_reference_vectors.png"),
           *[("fig10_12", f, f"figures/recon_{t}.png", f"fig11_recon_{f}_{t}.png")
             for f in ("dnn", "som") for t in ("T", "L")],
-          *[("fig17", "dnn", f"figures/fig18_21_filmstrip_{t}.png", f"fig18_21_filmstrip_{t}.png")
+          *[("fig17", "dnn", f"figures/fig18_21_filmstrip_{t}.png", f"fig18_21_filmstrip_{t}.png")  # Fig. 17's goals
             for t in cl.TOOLS],
           *[("fig18_22", "dnn", f"figures/fig22_untrained_start_{t}.png", f"fig22_untrained_start_{t}.png")
             for t in ("T", "L", "Y")],
@@ -33,6 +35,11 @@ IMAGES = [("fig10_12", "som", "figures/som_reference_vectors.png", "fig10_som_re
 # looked for (absent, the image is left out without a note; present and the image missing,
 # e.g. no goal recovered, the missing artifact is noted like any other)
 NEEDS = {"fig17_replan_recovery.png": "metrics.eval.replan.success.all.r2"}
+
+
+def shown_in(experiment: str, name: str) -> str:
+    """The section an image goes in: the filmstrips, drawn from Fig. 17's run, are Figs 18-21."""
+    return "fig18_22" if name.startswith("fig18_21") else experiment
 
 
 def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
@@ -65,11 +72,16 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
     if "fig15_16" in pb_tables:
         draw("fig15_16", "fig15_pb_all_tools.png", rf.pb_scatter, {pb_tables["fig15_16"][0]: pb_tables["fig15_16"][1]},
              f"PB of trained and recognised tools, seed {first}")
-        draw("fig15_16", "fig16_pb_variance.png", rf.pb_variance, nums, cl.PAPER_PB_VARIANCE)
+        every = {s: pd.read_csv(download(r.run_id, "tables/pb.csv")) for s in sel.seeds
+                 if (r := sel.run("fig15_16", "dnn", s)) is not None}
+        draw("fig15_16", "fig16_pb_centroids.png", rf.pb_centroids, every)
+        draw("fig15_16", "fig15_16_pb_variance.png", rf.pb_variance, nums, cl.PAPER_PB_VARIANCE)
     curve17 = rf.curves(sel.primary, "fig17")
     if not curve17.empty:
         draw("fig17", "fig17_success_vs_radius.png", rf.success_vs_radius, curve17,
-             f"success vs radius, mean over seeds {sel.seeds} (bands: 95 % interval over seeds)")
+             f"Fig. 17: success against radius, mean over seeds {sel.seeds} (bands: 95 % interval over seeds)")
+        draw("fig17", "fig17_success_per_tool.png", rf.success_per_tool, curve17,
+             f"Fig. 17 per tool: the planner, mean over seeds {sel.seeds}")
         artifacts.write_text(out / "fig17_curves.csv", curve17.to_csv(index=False))
     draw("fig18_22", "fig22_methods.png", rf.methods_at, nums, "fig18_22", (cl.SMALL_R, cl.LARGE_R),
          "untrained start: success per method")
@@ -83,7 +95,7 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
         except Exception as err:  # an artifact the run never logged is named, not fatal
             sel.notes.append(f"{e} {feat} seed {first}: artifact {path} unavailable ({type(err).__name__})")
             continue
-        drawn[e].append(name)
+        drawn[shown_in(e, name)].append(name)
         copied.append(name)
     times = rr.stage_times(sel)
     held = studies.held(sel.runs, sel.scale)  # the sweeps' studies the store holds runs of
@@ -97,5 +109,8 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
     artifacts.write_text(out / "summary.csv", summ.to_csv(index=False))
     artifacts.write_text(out / "claims.csv", claims.to_csv(index=False))
     artifacts.write_text(out / "stage_times.csv", times.to_csv(index=False))
-    artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn, held, own))
+    dest = Path(cfg.report.root).expanduser().resolve() / cfg.report.name  # where the folder is swapped in
+    present = {t for t in findings.LINKS_OUT.values() if Path(os.path.normpath(dest / t)).exists()}
+    first_section = findings.section(nums, claims, present)
+    artifacts.write_text(out / "README.md", readme(cfg, sel, nums, claims, times, drawn, held, own, first_section))
     return {"claims": claims, "numbers": nums, "figures": drawn}

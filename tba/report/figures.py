@@ -1,6 +1,7 @@
 """The report's figures (seaborn), drawn from MLflow metrics and table artifacts only.
 
-Error bars and bands are the same Student-t 95 % intervals over seeds as the tables'.
+Error bars and bands are the tables' 95 % intervals over seeds, inside each quantity's range
+(tba/report/intervals.py).
 """
 
 from __future__ import annotations
@@ -12,13 +13,8 @@ import numpy as np
 import pandas as pd
 
 from tba import figures
-from tba.report.claims import METHODS, TOOLS, over_seeds
-
-
-def _t_interval(values) -> tuple[float, float]:
-    _, lo, hi = over_seeds(values)
-    m = float(np.mean(values))
-    return (lo, hi) if np.isfinite(lo) else (m, m)
+from tba.report.claims import METHODS, TOOLS
+from tba.report.intervals import NONNEG, UNIT, errorbar
 
 
 def seaborn_theme():
@@ -50,7 +46,7 @@ def features(path: Path, nums: pd.DataFrame) -> Path:
     for ax, panel in zip(np.atleast_1d(axes), panels):
         data = f[f.panel == panel]
         order = [w for w in ("DNN", "SOM") if w in set(data.what)] + sorted(set(data.what) - {"DNN", "SOM"})
-        sns.barplot(data=data, x="what", y="value", errorbar=_t_interval, ax=ax, hue="what", legend=False,
+        sns.barplot(data=data, x="what", y="value", errorbar=errorbar(NONNEG), ax=ax, hue="what", legend=False,
                     order=order, hue_order=order)
         ax.set_title(panel, fontsize=9)
         ax.set_xlabel("")
@@ -61,24 +57,58 @@ def features(path: Path, nums: pd.DataFrame) -> Path:
 
 def pb_scatter(path: Path, tables: dict[str, pd.DataFrame], title: str) -> Path:
     """PB space (first two principal components), one panel per condition, a colour per tool,
-    trained sequences as dots, held-out and recognised ones as crosses, centroids as stars."""
+    trained sequences as dots, held-out and recognised ones as crosses, centroids as stars
+    (Fig. 16 names and zooms them); the legend beside the panels, off the data."""
     sns, plt = seaborn_theme(), figures.pyplot()
-    fig, axes = plt.subplots(1, len(tables), figsize=(4.6 * len(tables), 4.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(tables), figsize=(4.2 * len(tables) + 1.6, 4.0), squeeze=False)
     palette = dict(zip(TOOLS, sns.color_palette("tab10", len(TOOLS))))
-    for ax, (name, t) in zip(axes[0], tables.items()):
-        t = t.assign(kind=np.where(t.role == "train", "trained", np.where(t.role == "unseen", "recognised", "held out")))
-        sns.scatterplot(data=t, x="pc1", y="pc2", hue="tool", style="kind", palette=palette, s=14, alpha=0.6, ax=ax,
-                        hue_order=[x for x in TOOLS if x in set(t.tool)])
+    for j, (ax, (name, t)) in enumerate(zip(axes[0], tables.items())):
+        kind = np.where(t.role == "train", "trained", np.where(t.role == "unseen", "recognised", "held out"))
+        sns.scatterplot(data=t.assign(kind=kind), x="pc1", y="pc2", hue="tool", style="kind", palette=palette, s=14,
+                        alpha=0.6, ax=ax, hue_order=[x for x in TOOLS if x in set(t.tool)], legend=j == len(tables) - 1)
         cen = t.groupby("tool")[["pc1", "pc2"]].mean()
         ax.scatter(cen.pc1, cen.pc2, marker="*", s=160, c=[palette.get(x, "k") for x in cen.index], edgecolors="k",
                    zorder=5)
-        for tool, row in cen.iterrows():
-            ax.annotate(tool, (row.pc1, row.pc2), fontsize=8, xytext=(4, 4), textcoords="offset points")
         ax.set_title(name, fontsize=9)
         ax.set_xlabel("PB PC 1")
         ax.set_ylabel("PB PC 2")
-        ax.legend(fontsize=6, loc="best")
-    fig.suptitle(title, fontsize=10)
+    sns.move_legend(axes[0, -1], "upper left", bbox_to_anchor=(1.02, 1), fontsize=7, frameon=False)
+    fig.suptitle(title + " (stars: each tool's centroid)", fontsize=10)
+    fig.tight_layout()
+    return figures.save_figure(path, fig)
+
+
+def pb_centroids(path: Path, tables: dict[int, pd.DataFrame], shuffles: int = 200) -> Path:
+    """Fig. 16: each tool's PB centroid (trained tools: their training sequences; the others:
+    their recognised ones) in the first two principal components, a panel per seed, zoomed to
+    the centroids. The grey disc is the shuffled-label null: 95 % of the centroids that tool
+    groups of the same sizes, labels shuffled, land within it of the centre; a tool outside it
+    sits apart from the rest more than chance puts it."""
+    sns, plt = seaborn_theme(), figures.pyplot()
+    fig, axes = plt.subplots(1, len(tables), figsize=(3.4 * len(tables) + 1.6, 4.0), squeeze=False)
+    palette = dict(zip(TOOLS, sns.color_palette("tab10", len(TOOLS))))
+    for ax, (seed, t) in zip(axes[0], sorted(tables.items())):
+        t = t[(t.role == "train") | ~t.tool.isin(t.tool[t.role == "train"])]
+        xy, tools = t[["pc1", "pc2"]].to_numpy(), t.tool.to_numpy()
+        centre = xy.mean(0)
+        cen = pd.DataFrame({g: xy[tools == g].mean(0) for g in dict.fromkeys(tools)}, index=["pc1", "pc2"]).T
+        rng = np.random.default_rng(seed)
+        null = [np.linalg.norm(xy[perm[tools == g]].mean(0) - centre)
+                for perm in (rng.permutation(len(xy)) for _ in range(shuffles)) for g in cen.index]
+        radius = float(np.quantile(null, 0.95))
+        ax.add_patch(plt.Circle(centre, radius, color="0.85", zorder=0, label="shuffled labels, 95 %"))
+        for g, row in cen.iterrows():  # colours name the tools (the legend): labels would collide
+            ax.scatter(row.pc1, row.pc2, s=70, color=palette.get(g, "k"), edgecolors="k", zorder=3, label=g)
+        span = max(np.abs(cen.to_numpy() - centre).max(), radius) * 1.3
+        ax.set_xlim(centre[0] - span, centre[0] + span)
+        ax.set_ylim(centre[1] - span, centre[1] + span)
+        ax.set_aspect("equal")
+        ax.set_title(f"seed {seed}", fontsize=9)
+        ax.set_xlabel("PB PC 1")
+        ax.set_ylabel("PB PC 2")
+    axes[0, -1].legend(loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=7, frameon=False)
+    fig.suptitle("Fig. 16: PB centroid per tool (trained: bare, I, T; recognised: L, J, Y, C)\n"
+                 "grey: 95 % of centroids with the tool labels shuffled", fontsize=9)
     fig.tight_layout()
     return figures.save_figure(path, fig)
 
@@ -96,7 +126,7 @@ def pb_variance(path: Path, nums: pd.DataFrame, paper: dict[str, float]) -> Path
                       "source": "paper", "seed": -1})
     both = pd.concat([f[["tool", "relative", "source", "seed"]], p])
     fig, ax = plt.subplots(figsize=(6, 3.2))
-    sns.barplot(data=both, x="tool", y="relative", hue="source", errorbar=_t_interval, ax=ax, order=list(TOOLS))
+    sns.barplot(data=both, x="tool", y="relative", hue="source", errorbar=errorbar(NONNEG), ax=ax, order=list(TOOLS))
     ax.set_ylabel("PB variance / bare hand's")
     ax.set_xlabel("")
     fig.tight_layout()
@@ -122,29 +152,62 @@ def curves(primary: pd.DataFrame, experiment: str) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=[*keys, "success"]).sort_values(keys, ignore_index=True)
 
 
+PLANNERS = ("plan", "outcome_gp", "replan")  # Fig. 17's lines: the planners ...
+BASELINES = ("none", "nearest", "oracle")  # ... against doing nothing, the nearest training motion, the oracle
+# the paper's reported success (section 5.4): about 20-35 % within its small radius, over 50 % within its large one
+PAPER_BANDS = {2.0: (0.20, 0.35), 4.0: (0.50, 1.0)}
+
+
 def success_vs_radius(path: Path, curve: pd.DataFrame, title: str) -> Path:
-    """Fig. 17: over all goals, every method; the planner per tool below. Bands: 95 %
-    interval over seeds."""
+    """Fig. 17: success within R over all goals, the planners against no motion, the nearest
+    motion and the oracle, a panel per extractor; R = 2 and 4 px marked with the paper's
+    reported ranges as bars; bands: 95 % interval over seeds. The other methods are in the tables."""
     sns, plt = seaborn_theme(), figures.pyplot()
     feats = sorted(curve.features.unique())
-    fig, axes = plt.subplots(2, len(feats), figsize=(5 * len(feats), 7.5), squeeze=False)
+    shown = [m for m in (*PLANNERS, *BASELINES) if m in set(curve.method)]
+    palette = dict(zip((*PLANNERS, *BASELINES), sns.color_palette("tab10", 6)))
+    dashes = {m: (1, 0) if m in PLANNERS else (3, 2) for m in shown}
+    fig, axes = plt.subplots(1, len(feats), figsize=(4.4 * len(feats) + 1.8, 3.8), squeeze=False)
     for j, feat in enumerate(feats):
-        c = curve[curve.features == feat]
-        sns.lineplot(data=c[c.tool == "all"], x="radius", y="success", hue="method", errorbar=_t_interval,
-                     hue_order=[m for m in METHODS if m in set(c.method)], ax=axes[0, j], marker="o", markersize=3)
-        axes[0, j].set_title(f"{feat.upper()} features: all goals", fontsize=9)
-        sns.lineplot(data=c[(c.method == "plan") & (c.tool != "all")], x="radius", y="success", hue="tool",
-                     errorbar=_t_interval, hue_order=[t for t in TOOLS if t in set(c.tool)], ax=axes[1, j],
-                     marker="o", markersize=3)
-        axes[1, j].set_title(f"{feat.upper()} features: planner per tool", fontsize=9)
-        for ax in axes[:, j]:
-            ax.set_xlabel("radius R (px)")
-            ax.set_ylabel("success within R")
-            ax.set_ylim(0, 1)
-            ax.legend(fontsize=7)
+        ax = axes[0, j]
+        c = curve[(curve.features == feat) & (curve.tool == "all") & curve.method.isin(shown)]
+        for r, (lo, hi) in PAPER_BANDS.items():
+            ax.axvline(r, color="0.6", lw=0.8, ls=":", zorder=0)
+            ax.add_patch(plt.Rectangle((r - 0.25, lo), 0.5, hi - lo, color="0.8", zorder=0,
+                                       label="paper's reported range" if r == 2.0 else None))
+        sns.lineplot(data=c, x="radius", y="success", hue="method", style="method", dashes=dashes,
+                     errorbar=errorbar(UNIT), hue_order=shown, style_order=shown, palette=palette, ax=ax,
+                     marker="o", markersize=3, legend=j == len(feats) - 1)
+        ax.set_title(f"{feat.upper()} features: all goals", fontsize=9)
+        ax.set_xlabel("radius R (px)")
+        ax.set_ylabel("success: final error <= R")
+        ax.set_ylim(0, 1)
+    handles, labels = axes[0, -1].get_legend_handles_labels()
+    axes[0, -1].legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=7, frameon=False)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return figures.save_figure(path, fig)
+
+
+def success_per_tool(path: Path, curve: pd.DataFrame, title: str) -> Path:
+    """Fig. 17's per-tool curves as small multiples: the planner's success against R, one panel
+    per tool, a line per extractor, no motion's dashed beside it; bands: 95 % interval over seeds."""
+    sns = seaborn_theme()
+    tools = [t for t in TOOLS if t in set(curve.tool)]
+    c = curve[curve.tool.isin(tools) & curve.method.isin(["plan", "none"])].copy()
+    c["line"] = np.where(c.method == "plan", "planner, " + c.features.str.upper(), "no motion")
+    c = c[(c.method == "plan") | (c.features == c.features.min())]  # no motion's outcome is the extractor's none
+    g = sns.relplot(data=c, x="radius", y="success", hue="line", col="tool", col_order=tools, col_wrap=4, kind="line",
+                    errorbar=errorbar(UNIT), height=2.2, aspect=1.0, facet_kws={"ylim": (0, 1)})
+    for ax in g.axes.flat:
+        for r in PAPER_BANDS:
+            ax.axvline(r, color="0.6", lw=0.8, ls=":", zorder=0)
+    g.set_axis_labels("radius R (px)", "success")
+    g.set_titles("{col_name}")
+    g.figure.suptitle(title, fontsize=10)
+    g.figure.tight_layout()
+    sns.move_legend(g, "center", bbox_to_anchor=(0.87, 0.27), title=None, frameon=False)  # the grid's empty cell
+    return figures.save_figure(path, g.figure)
 
 
 def methods_at(path: Path, nums: pd.DataFrame, experiment: str, radii: tuple[str, ...], title: str) -> Path:
@@ -155,7 +218,7 @@ def methods_at(path: Path, nums: pd.DataFrame, experiment: str, radii: tuple[str
     f["radius"] = "R = " + f.quantity.str.split(".success.all.r").str[1] + " px"
     f = f[f.radius.isin([f"R = {r[1:]} px" for r in radii])]
     fig, ax = plt.subplots(figsize=(7, 3.2))
-    sns.barplot(data=f, x="method", y="value", hue="radius", errorbar=_t_interval, ax=ax,
+    sns.barplot(data=f, x="method", y="value", hue="radius", errorbar=errorbar(UNIT), ax=ax,
                 order=[m for m in METHODS if m in set(f.method)])
     ax.set_ylabel("success")
     ax.set_xlabel("")

@@ -1,5 +1,6 @@
-"""The report's README: the claims table first, then a section per figure with its images,
-numbers, claims and runs, the sweeps' studies the store holds (tba/report/studies.py), and stage times."""
+"""The report's README: the summary first (tba/report/findings.py), the claims table, then a
+section per figure with its images, numbers, claims and runs, the sweeps' studies the store
+holds (tba/report/studies.py), and stage times."""
 
 from __future__ import annotations
 
@@ -14,24 +15,27 @@ from tba.report.sections import paired_table, quantity_table, runs_table, times_
 from tba.report.text import md_table, store_name
 
 
-
 def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, times: pd.DataFrame,
-           drawn: dict[str, list[str]], held: list, own: pd.DataFrame) -> str:
+           drawn: dict[str, list[str]], held: list, own: pd.DataFrame, summary: list[str]) -> str:
     r = cfg.report
     commits = ", ".join(sel.commits) or "none"
     parts = [f"# Report `{r.name}`: Takahashi et al. (2015) reproduced\n",
              f"Built by `tba stage=report` on {dt.date.today().isoformat()} from the MLflow store "
              f"`{store_name(cfg.tracking.uri)}` (experiment `{cfg.tracking.experiment}`) alone: {len(sel.primary)} runs of "
              f"commit {commits}, scale `{sel.scale}`, seeds {sel.seeds} (independent replicates of the whole "
-             f"pipeline, babbling included). Every number is the mean over seeds with its Student-t 95 % interval "
-             f"in brackets; success rates also carry, per seed, their 95 % interval over goals (clustered by motion). "
+             f"pipeline, babbling included). Every number is the mean over seeds with its 95 % interval over seeds "
+             f"in brackets (Student-t on the scale where the quantity is unbounded, so a rate's stays in 0-100 %); "
+             f"success rates also carry, per seed, their 95 % interval over goals (clustered by motion). "
              f"`numbers.csv` holds every number with the run id and the metric it came from, "
              f"`configs.yaml` the configs of the runs (the values they share, then each run's own).\n"]
     if len(sel.commits) > 1:
         parts.append(f"**These runs are of several commits ({commits}), mixed on request.**\n")
     if r.note:
         parts.append(f"Note from whoever built this report: {r.note}\n")
-    parts += ["## The paper's claims here\n", md_table(claims[["figure", "claim", "paper", "here", "holds"]]), ""]
+    parts += summary
+    parts += ["## The paper's claims here\n", "Each claim with the threshold and the test that decide it; "
+              "`claims.csv` holds the same table.\n",
+              md_table(claims[["figure", "claim", "paper", "here", "threshold", "test", "holds"]]), ""]
     if sel.missing:
         parts += ["## Missing runs\n", "These experiment x extractor x seed combinations have no finished run, so "
                   "the numbers above omit them:\n", *[f"- {m}" for m in sel.missing], ""]
@@ -48,6 +52,10 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
                           quantity_table(nums, e, pct=True, select=lambda q: ".success.all." in q),
                           "", f"**{e}**: per seed, 95 % interval over goals (a cluster bootstrap over the goals' motions, "
                           f"which recur once per tool; Wilson's for runs made before it)\n", wilson_table(sel, e), ""]
+                if e == "fig18_22":
+                    parts += ["**fig18_22**: no motion against the planner on the same goals (a cluster sign-flip "
+                              "test over the goals' motions; Holm over the run's comparisons)\n",
+                              paired_table(nums, e, "none"), ""]
                 if e == "fig17":
                     parts += ["**fig17**: the planner per tool\n",
                               quantity_table(nums, e, pct=True, select=lambda q: q.startswith("plan.success.")

@@ -42,7 +42,12 @@ def search(client, experiment: str) -> pd.DataFrame:
     if exp is None:
         raise ConfigError(f"the MLflow store {client.tracking_uri} has no experiment {experiment!r}: run the "
                           f"experiments first (make reproduce), or set tracking.experiment / MLFLOW_TRACKING_URI")
-    df = mlflow.search_runs([exp.experiment_id], max_results=100_000, output_format="pandas")
+    before = mlflow.get_tracking_uri()
+    mlflow.set_tracking_uri(client.tracking_uri)  # search_runs reads the global store, not the client's
+    try:
+        df = mlflow.search_runs([exp.experiment_id], max_results=100_000, output_format="pandas")
+    finally:
+        mlflow.set_tracking_uri(before)
     if df.empty:
         return df
     for col in ("tags.tba.experiment", "tags.tba.stage", "tags.tba.features", "tags.tba.seed", "tags.tba.scale",

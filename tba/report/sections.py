@@ -34,7 +34,8 @@ class Downloads:
 
 
 def quantity_table(nums: pd.DataFrame, figure: str, pct: bool = False, select=None) -> str:
-    """A figure's numbers: mean (95 % interval) over seeds and the per-seed values, a column per extractor."""
+    """A figure's numbers: mean (95 % interval over seeds, inside the quantity's range) and the
+    per-seed values, a column per extractor."""
     f = nums[nums.figure == figure]
     if select is not None and not f.empty:
         f = f[f.quantity.map(select).astype(bool)]
@@ -44,7 +45,7 @@ def quantity_table(nums: pd.DataFrame, figure: str, pct: bool = False, select=No
         for feat, h in g.groupby("features", sort=False):
             h = h.sort_values("seed")
             per = " / ".join((f"{100 * v:.0f} %" if pct else f"{v:.4g}") for v in h.value)
-            row[feat.upper()] = f"{cl.fmt(h.set_index('seed').value, pct=pct, digits=4)}; seeds: {per}"
+            row[feat.upper()] = f"{cl.fmt(h.set_index('seed').value.rename(q), pct=pct, digits=4)}; seeds: {per}"
         rows.append(row)
     return md_table(pd.DataFrame(rows).fillna("-")) if rows else "_no runs_\n"
 
@@ -159,6 +160,6 @@ def variance_table(nums: pd.DataFrame) -> str:
         v = nums[(nums.figure == "fig15_16") & (nums.quantity == f"variance.{t}")].sort_values("seed")
         rows.append({"tool": t, "how": "trained" if t in cl.TRAINED else "recognised",
                      "paper": f"{cl.PAPER_PB_VARIANCE[t]:.2f}",
-                     "here": cl.fmt(v.set_index("seed").value, digits=3),
+                     "here": cl.fmt(v.set_index("seed").value.rename(f"variance.{t}"), digits=3),
                      "per seed": " / ".join(f"{x:.3g}" for x in v.value)})
     return md_table(pd.DataFrame(rows))

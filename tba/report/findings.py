@@ -1,0 +1,100 @@
+"""The summary a report opens with, written from its own numbers and claims (never by hand, so
+it stays true when the runs change): which claims hold, the planner beside its baselines,
+the chain from goal image to outcome with the link where the goal is lost, and the
+project's choices where the paper is silent."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from tba.report import claims as cl
+from tba.report.text import md_table
+
+# the chain's links (tba/evaluation/chain.py): what each measures, and its trivial answer
+LINKS = {"features": ("the goal image's object, read off its features", "its usual place on training frames"),
+         "fidelity": ("the forward model's final object position for the goal's own motion",
+                      "it stays where it started"),
+         "consistency": ("the plan's predicted final position against where its execution left the object",
+                         "it stays where it started")}
+BASELINES = {"none": "no motion", "nearest": "the nearest training motion", "oracle": "the oracle"}
+BEYOND = {"outcome_gp": "`outcome_gp`", "replan": "re-planning"}
+LINKS_OUT = {"the method, every parameter and the data flow": "../../docs/method.md",
+             "how much babbling the body needs": "../babble_amount/README.md",
+             "which forward-model recipe places the object": "../forward_model/README.md"}
+
+
+def _mean(nums: pd.DataFrame, fig: str, q: str, feat: str = "dnn") -> float:
+    v = nums[(nums.figure == fig) & (nums.quantity == q) & (nums.features == feat)].value
+    return float(v.mean()) if len(v) else float("nan")
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.0f} %" if np.isfinite(x) else "n/a"
+
+
+def lost_link(nums: pd.DataFrame) -> str | None:
+    """The first link of the chain whose median error is no better than its trivial answer's."""
+    for link in LINKS:
+        here, base = _mean(nums, "fig17", f"chain.{link}_px.all"), _mean(nums, "fig17", f"chain.{link}_baseline_px.all")
+        if np.isfinite(here) and np.isfinite(base) and here >= base:
+            return link
+    return None
+
+
+def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list[str]:
+    """The report's first section (markdown lines); `present` holds the report folder's
+    neighbours that exist (LINKS_OUT's targets), so no link is dead."""
+    held = claims[claims.holds == "yes"]
+    tested = claims[claims.holds != "n/a"]
+    out = ["## Summary\n",
+           f"**{len(held)} of the paper's {len(claims)} claims hold here**; {len(tested)} could be tested "
+           f"({len(claims) - len(tested)} lack the runs, a second seed for a paired test over seeds, or a positive "
+           "control that sees what they test). Holding: "
+           + ("; ".join(held.claim) or "none") + ".\n"]
+    r2, r4 = cl.SMALL_R, cl.LARGE_R
+    plan2, plan4 = _mean(nums, "fig17", f"plan.success.all.{r2}"), _mean(nums, "fig17", f"plan.success.all.{r4}")
+    if np.isfinite(plan4):
+        rows = [{"method": "the paper's planner (plan)", "R = 2 px": _pct(plan2), "R = 4 px": _pct(plan4),
+                 "paper": "about 20-35 % / over 50 %"}]
+        for m, name in {**BEYOND, **BASELINES}.items():
+            a, b = _mean(nums, "fig17", f"{m}.success.all.{r2}"), _mean(nums, "fig17", f"{m}.success.all.{r4}")
+            if np.isfinite(b):
+                rows.append({"method": name + (" (beyond the paper)" if m in BEYOND else " (baseline)"),
+                             "R = 2 px": _pct(a), "R = 4 px": _pct(b), "paper": "-"})
+        out += ["**The task** (Fig. 17, DNN features, every goal, mean over seeds): the share of goals whose "
+                "executed outcome ends within R px of the goal's object position.\n", md_table(pd.DataFrame(rows)), ""]
+    chain = []
+    for link, (what, trivial) in LINKS.items():
+        here, base = _mean(nums, "fig17", f"chain.{link}_px.all"), _mean(nums, "fig17", f"chain.{link}_baseline_px.all")
+        if np.isfinite(here):
+            chain.append({"link": link, "measures": what, "median error (px)": f"{here:.1f}",
+                          "trivial answer": trivial, "its error (px)": f"{base:.1f}",
+                          "better than it": "yes" if here < base else "**no**"})
+    if chain:
+        out += ["**Why the rest fail: the chain from goal image to outcome**, each link in pixels beside its "
+                "trivial answer (medians over goals, mean over seeds; docs/method.md, \"Evaluation\").\n",
+                md_table(pd.DataFrame(chain)), ""]
+        lost = lost_link(nums)
+        nearest = _mean(nums, "fig17", f"nearest.success.all.{r4}")
+        planted = _mean(nums, "fig13", "silhouette.planted")
+        sil = _mean(nums, "fig13", "silhouette.trained")
+        if lost is not None:
+            pb = (f", and PB does not separate the tools (silhouette by tool {sil:.2f}; the same rows with a planted "
+                  f"tool effect {planted:.2f})" if sil <= cl.CLUSTERED < planted else "")
+            out.append(f"The goal is lost at the **{lost}** link: {LINKS[lost][0]} is no better than "
+                       f"\"{LINKS[lost][1]}\". A planner that searches this model ends "
+                       f"{'no better than' if plan4 <= nearest else 'ahead of'} the nearest training motion "
+                       f"({_pct(plan4)} against {_pct(nearest)} at R = 4 px){pb}.\n")
+        else:
+            out.append("Every link of the chain beats its trivial answer.\n")
+    cm = _mean(nums, "fig17", "cm_per_px")
+    out += ["**Where the paper is lost, the project chose**: the paper's two radii are not in its text; "
+            "R = 2 and 4 px stand in for them" + (f" (1 px = {cm:.2f} cm on the desk)" if np.isfinite(cm) else "")
+            + "; the image, network and PB sizes are the design's (`configs.yaml` holds every value). A run's "
+            "paired tests are Holm-adjusted as one family: every comparison of its planner with each other "
+            "method, at each headline radius, per tool and over all tools.\n"]
+    links = [f"[{text}]({target})" for text, target in LINKS_OUT.items() if target in present]
+    if links:
+        out.append("Further: " + "; ".join(links) + ".\n")
+    return out
