@@ -24,7 +24,7 @@ LINKS_OUT = {"the method, every parameter and the data flow": "../../docs/method
              "which forward-model recipe places the object": "../forward_model/README.md"}
 
 
-def _mean(nums: pd.DataFrame, fig: str, q: str, feat: str = "dnn") -> float:
+def mean(nums: pd.DataFrame, fig: str, q: str, feat: str = "dnn") -> float:
     v = nums[(nums.figure == fig) & (nums.quantity == q) & (nums.features == feat)].value
     return float(v.mean()) if len(v) else float("nan")
 
@@ -36,10 +36,24 @@ def _pct(x: float) -> str:
 def lost_link(nums: pd.DataFrame) -> str | None:
     """The first link of the chain whose median error is no better than its trivial answer's."""
     for link in LINKS:
-        here, base = _mean(nums, "fig17", f"chain.{link}_px.all"), _mean(nums, "fig17", f"chain.{link}_baseline_px.all")
+        here, base = mean(nums, "fig17", f"chain.{link}_px.all"), mean(nums, "fig17", f"chain.{link}_baseline_px.all")
         if np.isfinite(here) and np.isfinite(base) and here >= base:
             return link
     return None
+
+
+def task_table(nums: pd.DataFrame) -> str:
+    """The planner's success within 2 and 4 px (Fig. 17, DNN, mean over seeds) beside the
+    methods beyond the paper and the baselines, and the paper's."""
+    r2, r4 = cl.SMALL_R, cl.LARGE_R
+    rows = [{"method": "the paper's planner (plan)", "R = 2 px": _pct(mean(nums, "fig17", f"plan.success.all.{r2}")),
+             "R = 4 px": _pct(mean(nums, "fig17", f"plan.success.all.{r4}")), "paper": "about 20-35 % / over 50 %"}]
+    for m, name in {**BEYOND, **BASELINES}.items():
+        a, b = mean(nums, "fig17", f"{m}.success.all.{r2}"), mean(nums, "fig17", f"{m}.success.all.{r4}")
+        if np.isfinite(b):
+            rows.append({"method": name + (" (beyond the paper)" if m in BEYOND else " (baseline)"),
+                         "R = 2 px": _pct(a), "R = 4 px": _pct(b), "paper": "-"})
+    return md_table(pd.DataFrame(rows))
 
 
 def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list[str]:
@@ -52,21 +66,14 @@ def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list
            f"({len(claims) - len(tested)} lack the runs, a second seed for a paired test over seeds, or a positive "
            "control that sees what they test). Holding: "
            + ("; ".join(held.claim) or "none") + ".\n"]
-    r2, r4 = cl.SMALL_R, cl.LARGE_R
-    plan2, plan4 = _mean(nums, "fig17", f"plan.success.all.{r2}"), _mean(nums, "fig17", f"plan.success.all.{r4}")
+    r4 = cl.LARGE_R
+    plan4 = mean(nums, "fig17", f"plan.success.all.{r4}")
     if np.isfinite(plan4):
-        rows = [{"method": "the paper's planner (plan)", "R = 2 px": _pct(plan2), "R = 4 px": _pct(plan4),
-                 "paper": "about 20-35 % / over 50 %"}]
-        for m, name in {**BEYOND, **BASELINES}.items():
-            a, b = _mean(nums, "fig17", f"{m}.success.all.{r2}"), _mean(nums, "fig17", f"{m}.success.all.{r4}")
-            if np.isfinite(b):
-                rows.append({"method": name + (" (beyond the paper)" if m in BEYOND else " (baseline)"),
-                             "R = 2 px": _pct(a), "R = 4 px": _pct(b), "paper": "-"})
         out += ["**The task** (Fig. 17, DNN features, every goal, mean over seeds): the share of goals whose "
-                "executed outcome ends within R px of the goal's object position.\n", md_table(pd.DataFrame(rows)), ""]
+                "executed outcome ends within R px of the goal's object position.\n", task_table(nums), ""]
     chain = []
     for link, (what, trivial) in LINKS.items():
-        here, base = _mean(nums, "fig17", f"chain.{link}_px.all"), _mean(nums, "fig17", f"chain.{link}_baseline_px.all")
+        here, base = mean(nums, "fig17", f"chain.{link}_px.all"), mean(nums, "fig17", f"chain.{link}_baseline_px.all")
         if np.isfinite(here):
             chain.append({"link": link, "measures": what, "median error (px)": f"{here:.1f}",
                           "trivial answer": trivial, "its error (px)": f"{base:.1f}",
@@ -76,9 +83,9 @@ def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list
                 "trivial answer (medians over goals, mean over seeds; docs/method.md, \"Evaluation\").\n",
                 md_table(pd.DataFrame(chain)), ""]
         lost = lost_link(nums)
-        nearest = _mean(nums, "fig17", f"nearest.success.all.{r4}")
-        planted = _mean(nums, "fig13", "silhouette.planted")
-        sil = _mean(nums, "fig13", "silhouette.trained")
+        nearest = mean(nums, "fig17", f"nearest.success.all.{r4}")
+        planted = mean(nums, "fig13", "silhouette.planted")
+        sil = mean(nums, "fig13", "silhouette.trained")
         if lost is not None:
             pb = (f", and PB does not separate the tools (silhouette by tool {sil:.2f}; the same rows with a planted "
                   f"tool effect {planted:.2f})" if sil <= cl.CLUSTERED < planted else "")
@@ -88,7 +95,7 @@ def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list
                        f"({_pct(plan4)} against {_pct(nearest)} at R = 4 px){pb}.\n")
         else:
             out.append("Every link of the chain beats its trivial answer.\n")
-    cm = _mean(nums, "fig17", "cm_per_px")
+    cm = mean(nums, "fig17", "cm_per_px")
     out += ["**Where the paper is lost, the project chose**: the paper's two radii are not in its text; "
             "R = 2 and 4 px stand in for them" + (f" (1 px = {cm:.2f} cm on the desk)" if np.isfinite(cm) else "")
             + "; the image, network and PB sizes are the design's (`configs.yaml` holds every value). A run's "
