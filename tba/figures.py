@@ -35,6 +35,7 @@ def labelled_grid(path: Path, tiles: np.ndarray, rows: list[str], cols: list[str
     ax.set_yticks([(i + 0.5) * (h * zoom + 2) - 1 for i in range(r)], rows, fontsize=7)
     ax.set_xticks([(j + 0.5) * (w * zoom + 2) - 1 for j in range(c)], cols, fontsize=7, rotation=0)
     ax.tick_params(length=0)
+    ax.grid(False)  # a plot's theme (seaborn_theme) may be set: no grid lines over the images
     ax.xaxis.tick_top()
     for side in ax.spines.values():
         side.set_visible(False)
@@ -76,6 +77,7 @@ def pyplot():
 
 def learning_curve(path: Path, panels: list[tuple[list, list, str]], ylabel: str, title: str = "") -> Path:
     """One log-scale panel per (x values, y values, x label), side by side, saved as PNG."""
+    seaborn_theme()
     plt = pyplot()
     fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.2), squeeze=False)
     for ax, (x, y, xlabel) in zip(axes[0], panels):
@@ -88,3 +90,12 @@ def learning_curve(path: Path, panels: list[tuple[list, list, str]], ylabel: str
         fig.suptitle(title)
     fig.tight_layout()
     return save_figure(path, fig)
+
+
+def seaborn_theme():
+    """seaborn with the one style every figure of the project shares (a report's and a run's)."""
+    pyplot()  # the non-interactive backend first
+    import seaborn as sns
+
+    sns.set_theme(style="whitegrid", context="paper")
+    return sns

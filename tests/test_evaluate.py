@@ -397,7 +397,7 @@ def test_goal_set_results_run_once_and_another_planner_reuses_them(evaluated, mo
     assert len(entries) >= len(TOOLS)  # one per tool of each goal set evaluated so far
     episodes = []
     real = execute.execute
-    monkeypatch.setattr(execute, "execute", lambda gc, jobs, pool=None, label="": episodes.append(len(jobs))
+    monkeypatch.setattr(execute, "execute", lambda gc, jobs, pool=None, label="": episodes.append((label, len(jobs)))
                         or real(gc, jobs, pool, label))
     other = cfg.copy()
     other.plan.iterations = cfg.plan.iterations + 1  # another planner: new plans, the same goals
@@ -406,7 +406,10 @@ def test_goal_set_results_run_once_and_another_planner_reuses_them(evaluated, mo
     assert not again.hit
     # only the methods that use the model ran episodes: no oracle candidate, no replay or none
     uses_model = [m.name for m in methods_.selected(cfg) if m.uses_model]
-    assert episodes == [cfg.eval.goals_per_tool] * len(uses_model) * 2
+    scored = [n for label, n in episodes if label.startswith("evaluate")]
+    assert scored == [cfg.eval.goals_per_tool] * len(uses_model) * 2
+    # besides them, the filmstrips' few goals run again with every frame kept (figures only)
+    assert sum(n for label, n in episodes if label.startswith("frames")) <= cfg.eval.example_goals * 2
     assert all(again.metrics[f"eval.simulated.{m}"] == 0 for m in ("oracle", "none", "replay"))
     assert again.metrics["eval.simulated.plan"] == cfg.eval.goals_per_tool * 2
     assert sorted(root.iterdir()) == entries and [(e / "oracle.npz").stat().st_mtime_ns for e in entries] == stamps

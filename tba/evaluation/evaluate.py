@@ -24,6 +24,9 @@ def evaluate(cfg, gen, methods: list, output) -> tuple[dict, pd.DataFrame, pd.Da
         worlds = {t: select(gc, keyed("babble")) for t, gc in gen.goal_cfgs.items()}  # babble's key payload
         final, outcomes, simulated = execution.execute_methods(cfg, gen, methods, pool_for, worlds)
         table = scoring.goal_table(cfg, gen, final, scale)
+        errors = eval_figures.planner_errors(table, gen.arrays)
+        shown = eval_figures.examples(errors, gen.arrays["tool"], cfg.eval.headline_radii[-1], cfg.eval.example_goals)
+        films = dict(zip(shown, execution.frames(gen, shown, ["plan"], pool_for)["plan"])) if shown else {}
         if "replan" in gen.methods:  # goals the first plan missed and re-planning reached, as filmstrips
             recovery(output("figures", "replan_recovery.png"), cfg, gen, table, pool_for)
     metrics, curves = scoring.success_metrics(cfg, table)
@@ -47,7 +50,7 @@ def evaluate(cfg, gen, methods: list, output) -> tuple[dict, pd.DataFrame, pd.Da
         table.loc[table.method == "plan", k] = v
     metrics.update(chain.metrics(table[table.method == "plan"]))
     metrics.update(chain.predicted_metrics(table))
-    metrics["eval.trajectory_distance_rad.median"] = eval_figures.draw(output, cfg, gen, curves, outcomes)
+    metrics.update(eval_figures.draw(output, cfg, gen, curves, outcomes, errors, films))
     return metrics, table, curves, outcomes
 
 

@@ -61,15 +61,22 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
 
 def figure(path: Path, t: pd.DataFrame) -> Path:
     """Three panels against the sequences (log axis): fidelity (px) beside the object's start,
-    success at 2 and 4 px per method, each stage's minutes."""
+    success at 2 and 4 px per method, each stage's minutes; the report's seaborn style, each
+    legend under its panel."""
+    from tba.figures import seaborn_theme
+
+    seaborn_theme()
     plt = figures.pyplot()
     g = t.groupby("sequences").mean(numeric_only=True).reset_index()
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
+    fig, axes = plt.subplots(1, 3, figsize=(12.5, 5.4))
     a = axes[0]
     a.plot(g.sequences, g.fidelity_px, "o-", color="C0", label="held-out body motions: model")
-    a.plot(g.sequences, g.start_px, "o--", color="C0", alpha=0.5, label="... the object stays")
+    # most held-out babbling motions never move the object, so "it stays" is exact for them: 0 px
+    a.plot(g.sequences, g.start_px, "o--", color="C0", alpha=0.5,
+           label="... the object stays (0 px: most of them never move it)")
     a.plot(g.sequences, g.goal_fidelity_px, "s-", color="C1", label="goal episodes (moved): model")
     a.plot(g.sequences, g.goal_stays_px, "s--", color="C1", alpha=0.5, label="... the object stays")
+    a.set_ylim(bottom=-0.3)
     a.set(ylabel="median final object error (px)", title="forward model, joints given")
     a = axes[1]
     for (name, style), color in zip((("paper planner", "-"), ("motion planner", "-"), ("nearest", "--"),
@@ -90,7 +97,8 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
         a.set_xticks(g.sequences, [f"{int(n)}" for n in g.sequences])
         a.minorticks_off()
         a.set_xlabel("bare-hand babbling sequences of the body")
-        a.legend(fontsize=7)
+        a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False,
+                 ncol=2 if a is axes[1] else 1)
     fig.tight_layout()
     return figures.save_figure(path, fig)
 

@@ -21,6 +21,7 @@ import pandas as pd
 from scipy import stats as sps
 
 from tba.config import EvalConfig
+from tba.evaluation.figures import NOT_A_COPY_RAD  # Fig. 23's threshold, drawn there
 from tba.evaluation.methods import builtin as builtin_methods
 from tba.evaluation.scoring import metric_prefix  # how evaluate names a method's metrics
 from tba.model import pb as pb_analysis
@@ -35,7 +36,6 @@ ALPHA = 0.05  # every paired test's level
 PAPER_PB_VARIANCE = {"bare": 1.41, "I": 3.17, "T": 4.00, "L": 3.87, "J": 5.43, "Y": 6.89, "C": 3.32}
 VARIANCE_RHO = 0.7  # Spearman rho with the paper's PB variances at which their order counts as kept
 CLUSTERED = 0.25  # silhouette above which groups count as clusters (Kaufman & Rousseeuw: "weak structure")
-NOT_A_COPY_RAD = 0.05  # RMS joint distance (rad, ~3 deg) above which a generated trajectory is a new one
 SMALL_R, LARGE_R = "r2", "r4"  # the paper's two radii are lost; the design quotes R = 2 and 4 px
 # the tool pairs whose PB centroids the paper compares (Fig. 16)
 CLAIMED_PAIRS = (("bare", "I"), ("bare", "T"), ("I", "T"), ("L", "I"), ("L", "T"), ("C", "L"), ("J", "L"))
@@ -141,7 +141,8 @@ def numbers(sel, artifact: Artifact) -> pd.DataFrame:
                 for k in (f"{link}_px", f"{link}_baseline_px"):
                     _metric(rows, e, f"chain.{k}.all", run, f"eval.chain.{k}.all")
         elif e == "fig23":
-            _metric(rows, e, "trajectory_distance_rad.median", run, "eval.trajectory_distance_rad.median")
+            for q in ("median", "success.median", "goal_motion.median"):  # all plans, successful ones, the goals'
+                _metric(rows, e, f"trajectory_distance_rad.{q}", run, f"eval.trajectory_distance_rad.{q}")
     return pd.DataFrame(rows, columns=["figure", "quantity", "features", "seed", "value", "run_id", "source"])
 
 
@@ -353,9 +354,14 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
                         "in every seed", _all(pd.concat([-gap, held - ALPHA]) if len(gap) else held - ALPHA,
                                               lambda x: x < 0)))
     # Fig. 23: generated vs training trajectories
-    dist = v("fig23", "trajectory_distance_rad.median")
+    dist = v("fig23", "trajectory_distance_rad.success.median")
+    which = "successful plans'"
+    if dist.empty:  # runs from before the successful plans were told apart
+        dist, which = v("fig23", "trajectory_distance_rad.median"), "every plan's"
+    own = v("fig23", "trajectory_distance_rad.goal_motion.median")
     c.append(_claim("fig23", "generated motions differ from the training ones", "Fig. 23 (examples)",
-                    f"median RMS distance to the nearest training trajectory {fmt(dist)} rad",
+                    f"{which} median RMS distance to the nearest training trajectory {fmt(dist)} rad"
+                    + (f"; the goals' own motions' {fmt(own)} rad" if len(own) else ""),
                     f"> {NOT_A_COPY_RAD} rad (about 3 degrees)", "in every seed",
                     _all(dist, lambda x: x > NOT_A_COPY_RAD)))
     return pd.DataFrame(c)

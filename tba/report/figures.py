@@ -13,16 +13,9 @@ import numpy as np
 import pandas as pd
 
 from tba import figures
+from tba.figures import seaborn_theme
 from tba.report.claims import METHODS, TOOLS
 from tba.report.intervals import NONNEG, UNIT, errorbar
-
-
-def seaborn_theme():
-    figures.pyplot()  # the non-interactive backend first
-    import seaborn as sns
-
-    sns.set_theme(style="whitegrid", context="paper")
-    return sns
 
 
 def features(path: Path, nums: pd.DataFrame) -> Path:

@@ -119,7 +119,7 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
     """Two panels, one row of marks per recipe (and features), the mean over its seeds: link
     (b)'s median px beside "it stays" (open marks) and the GP's own prediction; the paper's
     planner, the nearest training motion and the GP's planner at 2 and 4 px."""
-    from tba.report.figures import seaborn_theme
+    from tba.figures import seaborn_theme
 
     sns = seaborn_theme()
     plt = figures.pyplot()
