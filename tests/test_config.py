@@ -11,7 +11,7 @@ from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
 from tba import experiments
-from tba.config import CONF_DIR, Config, ConfigError, range_of
+from tba.config import CONF_DIR, Config, ConfigError, EvalConfig, range_of
 from tba.validate import numeric_leaves, validate
 
 # groups whose option files describe one choice each; scale (and experiment) files override,
@@ -157,6 +157,11 @@ def test_every_experiment_composes_validates_and_sets_its_condition(make_cfg, na
         assert (OmegaConf.to_container(got) if OmegaConf.is_config(got) else getattr(got, "value", got)) == value
     assert cfg.babble.sequences_per_pose == 75  # the scale still applies under an experiment
     assert cfg.experiment_name == name  # what its runs are tagged with
+
+
+def test_fig17_runs_every_default_method_and_re_planning(make_cfg):
+    methods = list(make_cfg("experiment=fig17").eval.methods)
+    assert methods == [*EvalConfig().methods, "replan"]  # a new default method is not left out of the report
 
 
 def test_an_unknown_experiment_lists_the_known_ones(make_cfg):
