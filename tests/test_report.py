@@ -96,7 +96,10 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     assert str(store[0]) not in configs and "paths.cache: cache" in configs and "tracking.uri: sqlite:mlflow.db" in configs
     nums = pd.read_csv(folder / "numbers.csv")
     client = mlflow.MlflowClient(store[1]["MLFLOW_TRACKING_URI"])
-    from_metrics = nums[nums.source != "tables/pb.csv"]
+    from_metrics = nums[~nums.source.str.startswith("tables/")]  # the rest are computed from a run's tables
+    # the comparisons on the goals, from the fig17 runs' per-goal tables
+    assert {"dnn_minus_som.plan.all.r4.p", "unseen_minus_trained.plan.r4.diff_lo"} <= \
+        set(nums[nums.source.str.startswith("tables/goals.csv")].quantity)
     assert len(from_metrics) > 100 and set(nums.seed) == set(SEEDS)
     # what PB is asked to explain, before and after, for all babbling (checked against MLflow below)
     assert {"residual.before.tool_share", "residual.after.tool_share", "residual.before.tool_share_chance"} <= \
