@@ -121,7 +121,7 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     ranges = summary.quantity.map(bounds)  # every interval inside its quantity's range
     assert (summary.lo.isna() | (summary.lo >= ranges.str[0])).all()
     assert (summary.hi.isna() | (summary.hi <= ranges.str[1])).all()
-    claims = pd.read_csv(folder / "claims.csv")
+    claims = pd.read_csv(folder / "claims.csv", keep_default_na=False)  # "n/a" is a verdict, not a missing value
     assert set(claims.figure) == set(PAPER) and set(claims.holds) <= {"yes", "no", "n/a"}
     assert claims.threshold.notna().all() and claims.test.notna().all()  # what decides each claim, stated
     assert readme.index("## Summary") < readme.index("## The paper's claims here")

@@ -24,7 +24,8 @@ END = "<!-- end of the quoted numbers -->"
 
 def block(report: Path) -> str:
     """The README's quoted numbers: which claims hold, and the task beside its baselines."""
-    nums, claims = pd.read_csv(report / "numbers.csv"), pd.read_csv(report / "claims.csv")
+    nums = pd.read_csv(report / "numbers.csv")
+    claims = pd.read_csv(report / "claims.csv", keep_default_na=False)  # "n/a" is a verdict, not a missing value
     held = claims[claims.holds == "yes"]
     seeds = sorted(nums.seed.unique())
     page = report / "README.md"
