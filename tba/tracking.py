@@ -169,12 +169,21 @@ def experiment_id(client, tracking) -> str:
             return exp.experiment_id
 
 
-def git_commit() -> str:
-    here = Path(__file__).resolve().parent
+# What the product writes into tracked files itself: `make reproduce` ends by writing
+# reports/paper/, and a run after it is no less of its commit for that (were it -dirty, the
+# report over runs before and after would refuse them as two commits).
+WRITTEN_BY_TBA = ("reports",)
+
+
+def git_commit(here: Path | None = None) -> str:
+    """HEAD of the checkout holding `here` (tba's own by default), -dirty when a tracked file
+    outside WRITTEN_BY_TBA differs from it."""
+    here = here or Path(__file__).resolve().parent
+    outside = [f":(top,exclude){d}" for d in WRITTEN_BY_TBA]
     try:
         out = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
-        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=5)
+        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no", "--",
+                                *outside], capture_output=True, text=True, timeout=5)
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     if out.returncode != 0:

@@ -12,7 +12,7 @@ from pathlib import Path
 import mlflow
 import pytest
 
-from tba import pipeline
+from tba import pipeline, tracking
 from tba.recording import entity_rows
 from tba.sim import dataset
 from tba.stages import babble as stage
@@ -66,6 +66,22 @@ def test_babble_run_logs_contact_sheet_and_recording(finished):
     png = client.download_artifacts(run.info.run_id, "figures/contact_sheet_T.png")
     with open(png, "rb") as f:
         assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_commit_is_dirty_for_a_changed_source_file_not_for_a_written_report(tmp_path):
+    git = ["git", "-C", str(tmp_path), "-c", "user.email=t@t", "-c", "user.name=t"]
+    for d in ("tba", "reports/paper"):
+        (tmp_path / d).mkdir(parents=True)
+        (tmp_path / d / "a.txt").write_text("one\n")
+    subprocess.run([*git, "init", "-q"], check=True)
+    subprocess.run([*git, "add", "."], check=True)
+    subprocess.run([*git, "commit", "-qm", "init"], check=True)
+    head = subprocess.run([*git, "rev-parse", "HEAD"], capture_output=True, text=True, check=True).stdout.strip()
+    assert tracking.git_commit(tmp_path / "tba") == head
+    (tmp_path / "reports/paper/a.txt").write_text("rebuilt\n")  # what `make reproduce` ends with
+    assert tracking.git_commit(tmp_path / "tba") == head
+    (tmp_path / "tba/a.txt").write_text("edited\n")
+    assert tracking.git_commit(tmp_path / "tba") == head + "-dirty"
 
 
 def test_a_cache_hit_is_still_one_run_tagged_as_such(finished, make_cfg):
