@@ -25,7 +25,8 @@ LINKS_OUT = {"the method, every parameter and the data flow": "../../docs/method
 
 
 def mean(nums: pd.DataFrame, fig: str, q: str, feat: str = "dnn") -> float:
-    v = nums[(nums.figure == fig) & (nums.quantity == q) & (nums.features == feat)].value
+    """The quantity's mean over seeds (NaN when the runs lack it), from the claims' own selection."""
+    v = cl._values(nums, fig, q, feat)
     return float(v.mean()) if len(v) else float("nan")
 
 
