@@ -167,11 +167,11 @@ def draw(output, cfg, gen, curves: pd.DataFrame, outcomes: dict, errors: np.ndar
                   np.stack([films[i] for i in rows]), cfg.babble.sample_period_s,
                   f"tool {t}, seed {cfg.seed}: predicted against executed frames (hit: within {r:g} px of the goal)",
                   labels)
-    dist = np.sqrt(((a["plan.samples"] - trained_nearest(a["plan.samples"], gen)) ** 2).mean((1, 2)))
+    nearest = trained_nearest(a["plan.samples"], gen)  # (G, T, J)
+    dist = np.sqrt(((a["plan.samples"] - nearest) ** 2).mean((1, 2)))
     own = np.sqrt(((a["goal_joints"] - trained_nearest(a["goal_joints"], gen)) ** 2).mean((1, 2)))
     hit = errors <= r
-    examples = [{"label": f"{a['tool'][i]} goal {a['goal'][i]}", "planned": a["plan.samples"][i],
-                 "nearest": trained_nearest(a["plan.samples"][i:i + 1], gen)[0]}
+    examples = [{"label": f"{a['tool'][i]} goal {a['goal'][i]}", "planned": a["plan.samples"][i], "nearest": nearest[i]}
                 for i in np.flatnonzero(hit)[: 2 * cfg.eval.example_goals]]
     trajectories(output("figures", "fig23_trajectories.png"), examples, dist[hit], own, NOT_A_COPY_RAD,
                  [j.name for j in cfg.scene.arm.joints if j.moving], cfg.babble.sample_period_s)
