@@ -33,7 +33,7 @@ TBA = [sys.executable, "-m", "tba.cli"]  # this interpreter's tba, whatever PATH
 # is one experiment, taken by whichever worker is free, longest first, so that no fixed lane
 # of several experiments idles beside another's remainder. A job that needs a stage the other
 # worker is computing waits on its cache lock: the PB experiments come after the DNN body
-# they read, fig23 (which reuses fig18_22's motions) last. Measured on seed 0 (8b15b11, two
+# they read, fig23 (fig17's DNN evaluation under its own name, a cache hit) last. Measured on seed 0 (8b15b11, two
 # fixed lanes): fig17's DNN chain and then fig18_22 were 47 of the 57 minutes, which no order
 # of these jobs shortens; the other lane ended 6 minutes earlier.
 FIRST = (("dnn_vs_som", ("experiment=fig10_12", "features=dnn")),)

@@ -10,7 +10,7 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
-from tba import experiments
+from tba import experiments, pipeline
 from tba.config import CONF_DIR, Config, ConfigError, EvalConfig, range_of
 from tba.validate import numeric_leaves, validate
 
@@ -162,6 +162,13 @@ def test_every_experiment_composes_validates_and_sets_its_condition(make_cfg, na
 def test_fig17_runs_every_default_method_and_re_planning(make_cfg):
     methods = list(make_cfg("experiment=fig17").eval.methods)
     assert methods == [*EvalConfig().methods, "replan"]  # a new default method is not left out of the report
+
+
+def test_fig23_is_fig17s_evaluation_so_it_reuses_it_from_the_cache(make_cfg):
+    for scale in ("tiny", "paper"):
+        fig17, fig23 = make_cfg("experiment=fig17", f"scale={scale}"), make_cfg("experiment=fig23", f"scale={scale}")
+        assert fig23.experiment_name == "fig23"
+        assert pipeline.key("evaluate", fig23) == pipeline.key("evaluate", fig17)
 
 
 def test_an_unknown_experiment_lists_the_known_ones(make_cfg):
