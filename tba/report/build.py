@@ -79,7 +79,8 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
     curve17 = rf.curves(sel.primary, "fig17")
     if not curve17.empty:
         draw("fig17", "fig17_success_vs_radius.png", rf.success_vs_radius, curve17,
-             f"Fig. 17: success against radius, mean over seeds {sel.seeds} (bands: 95 % interval over seeds)")
+             f"Fig. 17: success against radius, mean over seeds {sel.seeds} "
+             "(band: the planner's 95 % interval over seeds)")
         draw("fig17", "fig17_success_per_tool.png", rf.success_per_tool, curve17,
              f"Fig. 17 per tool: the planner, mean over seeds {sel.seeds}")
         artifacts.write_text(out / "fig17_curves.csv", curve17.to_csv(index=False))

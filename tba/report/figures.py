@@ -121,7 +121,7 @@ def pb_variance(path: Path, nums: pd.DataFrame, paper: dict[str, float]) -> Path
     fig, ax = plt.subplots(figsize=(6, 3.2))
     sns.barplot(data=both, x="tool", y="relative", hue="source", errorbar=errorbar(NONNEG), ax=ax, order=list(TOOLS))
     ax.set_ylabel("PB variance / bare hand's")
-    ax.set_xlabel("")
+    ax.set_xlabel("tool (bare: the bare hand; trained: bare, I, T; recognised: L, J, Y, C)")
     fig.tight_layout()
     return figures.save_figure(path, fig)
 
@@ -154,7 +154,8 @@ PAPER_BANDS = {2.0: (0.20, 0.35), 4.0: (0.50, 1.0)}
 def success_vs_radius(path: Path, curve: pd.DataFrame, title: str) -> Path:
     """Fig. 17: success within R over all goals, the planners against no motion, the nearest
     motion and the oracle, a panel per extractor; R = 2 and 4 px marked with the paper's
-    reported ranges as bars; bands: 95 % interval over seeds. The other methods are in the tables."""
+    reported ranges as bars; the planner's band: its 95 % interval over seeds. The other
+    methods are in the tables."""
     sns, plt = seaborn_theme(), figures.pyplot()
     feats = sorted(curve.features.unique())
     shown = [m for m in (*PLANNERS, *BASELINES) if m in set(curve.method)]
@@ -169,8 +170,12 @@ def success_vs_radius(path: Path, curve: pd.DataFrame, title: str) -> Path:
             ax.add_patch(plt.Rectangle((r - 0.25, lo), 0.5, hi - lo, color="0.8", zorder=0,
                                        label="paper's reported range" if r == 2.0 else None))
         sns.lineplot(data=c, x="radius", y="success", hue="method", style="method", dashes=dashes,
-                     errorbar=errorbar(UNIT), hue_order=shown, style_order=shown, palette=palette, ax=ax,
+                     errorbar=None, hue_order=shown, style_order=shown, palette=palette, ax=ax,
                      marker="o", markersize=3, legend=j == len(feats) - 1)
+        # one band, the paper's planner's: six overlapping bands over a few seeds hide every line
+        if "plan" in shown:
+            sns.lineplot(data=c[c.method == "plan"], x="radius", y="success", errorbar=errorbar(UNIT),
+                         color=palette["plan"], ax=ax, legend=False)
         ax.set_title(f"{feat.upper()} features: all goals", fontsize=9)
         ax.set_xlabel("radius R (px)")
         ax.set_ylabel("success: final error <= R")
@@ -190,8 +195,10 @@ def success_per_tool(path: Path, curve: pd.DataFrame, title: str) -> Path:
     c = curve[curve.tool.isin(tools) & curve.method.isin(["plan", "none"])].copy()
     c["line"] = np.where(c.method == "plan", "planner, " + c.features.str.upper(), "no motion")
     c = c[(c.method == "plan") | (c.features == c.features.min())]  # no motion's outcome is the extractor's none
-    g = sns.relplot(data=c, x="radius", y="success", hue="line", col="tool", col_order=tools, col_wrap=4, kind="line",
-                    errorbar=errorbar(UNIT), height=2.2, aspect=1.0, facet_kws={"ylim": (0, 1)})
+    dashes = {line: (3, 2) if line == "no motion" else (1, 0) for line in c.line.unique()}
+    g = sns.relplot(data=c, x="radius", y="success", hue="line", style="line", dashes=dashes, col="tool",
+                    col_order=tools, col_wrap=4, kind="line", errorbar=errorbar(UNIT), height=2.2, aspect=1.0,
+                    facet_kws={"ylim": (0, 1)})
     for ax in g.axes.flat:
         for r in PAPER_BANDS:
             ax.axvline(r, color="0.6", lw=0.8, ls=":", zorder=0)
