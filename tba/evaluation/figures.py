@@ -134,8 +134,10 @@ def trajectories(path: Path, examples: list[dict], generated: np.ndarray, own: n
         axes[j].set_title(f"{name} (solid: generated, dashed: nearest training)", fontsize=7)
         axes[j].set_xlabel("time (s)")
         axes[j].set_ylabel("joint angle (rad)")
-    if examples:
-        axes[0].legend(fontsize=6)
+    if examples:  # under the panels: inside one it covers the trajectories
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="lower center", bbox_to_anchor=(J / (2 * (J + 1)), 0), ncol=len(labels),
+                   fontsize=7, frameon=False)
     bins = np.linspace(0, max(float(np.max(generated, initial=0)), float(np.max(own, initial=0)), threshold) * 1.05, 30)
     axes[J].hist(own, bins=bins, color="0.7", label=f"goals' own motions ({len(own)})")
     axes[J].hist(generated, bins=bins, histtype="step", lw=2, color="C0", label=f"successful plans ({len(generated)})")
@@ -143,7 +145,7 @@ def trajectories(path: Path, examples: list[dict], generated: np.ndarray, own: n
     axes[J].set_xlabel("RMS distance to the nearest\ntraining trajectory (rad)")
     axes[J].set_ylabel("goals")
     axes[J].legend(fontsize=6)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.07 if examples else 0, 1, 1))
     return figures.save_figure(path, fig)
 
 
