@@ -12,17 +12,21 @@ common:
   babble.select_min_px: '4.0'
   babble.sequences_per_pose: '75'
   babble.workers: '0'
+  eval.compare_also: '[]'
   eval.example_goals: '3'
   eval.goals_per_tool: '100'
+  eval.gp_candidates: '512'
+  eval.gp_std_weight: '1.0'
   eval.headline_radii: '[2.0, 4.0]'
   eval.initial_poses: '[]'
-  eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'']'
   eval.min_displacement_px: '2.0'
+  eval.min_seen_fraction: '0.5'
   eval.oracle_candidates: '32'
   eval.oracle_goals_per_tool: '20'
   eval.outcome_candidates: '256'
   eval.outcome_trees: '300'
   eval.radii: '[0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0]'
+  eval.visible_margin_px: None
   features.adam.batch: '128'
   features.adam.epochs: '130'
   features.adam.lr: '0.001'
@@ -70,12 +74,15 @@ common:
   mtrnn.body_motions: own
   mtrnn.body_select: all
   mtrnn.body_sequences: None
+  mtrnn.cs0_encoder: 'False'
   mtrnn.cs0_penalty: '0.0'
   mtrnn.fast: '60'
   mtrnn.feedback: '0.5'
   mtrnn.feedback_features: '1.0'
+  mtrnn.input_noise: '0.0'
   mtrnn.joint_weight: '8.0'
   mtrnn.lr: '0.003'
+  mtrnn.object_weight: '0.0'
   mtrnn.pb: '5'
   mtrnn.pb_epochs: '2000'
   mtrnn.pb_lr: '0.01'
@@ -95,6 +102,7 @@ common:
   mtrnn.tools_body: frozen
   mtrnn.tools_cs0: shared
   mtrnn.validation_fraction: '0.1'
+  mtrnn.zero_cs0: 'False'
   paths.cache: cache
   plan.batch: '100'
   plan.candidates: '64'
@@ -174,9 +182,10 @@ common:
   tracking.record_sequences: '4'
   tracking.uri: sqlite:mlflow.db
 per_run:
-  fig10_12 dnn seed 0 (8730ae5b5b78420c8afdaa54a9ccd15e):
+  fig10_12 dnn seed 0 (88dc9173d0194eb1a6e5eb8b546801c4):
     babble.select: all
     eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -187,9 +196,10 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 dnn seed 1 (0e6817a66bef4a038a0ad3a3a0595fb1):
+  fig10_12 dnn seed 1 (b8951b9df46446ec9071b3378ae8e362):
     babble.select: all
     eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -200,9 +210,10 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 dnn seed 2 (57ac209b4572434783403fbf445f1819):
+  fig10_12 dnn seed 2 (17e3265c33964c719add81f2650820b0):
     babble.select: all
     eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -213,9 +224,10 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: features
-  fig10_12 som seed 0 (6ccbaea8aad84f1f8657f10da340e353):
+  fig10_12 som seed 0 (6488c6b4a66d49ff8d3ee17dc6456a5f):
     babble.select: all
     eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -226,9 +238,10 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 som seed 1 (20e208d1bbd84121b1b23d2b401014e8):
+  fig10_12 som seed 1 (aebad33c747b4128ba0398fd22697ec5):
     babble.select: all
     eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -239,9 +252,10 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 som seed 2 (2df0bfba526a420ea7f4b87912862567):
+  fig10_12 som seed 2 (4e0f991742fa426ba343051780cbdfeb):
     babble.select: all
     eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -252,9 +266,10 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: features
-  fig13 dnn seed 0 (b62739ee28ef4cbf9ccd53835008ef02):
+  fig13 dnn seed 0 (19093407d0f74160a2488878990a209a):
     babble.select: all
     eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -265,9 +280,10 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig13 dnn seed 1 (7c1e3b444bc94459ac052da404ab2c17):
+  fig13 dnn seed 1 (5f0311b305c14095879aabcc1eeeb2ed):
     babble.select: all
     eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -278,9 +294,10 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig13 dnn seed 2 (183fbf80e5f04d53b438651bf720a011):
+  fig13 dnn seed 2 (999319a1c15b4686bb4ab80d0fdc2308):
     babble.select: all
     eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -291,9 +308,10 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig14 dnn seed 0 (b04f5bc24ff9419f8d21cabb945794fd):
+  fig14 dnn seed 0 (201b223b346b4ac28d651ec1ed111ad9):
     babble.select: contact
     eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -304,9 +322,10 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig14 dnn seed 1 (1ee7af465016449eaed019b968a77dfa):
+  fig14 dnn seed 1 (10cf11411797448fb4eaa6808ac80cbb):
     babble.select: contact
     eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -317,9 +336,10 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig14 dnn seed 2 (d12ad67302b74d1dbc2e453b18ef2120):
+  fig14 dnn seed 2 (1ec7dcfaeb494cfbac7306df6b03c486):
     babble.select: contact
     eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -330,9 +350,10 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig15_16 dnn seed 0 (340e14e668c04d48bd99dc1a1b4ec235):
+  fig15_16 dnn seed 0 (66225147003145258d8a93503cc1882b):
     babble.select: contact
     eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -343,9 +364,10 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig15_16 dnn seed 1 (4423f312c19949968551a7c4ba4d57a6):
+  fig15_16 dnn seed 1 (0c06a7a661a841bf8134e1d6a34cf46d):
     babble.select: contact
     eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -356,9 +378,10 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig15_16 dnn seed 2 (7cd23ce7867d408798d4c568a0fc47d5):
+  fig15_16 dnn seed 2 (bd49ef9726484bf28a3e1acb305510f4):
     babble.select: contact
     eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -369,9 +392,10 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig17 dnn seed 0 (ec36390d9d5041a6bf97222c132f7988):
+  fig17 dnn seed 0 (d47311f40b6548178f38a6ca66b9ffec):
     babble.select: all
     eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -382,9 +406,10 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 dnn seed 1 (d1205595c9df40868bbb07854097f0d4):
+  fig17 dnn seed 1 (6996764ab72048c4b41414e3321229ad):
     babble.select: all
     eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -395,9 +420,10 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 dnn seed 2 (8bb451fbb6b346f78d3d7218199a1f92):
+  fig17 dnn seed 2 (eae4203847fd4d5dbcd7e20fefbc66b4):
     babble.select: all
     eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -408,9 +434,10 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig17 som seed 0 (bc33b15bcba24027a19c048a6abb5684):
+  fig17 som seed 0 (25599729184143eeab10fa243955a4bd):
     babble.select: all
     eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -421,9 +448,10 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 som seed 1 (059da8ea27c844cc9b98b88f956438ce):
+  fig17 som seed 1 (d1135affc1a44039b25d6540b0d638f1):
     babble.select: all
     eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -434,9 +462,10 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 som seed 2 (09c51bbe3db94f6bb0002b00f732b336):
+  fig17 som seed 2 (ecae2b3efc4b4e9ba275142b0eed08b1):
     babble.select: all
     eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -447,9 +476,10 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig18_22 dnn seed 0 (4d3755b5edce4835a609f09552e382be):
+  fig18_22 dnn seed 0 (dd647e7cddf1473f8be73c97bed1d283):
     babble.select: all
     eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.18]'
     eval.object_spread: '[0.0, 0.0]'
     eval.tools: '[''T'', ''L'', ''Y'']'
@@ -460,9 +490,10 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig18_22 dnn seed 1 (38729529cde1430e91fa3ba0e719f089):
+  fig18_22 dnn seed 1 (d133cd95418a46809a0c1bd9c5576fc4):
     babble.select: all
     eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.18]'
     eval.object_spread: '[0.0, 0.0]'
     eval.tools: '[''T'', ''L'', ''Y'']'
@@ -473,9 +504,10 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig18_22 dnn seed 2 (f91bb4a05f93495b9ed5ac3490461313):
+  fig18_22 dnn seed 2 (7fb317cc6aa44e9681089d1e3ed23b70):
     babble.select: all
     eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.18]'
     eval.object_spread: '[0.0, 0.0]'
     eval.tools: '[''T'', ''L'', ''Y'']'
@@ -486,9 +518,10 @@ per_run:
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig23 dnn seed 0 (355cd5b41295405193b49e464b336038):
+  fig23 dnn seed 0 (4700b05b170a45f7b84bd3398f2544ef):
     babble.select: all
     eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -499,9 +532,10 @@ per_run:
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig23 dnn seed 1 (63c154b10e5f489d9b148d6c4cd6af59):
+  fig23 dnn seed 1 (8c7ccd3cae5c40d3a962bc00a266a131):
     babble.select: all
     eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
@@ -512,9 +546,10 @@ per_run:
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig23 dnn seed 2 (63a673697cb54d69b3015be2e507b056):
+  fig23 dnn seed 2 (3618c684397843d3adbd5dae0156c9f8):
     babble.select: all
     eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
