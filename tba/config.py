@@ -598,8 +598,43 @@ class EvalConfig:
     example_goals: int = setting(3, NON_NEGATIVE, key="evaluate")
 
 
+class Cell(str, Enum):
+    """The reference network's recurrent cell (tba/model/reference.py)."""
+
+    gru = "gru"
+    lstm = "lstm"
+
+
+@dataclass
+class LadderConfig:
+    """The forward-model ladder (docs/method.md, "The forward-model ladder"): each rung's final
+    object error on held-out babbling of eval.goal_seed, per tool, beside "it stays"."""
+
+    # the tools whose ladder is climbed; each must be a tool of the tools stage (mtrnn.pb_tools,
+    # mtrnn.recognize_tools), whose PB the body rung reads
+    tools: list[str] = setting(II("eval.tools"), key="rungs")
+    # held-out motions per initial pose, babbled with eval.goal_seed by the training protocol
+    # (the goal sets' babbling, without eval's offsets); null: babble.sequences_per_pose
+    heldout_per_pose: Optional[int] = setting(None, AT_LEAST_1,
+                                              why="enters the keys through the held-out babbling's key")
+    k: int = setting(5, AT_LEAST_1, key="rungs")  # training motions the nearest rung averages
+    # the reference network (a baseline, not the paper's model; assumed: a plain GRU's sizes)
+    cell: Cell = setting(Cell.gru, key="rungs")  # its recurrent cell
+    hidden: int = setting(64, AT_LEAST_1, key="rungs")  # its hidden units
+    epochs: int = setting(3000, AT_LEAST_1, key="rungs")  # its full-batch Adam epochs ...
+    lr: float = setting(3e-3, POSITIVE, key="rungs")  # ... at this rate
+    seed: int = setting(II("seed"), NON_NEGATIVE, key="rungs")  # its initial weights' seed
+    # the position rung's MTRNN epochs (its other settings are mtrnn.*'s); null: mtrnn.body_epochs
+    position_epochs: Optional[int] = setting(None, AT_LEAST_1, key="rungs")
+    # a held-out motion counts as moved when its object ends at least this far from its start
+    # (px), as a goal must ...
+    moved_px: float = setting(II("eval.min_displacement_px"), NON_NEGATIVE, key="ladder")
+    # ... and as still when the object is never farther than this from its start (px)
+    still_px: float = setting(0.5, NON_NEGATIVE, key="ladder")
+
+
 # the pipeline's stages in order (tba/stages/NAME.py; what each consumes: tba/stages/graph.py)
-STAGES = ("babble", "features", "body", "tools", "generate", "evaluate", "report")
+STAGES = ("babble", "features", "body", "tools", "rungs", "ladder", "generate", "evaluate", "report")
 
 
 @dataclass
@@ -620,6 +655,7 @@ class Config:
     mtrnn: MTRNNConfig = field(default_factory=MTRNNConfig)
     plan: PlanConfig = setting(factory=PlanConfig, key="generate")
     eval: EvalConfig = field(default_factory=EvalConfig)
+    ladder: LadderConfig = field(default_factory=LadderConfig)
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
     report: ReportConfig = setting(factory=ReportConfig, why="the report reads MLflow, not the cache")
     paths: PathsConfig = field(default_factory=PathsConfig)

@@ -28,7 +28,7 @@ def all_keys(cfg) -> dict[str, str]:
     arrays = np.zeros((1, 3), np.float32)
     return {"babble": pipeline.key("babble", bare), "extractor": pipeline.key("features", cfg),
             "features": pipeline.entry_key("features", cfg),
-            **{s: pipeline.key(s, cfg) for s in ("body", "tools", "generate", "evaluate")},
+            **{s: pipeline.key(s, cfg) for s in ("body", "tools", "rungs", "ladder", "generate", "evaluate")},
             "executed": execution.key(select(bare, keyed("babble")), arrays, arrays[None], arrays[:, :2])}
 
 
@@ -116,7 +116,7 @@ def test_every_setting_declares_the_cache_keys_it_enters_or_why_none():
 # the base configs a setting's key tag is checked on: the extractor it belongs to selected
 BASES = {"extractor.som": ("features=som",), "extractor.spatial": ("features=spatial",),
          "extractor.dnn.hf": ("features.optimizer=hf",)}
-STAGE_OF_TAG = {"babble": "babble", "body": "body", "tools": "tools", "generate": "generate", "evaluate": "evaluate"}
+STAGE_OF_TAG = {s: s for s in graph.UPSTREAM if s != "features"}  # a tag names its stage; extractor.* the features
 
 
 def _changed(value):

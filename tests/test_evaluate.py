@@ -98,11 +98,16 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
             "figures/fig18_21_filmstrip_L.png"} <= figures
     rows = entity_rows(client.download_artifacts(st.run.run_id, "recordings/evaluate.rrd"))
     assert rows["/T/executed"] == rows["/T/goal"] > 0 and rows["/J/predicted"] > 0
-    # generate ran nested in evaluate, tools in generate
-    child = client.search_runs([run.info.experiment_id], filter_string=f"tags.mlflow.parentRunId = '{st.run.run_id}'")
-    assert [r.data.tags["tba.stage"] for r in child] == ["generate"]
+    # generate and the forward-model ladder ran nested in evaluate, tools in generate
+    runs = client.search_runs([run.info.experiment_id], filter_string=f"tags.mlflow.parentRunId = '{st.run.run_id}'")
+    child = {r.data.tags["tba.stage"]: r for r in runs}
+    assert sorted(child) == ["generate", "ladder"]
+    # the ladder's headline is the evaluate run's too, beside the chain
+    lm = child["ladder"].data.metrics
+    assert lm["ladder.body.moved_px.all"] == m["eval.ladder.body.moved_px.all"]
+    assert m["eval.ladder.stays.moved_x_stays.all"] == 1.0 and "eval.ladder.reference.worst_x_stays" in m
     # the episodes passed over for the goal sets, by reason, per tool and over all, as generate counted them
-    gm = child[0].data.metrics
+    gm = child["generate"].data.metrics
     for r in visibility.REASONS:
         assert m[f"eval.left_out.{r}.all"] == sum(gm[f"generate.left_out.{r}.{t}"] for t in TOOLS)
     assert m["eval.left_out.still.all"] > 0 and m["eval.visible_margin_px"] == pytest.approx(1.46, abs=0.02)

@@ -17,3 +17,5 @@ eval:
   goals_per_tool: 100  # the issue's paper-scale goal count (the paper's is lost)
   oracle_candidates: 32
   oracle_goals_per_tool: 20
+ladder:
+  position_epochs: 3000  # the reference network's budget, not the body's 20,000: 7 tools' MTRNNs in minutes

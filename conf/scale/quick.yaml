@@ -14,3 +14,5 @@ mtrnn:
   body_epochs: 1500
   pb_epochs: 800
   recognition_epochs: 400
+ladder:
+  epochs: 1000

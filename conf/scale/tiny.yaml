@@ -23,6 +23,10 @@ mtrnn:
   pb_epochs: 60
   recognition_epochs: 30
   prefix_steps: 3
+ladder:
+  epochs: 30
+  hidden: 8
+  position_epochs: 30
 plan:
   iterations: 20
   restarts: 2

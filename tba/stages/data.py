@@ -1,4 +1,5 @@
-"""The config of one tool's babbling, derived from a stage's config once per invocation."""
+"""The configs of one tool's babbling, derived from a stage's config once per invocation: its
+training babbling, and its held-out motions of the ladder (another seed's)."""
 
 from __future__ import annotations
 
@@ -15,3 +16,16 @@ def tool_cfg(cfg, name: str, key: str = "tool"):
         return c
 
     return graph.memo("tool_cfg", cfg, make, name)  # shared within an invocation: copy it to change it
+
+
+def heldout_cfg(cfg, tool: str):
+    """The babbling config of `tool`'s held-out motions: the training protocol with
+    eval.goal_seed (the goal sets' babbling without eval's offsets, poses or spread)."""
+    def make():
+        c = tool_cfg(cfg, tool, "ladder.tools").copy()
+        c.seed, c.eval.goal_seed = cfg.eval.goal_seed, cfg.seed  # the two still differ where validated
+        if cfg.ladder.heldout_per_pose is not None:
+            c.babble.sequences_per_pose = cfg.ladder.heldout_per_pose
+        return c
+
+    return graph.memo("ladder_heldout_cfg", cfg, make, tool)

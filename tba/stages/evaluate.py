@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 from tba import artifacts, tracking
 from tba.evaluation import evaluate as evaluation
+from tba.evaluation import ladder
 from tba.evaluation import methods as methods_
 from tba.evaluation import scoring
 from tba.evaluation.record import record
@@ -43,12 +44,13 @@ class Evaluated:
 
 
 def inputs(cfg) -> dict:
-    return {"generate": ("generate", cfg)}
+    return {"generate": ("generate", cfg), "ladder": ("ladder", cfg)}
 
 
 def compute(cfg, st: runner.Stage, ins) -> None:
     gen = ins["generate"]
     metrics, table, curves, outcomes = evaluation.evaluate(cfg, gen, methods_.selected(cfg), st.output)
+    metrics.update(ladder.headline(ins["ladder"].metrics))  # the chain's link (b), rung by rung
     artifacts.write_text(st.output("tables", "success.md"), scoring.summary_table(cfg, metrics, gen.methods))
     artifacts.write_text(st.output("tables", "goals.csv"), table.to_csv(index=False))
     artifacts.write_text(st.output("tables", "curves.csv"), curves.to_csv(index=False))

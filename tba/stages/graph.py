@@ -22,9 +22,11 @@ UPSTREAM = {
     "features": ("babble",),
     "body": ("features", "babble"),
     "tools": ("body", "babble"),
+    "rungs": ("babble",),  # the forward-model ladder's image-free rungs, shared by every body
+    "ladder": ("rungs", "tools", "babble"),
     "generate": ("tools", "babble"),
     "goal_image": ("tools", "babble"),  # `stage=generate goal_image=PATH`: one goal image of the user's
-    "evaluate": ("generate",),
+    "evaluate": ("generate", "ladder"),
     "report": (),  # reads MLflow, not the cache
 }
 
