@@ -87,3 +87,8 @@ def test_the_ladder_scores_every_rung_per_tool_on_another_seeds_motions(tiny_pip
         # ... and are scored on motions of another seed: none of their via-poses is a training one
         assert not np.isin(held["waypoints"][:, 1:], own["waypoints"][:, 1:]).any()
     assert lad.metrics["ladder.stays.moved_x_stays.all"] == 1.0
+
+
+def test_every_rung_is_described_and_computed_by_one_of_the_two_stages():
+    assert set(ladder.IMAGE_FREE_RUNGS) == set(ladder.IMAGE_FREE)  # the rungs stage computes these ...
+    assert set(ladder.IMAGE_FREE) | set(ladder.WITH_IMAGES) == set(ladder.RUNGS) == set(ladder.WHAT)  # ... ladder the rest

@@ -16,6 +16,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from tba.evaluation import ladder
 from tba.experiments import PAPER
 from tba.report.intervals import bounds
 
@@ -125,6 +126,9 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     assert set(claims.figure) == set(PAPER) and set(claims.holds) <= {"yes", "no", "n/a"}
     assert claims.threshold.notna().all() and claims.test.notna().all()  # what decides each claim, stated
     assert readme.index("## Summary") < readme.index("## The paper's claims here")
+    # link (b) rung by rung: the forward-model ladder of every fig17 run, in the summary's chain
+    assert {f"ladder.{r}.moved_x_stays.all" for r in ladder.RUNGS} <= set(nums[nums.figure == "fig17"].quantity)
+    assert "Link (b) rung by rung" in readme and "`reference`" in readme
     for fig in PAPER:  # every figure's runs are listed with their ids
         ids = nums[nums.figure == fig].run_id.unique()
         assert len(ids) == len(SEEDS) * len(PAPER[fig].features) and all(i in readme for i in ids)

@@ -31,9 +31,14 @@ from tba.features import readout
 from tba.model import body_training, recognition, reference, teacher
 from tba.model.mtrnn import MTRNN, Sizes, forward_model
 
-IMAGE_FREE = ("stays", "nearest", "reference", "position")
-WITH_IMAGES = ("readout", "body")
-RUNGS = IMAGE_FREE + WITH_IMAGES
+# every rung, in the ladder's order, with what predicts the object's final position (a report's words)
+WHAT = {"stays": "it stays where it started (trivial)", "nearest": "the nearest training motions (baseline)",
+        "reference": "a reference GRU over the joints (baseline, not the paper's)",
+        "position": "the paper's MTRNN on the recorded position, no images",
+        "readout": "the true final frame's features, read", "body": "the body on the features at the tool's PB"}
+RUNGS = tuple(WHAT)
+WITH_IMAGES = ("readout", "body")  # body_rungs'
+IMAGE_FREE = tuple(r for r in RUNGS if r not in WITH_IMAGES)  # IMAGE_FREE_RUNGS'
 
 
 def frame(arrays: dict) -> np.ndarray:
@@ -172,9 +177,12 @@ def summary(t: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+# what an evaluate run carries of each rung (eval.ladder.<rung>.<score>), and the report reads
+LADDER_SCORES = ("moved_px.all", "moved_x_stays.all", "still_px.all", "worst_x_stays")
+
+
 def headline(m: dict) -> dict[str, float]:
     """The ladder's numbers an evaluate run carries beside the chain (eval.ladder.*): every
     rung's moved px, ratio to stays and still px over all tools, and its worst tool's ratio."""
-    keep = [f"ladder.{r}.{k}" for r in RUNGS for k in ("moved_px.all", "moved_x_stays.all", "still_px.all",
-                                                          "worst_x_stays")]
+    keep = [f"ladder.{r}.{k}" for r in RUNGS for k in LADDER_SCORES]
     return {f"eval.{k}": m[k] for k in keep + ["ladder.motions.moved.all", "ladder.motions.still.all"] if k in m}

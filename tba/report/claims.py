@@ -22,6 +22,7 @@ from scipy import stats as sps
 
 from tba.config import EvalConfig
 from tba.evaluation.figures import NOT_A_COPY_RAD  # Fig. 23's threshold, drawn there
+from tba.evaluation.ladder import LADDER_SCORES, RUNGS  # the forward-model ladder (evaluate's eval.ladder.*)
 from tba.evaluation.methods import builtin as builtin_methods
 from tba.evaluation.scoring import metric_prefix  # how evaluate names a method's metrics
 from tba.model import pb as pb_analysis
@@ -140,6 +141,9 @@ def numbers(sel, artifact: Artifact) -> pd.DataFrame:
             for link in CHAIN:
                 for k in (f"{link}_px", f"{link}_baseline_px"):
                     _metric(rows, e, f"chain.{k}.all", run, f"eval.chain.{k}.all")
+            for rung in RUNGS:  # link (b) rung by rung, on held-out babbling
+                for k in LADDER_SCORES:
+                    _metric(rows, e, f"ladder.{rung}.{k}", run, f"eval.ladder.{rung}.{k}")
         elif e == "fig23":
             for q in ("median", "success.median", "goal_motion.median"):  # all plans, successful ones, the goals'
                 _metric(rows, e, f"trajectory_distance_rad.{q}", run, f"eval.trajectory_distance_rad.{q}")

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from tba.evaluation import ladder
 from tba.report import claims as cl
 from tba.report.text import md_table
 
@@ -57,6 +58,25 @@ def task_table(nums: pd.DataFrame) -> str:
     return md_table(pd.DataFrame(rows))
 
 
+def ladder_table(nums: pd.DataFrame) -> list[str]:
+    """Link (b) rung by rung (the forward-model ladder, Fig. 17's runs): each rung's final object
+    error on held-out motions that moved the object, beside "it stays", and on those that did not."""
+    rows = []
+    for rung, name in ladder.WHAT.items():
+        px, ratio = mean(nums, "fig17", f"ladder.{rung}.moved_px.all"), mean(nums, "fig17", f"ladder.{rung}.moved_x_stays.all")
+        if np.isfinite(px):
+            rows.append({"rung": f"`{rung}`", "predicts the final object position by": name,
+                         "moved (px)": f"{px:.2f}", "x stays": f"{ratio:.2f}",
+                         "worst tool x stays": f"{mean(nums, 'fig17', f'ladder.{rung}.worst_x_stays'):.2f}",
+                         "still (px)": f"{mean(nums, 'fig17', f'ladder.{rung}.still_px.all'):.2f}"})
+    if not rows:
+        return []
+    return ["**Link (b) rung by rung: the forward-model ladder** (held-out babbling of the goals' seed, every tool; "
+            "medians, mean over seeds; docs/method.md, \"The forward-model ladder\"): where the object ends for a "
+            "motion that moved it, beside \"it stays\", and how far each model places an object that did not move.\n",
+            md_table(pd.DataFrame(rows)), ""]
+
+
 def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list[str]:
     """The report's first section (markdown lines); `present` holds the report folder's
     neighbours that exist (LINKS_OUT's targets), so no link is dead."""
@@ -96,6 +116,7 @@ def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list
                        f"({_pct(plan4)} against {_pct(nearest)} at R = 4 px){pb}.\n")
         else:
             out.append("Every link of the chain beats its trivial answer.\n")
+    out += ladder_table(nums)
     cm = mean(nums, "fig17", "cm_per_px")
     out += ["**Where the paper is lost, the project chose**: the paper's two radii are not in its text; "
             "R = 2 and 4 px stand in for them" + (f" (1 px = {cm:.2f} cm on the desk)" if np.isfinite(cm) else "")

@@ -30,7 +30,7 @@ RANGES = (
     (r".*\.(p|p_holm)$", UNIT),
     (r".*success.*|.*share.*|tool_id_(accuracy|chance)$", UNIT),
     (r"silhouette\..*|rho$", SIGNED),
-    (r".*mse.*|.*_px(\..*)?$|variance\..*|centroid_distance\..*|.*_rad\..*|goals\..*|same_motion_ratio\..*"
+    (r".*mse.*|.*_px(\..*)?$|.*_x_stays(\..*)?$|variance\..*|centroid_distance\..*|.*_rad\..*|goals\..*|same_motion_ratio\..*"
      r"|cm_per_px", NONNEG),
 )
 
