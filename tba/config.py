@@ -395,6 +395,14 @@ class MTRNNConfig:
     # the feature units predict their change, x_f(t) + sigma(u_f(t)) - 1/2, not their value
     # (beyond the paper: an untrained forward model then predicts that nothing moves)
     residual: bool = setting(False, key="body")
+    # the feature units predict their change since the first frame, x_f(0) + sigma(u_f(t)) - 1/2
+    # (beyond the paper: an error at one step is not carried into every later one, as a reference
+    # network's readout p(0) + W_o h(t)); excludes residual
+    displacement: bool = setting(False, key="body")
+    # every unit reads the first frame (its features and joints) through learnt weights U, a
+    # per-sequence constant input like PB (beyond the paper: the object's start stays in view
+    # however the closed loop drifts); U is a body weight, frozen with W, b for PB
+    start_input: bool = setting(False, key="body")
     # training feedback rate a of the joint units (0 <= a < 1, assumed), and of every IO unit
     # when feedback_features is null (the paper's training, `mtrnn=paper`); generation is closed loop
     feedback: float = setting(0.5, Range(0.0, 1.0, hi_open=True), key="body tools")

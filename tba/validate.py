@@ -131,6 +131,8 @@ def check_mtrnn(cfg) -> None:
         if m.body_sequences % poses:
             raise ConfigError(f"mtrnn.body_sequences={m.body_sequences} does not divide among the {poses} initial "
                               f"poses (babble.initial_poses): use a multiple of {poses}")
+    if m.residual and m.displacement:
+        raise ConfigError("mtrnn.residual and mtrnn.displacement both set what a feature unit predicts: choose one")
     if m.zero_cs0 and m.cs0_encoder:
         raise ConfigError("mtrnn.zero_cs0 and mtrnn.cs0_encoder both set the slow context's start: choose one")
     if not m.pb_tools:

@@ -77,6 +77,46 @@ def test_residual_feature_units_predict_their_change_and_leave_the_joints_logist
     assert torch.allclose(held[0, :, 0], torch.full((3,), 0.2)) and torch.allclose(held[0, :, 1], torch.full((3,), 0.5))
 
 
+def test_displacement_units_predict_their_change_since_the_first_frame_and_hold_it_without_drive():
+    plain = MTRNN(TINY)
+    disp = MTRNN(dataclasses.replace(TINY, displacement=True))
+    disp.load_state_dict(plain.state_dict())
+    teacher = torch.tensor([[[0.2, 0.7], [0.4, 0.1], [0.9, 0.3], [0.5, 0.5]]])  # (1, 4, io=2): feature, joint
+    cs0, pbv = torch.tensor([[0.6]]), torch.tensor([[0.3]])
+    with torch.no_grad():
+        y, d = plain(teacher, cs0, pbv, 0.0), disp(teacher, cs0, pbv, 0.0)
+    # teacher forced, both read the same inputs: the feature unit adds sigma(u) - 1/2 to the
+    # first frame's value (not to the value it read, as a residual unit would); the joint is unchanged
+    assert torch.allclose(d[0, :, 0], 0.2 + y[0, :, 0] - 0.5, atol=1e-6) and torch.allclose(d[..., 1], y[..., 1])
+    with torch.no_grad():
+        disp.W.zero_()
+        disp.b.zero_()
+    assert torch.allclose(disp(teacher, cs0, pbv, 1.0)[0, :, 0], torch.full((3,), 0.2))  # no drive: it stays put
+
+
+def test_a_start_input_body_reads_its_first_frame_at_every_step_through_u(tmp_path):
+    gen = torch.Generator().manual_seed(0)
+    base = sizes(4, 6, 3, 2)
+    model = MTRNN(base, gen)
+    start = MTRNN(dataclasses.replace(base, start_input=True))
+    assert torch.equal(start.U, torch.zeros(base.n, 4))  # inert at first, as V
+    start.load_state_dict({**model.state_dict(), "U": torch.randn(base.n, 4, generator=gen)})
+    teacher = torch.rand(3, 8, 4, generator=gen)
+    cs0, pbv = torch.randn(3, 3, generator=gen), torch.zeros(3, 2)
+    # U x(0) is a per-sequence constant drive: the same as a bias of b + U x(0) in each sequence
+    for i in range(3):
+        alone = MTRNN(base)
+        alone.load_state_dict(model.state_dict())
+        with torch.no_grad():
+            alone.b.add_(start.U @ teacher[i, 0])
+            assert torch.allclose(start(teacher, cs0, pbv, 1.0)[i], alone(teacher[i:i + 1], cs0[i:i + 1], pbv[:1], 1.0)[0],
+                                  atol=1e-6)
+    assert any(p is start.U for p in start.body_parameters())  # trained with W, b; frozen with them for PB
+    back = MTRNN(dataclasses.replace(base, start_input=True))
+    checkpoint.load(checkpoint.save(tmp_path / "u.npz", start, {}, {}), back)
+    assert torch.equal(back.U, start.U)
+
+
 def test_with_zero_pb_weights_pb_has_no_effect_and_gradients_reach_cs0_and_pb():
     gen = torch.Generator().manual_seed(0)
     model = MTRNN(sizes(4, 6, 3, 2), gen)

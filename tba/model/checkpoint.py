@@ -1,4 +1,4 @@
-"""MTRNN checkpoints: weights (W, b, V, and E with mtrnn.cs0_encoder) and per-sequence
+"""MTRNN checkpoints: weights (W, b, V, E with mtrnn.cs0_encoder, U with mtrnn.start_input) and per-sequence
 tensors as a pickle-free archive.
 
 A checkpoint records the sizes it was built for and refuses to load into a model of other
@@ -22,7 +22,7 @@ WEIGHTS = ("W", "b", "V")
 
 
 def weights(model: MTRNN) -> tuple[str, ...]:
-    return WEIGHTS + (("E",) if model.E is not None else ())
+    return WEIGHTS + tuple(k for k in ("E", "U") if getattr(model, k) is not None)
 
 
 def save(path: Path, model: MTRNN, extra: dict[str, np.ndarray], meta: dict) -> Path:

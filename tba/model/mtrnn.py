@@ -9,7 +9,13 @@ Forward step for neuron i (leaky integrator, logistic output):
     y_i(t) = sigmoid(u_i(t))
 or, with residual features (mtrnn.residual, beyond the paper), a feature unit predicts its change:
     y_f(t) = x_f(t) + sigmoid(u_f(t)) - 1/2
-so that "nothing moves" is what an untrained unit predicts, not a value it must learn to hold.
+so that "nothing moves" is what an untrained unit predicts, not a value it must learn to hold;
+or, with mtrnn.displacement (beyond the paper), its change since the first frame,
+    y_f(t) = x_f(0) + sigmoid(u_f(t)) - 1/2
+so that an error made at one step is not carried into every later one (a reference recurrent
+network's readout, p(t) = p(0) + W_o h(t), tba/model/reference.py). With mtrnn.start_input
+(beyond the paper) every unit also reads the first frame through its own weights U, a
+per-sequence constant like PB: sum_j w_ij x_j(t) + sum_k v_ik pb_k + sum_j u_ij x_j(0) + b_i.
 The inputs x(t) are the IO input and the context outputs of the previous step:
     x_io(t) = (1 - a) teacher(t) + a y_io(t-1)      (a: feedback rate; a = 1 is closed loop)
     x_c(t)  = y_c(t-1)
@@ -46,6 +52,8 @@ class Sizes:
     residual: bool = False  # feature units predict their change (y_f = x_f + sigma(u_f) - 1/2)
     zero_cs0: bool = False  # u_s(0) = 0 in every sequence: the Cs(0) passed in is ignored
     cs0_encoder: bool = False  # u_s(0) = E x(0), E learnt with W, b: the Cs(0) passed in is ignored
+    displacement: bool = False  # feature units predict their change since the first frame (y_f = x_f(0) + sigma(u_f) - 1/2)
+    start_input: bool = False  # every unit reads the first frame through weights U (n, io), learnt with W, b
 
     @classmethod
     def from_config(cls, cfg) -> "Sizes":
@@ -104,12 +112,14 @@ class MTRNN(nn.Module):
         self.V = nn.Parameter(torch.zeros(n, s.pb))  # (n, pb) PB weights; zero: PB starts inert
         # (slow, io) first-frame encoder of u_s(0); zero: it starts as zero_cs0
         self.E = nn.Parameter(torch.zeros(s.slow, s.io)) if s.cs0_encoder else None
+        # (n, io) weights of the first frame, a constant input; zero: it starts inert, as V
+        self.U = nn.Parameter(torch.zeros(n, s.io)) if s.start_input else None
         self.register_buffer("mask", connectivity(s))
         tau = torch.tensor([s.tau_io] * s.io + [s.tau_fast] * s.fast + [s.tau_slow] * s.slow)
         self.register_buffer("inv_tau", 1.0 / tau)
 
     def body_parameters(self) -> list[nn.Parameter]:
-        return [self.W, self.b] + ([self.E] if self.E is not None else [])
+        return [self.W, self.b] + [p for p in (self.E, self.U) if p is not None]
 
     def forward(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float | torch.Tensor,
                 steps: int | None = None) -> torch.Tensor:
@@ -134,6 +144,8 @@ class MTRNN(nn.Module):
                              f"the teacher has {T}: only closed loop (feedback 1) runs past the teacher")
         W = self.W * self.mask  # (n, n)
         drive = pb @ self.V.T + self.b  # (B, n) constant within a sequence: V pb + b
+        if s.start_input:
+            drive = drive + teacher[:, 0] @ self.U.T  # ... + U x(0)
         if s.cs0_encoder:
             u0_slow = teacher[:, 0] @ self.E.T  # (B, slow) u_s(0) = E x(0)
         else:
@@ -150,9 +162,11 @@ class MTRNN(nn.Module):
             u = keep * u + inv_tau * (x @ W.T + drive)  # u(t) = (1 - 1/tau) u(t-1) + (1/tau)(W x + V pb + b)
             y = torch.sigmoid(u)  # y(t) = sigma(u(t))
             y_io = y[:, : s.io]
+            F = s.features
             if s.residual:  # y_f(t) = x_f(t) + sigma(u_f(t)) - 1/2 on the feature units
-                F = s.features
                 y_io = torch.cat([x_io[:, :F] + y_io[:, :F] - 0.5, y_io[:, F:]], dim=1)
+            elif s.displacement:  # y_f(t) = x_f(0) + sigma(u_f(t)) - 1/2
+                y_io = torch.cat([teacher[:, 0, :F] + y_io[:, :F] - 0.5, y_io[:, F:]], dim=1)
             outputs.append(y_io)
         return torch.stack(outputs, dim=1)  # (B, steps, io)
 
