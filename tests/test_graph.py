@@ -19,9 +19,9 @@ from tests.conftest import compose_config
 # with a change to what a stage's result depends on, and say so in the commit. Before the code
 # hash became the import closure (issue #35) these were pinned with the code hash included.
 # body and tools moved when mtrnn.input_noise, mtrnn.zero_cs0, mtrnn.object_weight and mtrnn.cs0_encoder entered
-# the body's key (issue #36).
+# the body's key (issue #36), and again when mtrnn.displacement and mtrnn.start_input did (issue #46).
 BEFORE = {"babble": "76c9444f621fb31ac961", "extractor": "257a7190da5a81f02aa4", "features": "53ca879f6a5ef3de3986",
-          "body": "6d1818ff0724f5dfbf7e", "tools": "9c3730cbb2d1d40f2fb5"}
+          "body": "d63851f55a7d0938609b", "tools": "bf48039b5b56a1c1e014"}
 
 
 def test_upstream_keys_hash_the_same_settings_and_upstream_as_before(monkeypatch):

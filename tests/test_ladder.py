@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from tba import pipeline
-from tba.evaluation import ladder
+from tba.evaluation import ladder, rungs
 from tba.sim.dataset import partition
 from tba.stages import data
 from tests.conftest import compose_config
@@ -40,8 +40,8 @@ def test_the_reference_network_learns_a_planted_push_that_stays_cannot():
     cfg = compose_config("scale=tiny", "ladder.epochs=400", "ladder.hidden=16")
     train, held = planted(60, 0), planted(40, 1)
     seqs = np.arange(60)
-    stays = np.median(final_errors(ladder.stays(train, seqs, held, cfg), held))
-    ref = np.median(final_errors(ladder.reference_net(train, seqs, held, cfg), held))
+    stays = np.median(final_errors(rungs.stays(train, seqs, held, cfg), held))
+    ref = np.median(final_errors(rungs.reference_net(train, seqs, held, cfg), held))
     assert stays > 4.0  # the object does move: "stays" is off by pixels
     assert ref < 0.3 * stays, (ref, stays)  # a trained network places it; an untrained one predicts "stays"
 
@@ -51,7 +51,7 @@ def test_the_nearest_rung_averages_the_nearest_motions_displacement():
     train = planted(30, 0)
     held = {k: v[:5].copy() for k, v in train.items()}  # its own first motions, from other starts
     held["object_px"] = held["object_px"] + np.array([3.0, -2.0], np.float32)
-    pred = ladder.nearest(train, np.arange(30), held, cfg)
+    pred = rungs.nearest(train, np.arange(30), held, cfg)
     assert np.allclose(pred, held["object_px"][:, -1], atol=1e-4)  # k = 1 finds the very motion
 
 
@@ -61,13 +61,18 @@ def test_still_is_scored_on_motions_that_never_moved_the_object_and_moved_on_tho
     px[2, :, 0] = [0, 3, 3, 0]  # pushed away and back: ends where it started, but was not still
     held = {"object_px": px + 10}
     pred = held["object_px"][:, -1] + np.array([[1.0, 0], [2.0, 0], [7.0, 0]])
-    t = ladder.table({"T": {"stays": held["object_px"][:, 0], "x": pred}}, {"T": held}, moved_px=2.0, still_px=0.5)
+    t = ladder.table({"T": {"stays": held["object_px"][:, 0], "x": pred}}, {"T": held}, {"T": np.ones(3, bool)},
+                     moved_px=2.0, still_px=0.5)
     m = ladder.metrics(t)
     assert m["ladder.motions.moved.T"] == 1 and m["ladder.motions.still.T"] == 1
     assert m["ladder.x.still_px.T"] == pytest.approx(1.0)  # the still motion alone, not the one pushed and back
     assert m["ladder.x.moved_px.T"] == pytest.approx(2.0)
     assert m["ladder.x.moved_x_stays.T"] == pytest.approx(2.0 / 5.0)
     assert m["ladder.stays.still_px.T"] == 0.0 and m["ladder.stays.moved_x_stays.all"] == 1.0
+    # a motion whose object the camera does not show is scored in neither set
+    hidden = ladder.metrics(ladder.table({"T": {"stays": held["object_px"][:, 0], "x": pred}}, {"T": held},
+                                         {"T": np.array([True, False, True])}, moved_px=2.0, still_px=0.5))
+    assert hidden["ladder.motions.moved.T"] == 0 and hidden["ladder.motions.still.T"] == 1
 
 
 def test_the_ladder_scores_every_rung_per_tool_on_another_seeds_motions(tiny_pipeline):
@@ -90,5 +95,5 @@ def test_the_ladder_scores_every_rung_per_tool_on_another_seeds_motions(tiny_pip
 
 
 def test_every_rung_is_described_and_computed_by_one_of_the_two_stages():
-    assert set(ladder.IMAGE_FREE_RUNGS) == set(ladder.IMAGE_FREE)  # the rungs stage computes these ...
+    assert set(rungs.IMAGE_FREE_RUNGS) == set(ladder.IMAGE_FREE)  # the rungs stage computes these ...
     assert set(ladder.IMAGE_FREE) | set(ladder.WITH_IMAGES) == set(ladder.RUNGS) == set(ladder.WHAT)  # ... ladder the rest

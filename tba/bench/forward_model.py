@@ -20,7 +20,7 @@ import time
 
 from tba import pipeline
 from tba.bench.planted_push import compose
-from tba.evaluation import known, ladder
+from tba.evaluation import known, ladder, rungs
 from tba.features import readout
 from tba.sim.dataset import partition
 from tba.stages import data as datasets
@@ -35,18 +35,19 @@ def climb(cfg, rungs: list[str], tools: list[str]) -> tuple[dict, dict]:
     for t in tools:
         train, held[t] = babble(datasets.tool_cfg(cfg, t)), babble(datasets.heldout_cfg(cfg, t))
         seqs, _ = partition(train, cfg.split)
-        predicted[t] = {"stays": ladder.stays(train, seqs, held[t], cfg)}
+        predicted[t] = {"stays": rungs.stays(train, seqs, held[t], cfg)}
         for r in rungs:
             start = time.perf_counter()
-            if r in ladder.IMAGE_FREE_RUNGS:
-                predicted[t][r] = ladder.IMAGE_FREE_RUNGS[r](train, seqs, held[t], cfg)
+            if r in rungs.IMAGE_FREE_RUNGS:
+                predicted[t][r] = rungs.IMAGE_FREE_RUNGS[r](train, seqs, held[t], cfg)
             else:
                 feat = tr.body.features
                 reader, _ = readout.for_extractor(cfg, feat.extractor, feat.arrays)
                 predicted[t][r] = ladder.body_rungs(tr.model, feat.extractor, reader, kn.pb[t], held[t],
                                                     cfg.mtrnn.recognition_epochs, cfg.mtrnn.pb_lr)[r]
             seconds[r] += time.perf_counter() - start
-    return ladder.metrics(ladder.table(predicted, held, cfg.ladder.moved_px, cfg.ladder.still_px)), seconds
+    view = {t: ladder.in_view(datasets.heldout_cfg(cfg, t), held[t]) for t in tools}
+    return ladder.metrics(ladder.table(predicted, held, view, cfg.ladder.moved_px, cfg.ladder.still_px)), seconds
 
 
 def main() -> None:

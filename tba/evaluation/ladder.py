@@ -13,11 +13,13 @@ Rungs, from the trivial answer up to the pipeline's body:
   readout   the true final frame's features read by the pixel readout: what the features allow
   body      the pipeline's body on the features at the tool's PB, as link (b) runs it
 
-Every rung but the last two reads no image; those (IMAGE_FREE) are computed once per babbling
-and shared by every body (the reference stage), the last two per body (the ladder stage).
-Scores: on the motions that moved the object (at least ladder.moved_px) the median final
-error and its ratio to "stays"; on the motions that never moved it (at most ladder.still_px
-at any step) the median final error, how far a model places an object that stays put.
+Every rung but the last two reads no image; those (IMAGE_FREE, tba/evaluation/rungs.py) are
+computed once per babbling and shared by every body (the rungs stage), the last two per body
+(the ladder stage). Scores, on the motions whose object the camera shows at their start and
+end as a goal's must be (`in_view`): on those that moved it (at least ladder.moved_px) the
+median final error and its ratio to "stays"; on those that never moved it (at most
+ladder.still_px at any step) the median final error, how far a model places an object that
+stays put.
 """
 
 from __future__ import annotations
@@ -26,10 +28,12 @@ import numpy as np
 import pandas as pd
 import torch
 
+from tba.evaluation.rungs import IMAGE_FREE_RUNGS
 from tba.features import extractor as fx
 from tba.features import readout
-from tba.model import body_training, recognition, reference, teacher
-from tba.model.mtrnn import MTRNN, Sizes, forward_model
+from tba.model import recognition, teacher
+from tba.model.mtrnn import MTRNN, forward_model
+from tba.sim import visibility
 
 # every rung, in the ladder's order, with what predicts the object's final position (a report's words)
 WHAT = {"stays": "it stays where it started (trivial)", "nearest": "the nearest training motions (baseline)",
@@ -37,77 +41,8 @@ WHAT = {"stays": "it stays where it started (trivial)", "nearest": "the nearest 
         "position": "the paper's MTRNN on the recorded position, no images",
         "readout": "the true final frame's features, read", "body": "the body on the features at the tool's PB"}
 RUNGS = tuple(WHAT)
-WITH_IMAGES = ("readout", "body")  # body_rungs'
-IMAGE_FREE = tuple(r for r in RUNGS if r not in WITH_IMAGES)  # IMAGE_FREE_RUNGS'
-
-
-def frame(arrays: dict) -> np.ndarray:
-    """(2,) the image's width and height in pixels: the object's (u, v) over it lies in [0, 1]."""
-    h, w = arrays["images"].shape[-2:]
-    return np.array([w, h], np.float32)
-
-
-def joints(arrays: dict, seqs: np.ndarray) -> np.ndarray:
-    """(S, T, J) the normalised joints of sequences `seqs`, as the body reads them."""
-    return teacher.normalise_joints(arrays["joints"][seqs], arrays["joint_range"])
-
-
-def stays(train: dict, seqs: np.ndarray, held: dict, cfg) -> np.ndarray:
-    """(H, 2) px: every held-out object ends where it started."""
-    return held["object_px"][:, 0]
-
-
-def nearest(train: dict, seqs: np.ndarray, held: dict, cfg) -> np.ndarray:
-    """(H, 2) px: start + the mean final displacement of the ladder.k training motions whose
-    normalised joint trajectories are nearest (Euclidean over every step and joint)."""
-    qt, qh = joints(train, seqs).reshape(len(seqs), -1), joints(held, np.arange(len(held["joints"])))
-    qh = qh.reshape(len(qh), -1)
-    d = (qh ** 2).sum(1)[:, None] - 2 * qh @ qt.T + (qt ** 2).sum(1)[None]  # (H, N) squared distances
-    near = np.argsort(d, axis=1, kind="stable")[:, : cfg.ladder.k]  # (H, k)
-    px = train["object_px"][seqs]
-    shift = (px[:, -1] - px[:, 0])[near].mean(1)  # (H, 2)
-    return held["object_px"][:, 0] + shift
-
-
-def reference_net(train: dict, seqs: np.ndarray, held: dict, cfg) -> np.ndarray:
-    """(H, 2) px: the reference network's final position, trained on the tool's training motions."""
-    L, w = cfg.ladder, frame(train)
-    net, _ = reference.train(joints(train, seqs), train["object_px"][seqs] / w, L.hidden, L.cell, L.epochs, L.lr,
-                             L.seed)
-    p = reference.predict(net, joints(held, np.arange(len(held["joints"]))), held["object_px"][:, 0] / w)
-    return p[:, -1] * w
-
-
-def position_teacher(arrays: dict, seqs: np.ndarray) -> torch.Tensor:
-    """(S, T, 2 + J): the object's recorded (u, v) scaled into [0.1, 0.9], then the normalised
-    joints: a teacher whose "image features" are the object's position itself."""
-    pos = 0.1 + 0.8 * arrays["object_px"][seqs] / frame(arrays)
-    return torch.from_numpy(np.concatenate([pos.astype(np.float32), joints(arrays, seqs)], -1))
-
-
-def position_mtrnn(train: dict, seqs: np.ndarray, held: dict, cfg) -> np.ndarray:
-    """(H, 2) px: the MTRNN of cfg.mtrnn (its sizes, training and model selection, with
-    ladder.position_epochs) trained on the position teacher of the tool's training motions,
-    then run as the forward model: Cs(0) recognised from the held-out motion's joints, the
-    position units closed loop."""
-    m = cfg.mtrnn.copy()
-    if cfg.ladder.position_epochs is not None:
-        m.body_epochs = cfg.ladder.position_epochs
-    sizes = Sizes.of(m, 2, train["joints"].shape[-1])
-    keep, aside = body_training.validation_split(seqs, m.validation_fraction if m.select_every else 0.0, m.seed)
-    model, _, _ = body_training.train_body(m, sizes, position_teacher(train, keep),
-                                           position_teacher(train, aside) if len(aside) else None,
-                                           label="ladder: MTRNN on positions",
-                                           object_xy=teacher.object_position(train, keep))
-    xh = position_teacher(held, np.arange(len(held["joints"])))
-    zero = torch.zeros(len(xh), sizes.pb)
-    r = recognition.from_motion(model, xh, m.recognition_epochs, m.pb_lr, pb=zero, label="ladder: Cs(0) of the motions")
-    with torch.no_grad():
-        final = model(xh, r.cs0, zero, forward_model(sizes))[:, -1, :2].numpy()
-    return (final - 0.1) / 0.8 * frame(held)
-
-
-IMAGE_FREE_RUNGS = {"stays": stays, "nearest": nearest, "reference": reference_net, "position": position_mtrnn}
+IMAGE_FREE = tuple(IMAGE_FREE_RUNGS)  # the rungs stage's (tba/evaluation/rungs.py)
+WITH_IMAGES = ("readout", "body")  # body_rungs', the ladder stage's
 
 
 def body_rungs(model: MTRNN, ex: fx.Extractor, reader, pb: np.ndarray, held: dict, epochs: int,
@@ -124,19 +59,37 @@ def body_rungs(model: MTRNN, ex: fx.Extractor, reader, pb: np.ndarray, held: dic
             "body": readout.predict(reader, final)}
 
 
-def table(predictions: dict, held: dict, moved_px: float, still_px: float) -> pd.DataFrame:
-    """One row per (tool, rung, held-out motion): its final error (px), how far the object
-    really moved, and whether it counts as moved or still. predictions: tool -> rung -> (H, 2)."""
+def in_view(cfg, arrays: dict) -> np.ndarray:
+    """(H,) bool: the held-out motions (babbled with cfg) whose object starts and ends inside
+    the frame by eval.visible_margin_px and ends at least eval.min_seen_fraction seen, as a
+    goal's must (tba/sim/visibility.py): where the image hides the object, no rung that reads
+    images can place it, so every rung is scored on the same motions without them."""
+    px, cam, margin = arrays["object_px"], cfg.scene.camera, visibility.margin_px(cfg)
+    if margin < 0:
+        return np.ones(len(px), bool)
+    ok = visibility.in_frame(px[:, 0], cam.width, cam.height, margin) & \
+        visibility.in_frame(px[:, -1], cam.width, cam.height, margin)
+    if cfg.eval.min_seen_fraction > 0 and ok.any():
+        ask = np.flatnonzero(ok)
+        ok[ask] = visibility.seen_fraction(cfg, arrays, ask) >= cfg.eval.min_seen_fraction
+    return ok
+
+
+def table(predictions: dict, held: dict, view: dict, moved_px: float, still_px: float) -> pd.DataFrame:
+    """One row per (tool, rung, held-out motion in view): its final error (px), how far the
+    object really moved, and whether it counts as moved or still. predictions: tool -> rung ->
+    (H, 2); view: tool -> (H,) bool, the motions scored (in_view)."""
     rows = []
     for tool, by_rung in predictions.items():
         px = held[tool]["object_px"]  # (H, T, 2)
         shift = np.linalg.norm(px[:, -1] - px[:, 0], axis=-1)
         most = np.linalg.norm(px - px[:, :1], axis=-1).max(1)  # farthest it ever was from its start
+        keep = np.asarray(view[tool], bool)
         for rung, pred in by_rung.items():
             rows.append(pd.DataFrame({"tool": tool, "rung": rung, "motion": np.arange(len(px)),
                                       "error_px": np.linalg.norm(pred - px[:, -1], axis=-1),
                                       "displacement_px": shift, "moved": shift >= moved_px,
-                                      "still": most <= still_px}))
+                                      "still": most <= still_px})[keep])
     return pd.concat(rows, ignore_index=True)
 
 

@@ -1,6 +1,7 @@
 """Stage `ladder`: the forward-model ladder of one body (docs/method.md, "The forward-model
 ladder"): every rung's final object error on held-out babbling of eval.goal_seed, per tool,
-on the motions that moved the object beside "it stays", and on those that left it still.
+on the motions that moved the object beside "it stays", and on those that left it still (the
+motions whose object the camera shows at start and end, as a goal's must).
 
 Reads the image-free rungs' predictions (the rungs stage, shared by every body of the same
 babbling) and the tools result, adds the two rungs that read images (the true final frame
@@ -50,7 +51,8 @@ def compute(cfg, st: runner.Stage, ins) -> None:
     for t in cfg.ladder.tools:
         predicted[t] = {**rungs.predicted[t], **ladder.body_rungs(tr.model, feat.extractor, reader, kn.pb[t], held[t],
                                                                   cfg.mtrnn.recognition_epochs, cfg.mtrnn.pb_lr)}
-    t = ladder.table(predicted, held, cfg.ladder.moved_px, cfg.ladder.still_px)
+    view = {t: ladder.in_view(datasets.heldout_cfg(cfg, t), held[t]) for t in cfg.ladder.tools}
+    t = ladder.table(predicted, held, view, cfg.ladder.moved_px, cfg.ladder.still_px)
     st.save_metrics(ladder.metrics(t))
     artifacts.write_text(st.output("tables", "ladder.md"), md_table(ladder.summary(t)))
     artifacts.write_text(st.main, t.to_csv(index=False))
