@@ -312,6 +312,11 @@ class AdamConfig:
     lr: float = setting(1e-3, POSITIVE)  # learning rate
     batch: int = setting(128, AT_LEAST_1)  # images per mini-batch
     weight_decay: float = setting(0.0, NON_NEGATIVE)  # L2 penalty (torch.optim.Adam's)
+    # the object's pixels weighted this many times more in the reconstruction loss (beyond the
+    # paper; 0: every pixel alike). The object is the only white thing in the scene, so a pixel
+    # counts as the object's where its target brightness exceeds autoencoder.OBJECT_LEVEL; the
+    # 25 features then keep where the object is, which a few pixels of 768 otherwise do not buy
+    object_weight: float = setting(0.0, NON_NEGATIVE)
 
 
 @dataclass

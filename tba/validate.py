@@ -90,6 +90,10 @@ def check_features(cfg) -> None:
         raise ConfigError("features.tools is empty: name the tools whose images train the extractor")
     if "bare" not in f.tools:
         raise ConfigError("features.tools must include 'bare': the body model learns from bare-hand images")
+    if f.adam.object_weight > 0 and f.kind == Kind.dnn and f.optimizer != "adam":
+        raise ConfigError(f"features.adam.object_weight={f.adam.object_weight} weights the object's pixels in Adam's "
+                          f"loss, but features.optimizer={getattr(f.optimizer, 'value', f.optimizer)}: use "
+                          f"features.optimizer=adam or set the weight to 0")
     if f.kind == Kind.som and f.n_features != f.som.rows * f.som.cols:
         raise ConfigError(f"features.n_features={f.n_features} must equal features.som.rows * features.som.cols = "
                           f"{f.som.rows * f.som.cols} for a SOM (its features are the map's activations)")

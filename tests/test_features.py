@@ -12,7 +12,7 @@ from tba import pipeline
 from tba.artifacts import ArtifactError
 from tba.config import ConfigError
 from tba.features import extractor as fx
-from tba.features import probe, som
+from tba.features import autoencoder, probe, som
 from tba.features import train as features_train
 from tba.recording import entity_rows
 from tba.validate import validate
@@ -171,6 +171,17 @@ def test_features_config_mistakes_are_named(make_cfg):
         validate(make_cfg("features.tools=[bare,spoon]"))
     with pytest.raises(ConfigCompositionException, match="features.optimizer"):
         make_cfg("features.optimizer=sgd")
+    with pytest.raises(ConfigError, match="object_weight=3.0 weights the object's pixels.*features.optimizer=hf"):
+        validate(make_cfg("features.optimizer=hf", "features.adam.object_weight=3"))
+
+
+def test_the_object_weight_counts_the_white_objects_pixels_that_many_times_more():
+    x = torch.tensor([[0.4, 0.85, 1.0, 0.4]])  # desk, hand, object, desk
+    z = torch.zeros_like(x)  # every pixel predicted at 0.5
+    each = torch.nn.functional.binary_cross_entropy_with_logits(z, x, reduction="none")[0]
+    plain, weighted = autoencoder.loss_from_logits(z, x), autoencoder.loss_from_logits(z, x, object_weight=4.0)
+    assert plain == pytest.approx(float(each.sum()))
+    assert weighted - plain == pytest.approx(4.0 * float(each[2]))  # the object's pixel alone, not the hand's
 
 
 def test_the_tool_identity_probe_finds_a_planted_tool_and_nothing_in_shuffled_labels():

@@ -9,8 +9,8 @@ held-out motions (eval.goal_seed's babbling), as the ladder stage scores it: the
 object error on the motions that moved the object, its ratio to "the object stays", and the
 median error on those that left it still. Overrides (Hydra: `mtrnn.fast=200 ladder.hidden=16`)
 apply to every rung, so a recipe is screened by the same code the pipeline runs. The rungs
-`readout` and `body` need the tools stage (run, or found in the cache); the others need only
-babbling. Choose recipes on a seed the project never reports (the default, 1).
+`readout` needs the features stage and `body` the tools stage (run, or found in the cache); the
+others need only babbling. Choose recipes on a seed the project never reports (the default, 1).
 """
 
 from __future__ import annotations
@@ -30,8 +30,10 @@ def climb(cfg, rungs: list[str], tools: list[str]) -> tuple[dict, dict]:
     """(ladder.* metrics of `rungs` and "stays" on `tools`, seconds per rung)."""
     babble = lambda c: pipeline.run("babble", c, quiet=True).arrays  # noqa: E731
     predicted, held, seconds = {}, {}, dict.fromkeys(rungs, 0.0)
-    tr = pipeline.run("tools", cfg, quiet=True) if set(rungs) & set(ladder.WITH_IMAGES) else None
+    tr = pipeline.run("tools", cfg, quiet=True) if "body" in rungs else None  # readout needs the features only
     kn = known.with_new_tools(cfg, tr, tools, lambda t: babble(datasets.tool_cfg(cfg, t))) if tr else None
+    feat = tr.body.features if tr else pipeline.run("features", cfg, quiet=True) if "readout" in rungs else None
+    reader = readout.for_extractor(cfg, feat.extractor, feat.arrays)[0] if feat else None
     for t in tools:
         train, held[t] = babble(datasets.tool_cfg(cfg, t)), babble(datasets.heldout_cfg(cfg, t))
         seqs, _ = partition(train, cfg.split)
@@ -40,9 +42,9 @@ def climb(cfg, rungs: list[str], tools: list[str]) -> tuple[dict, dict]:
             start = time.perf_counter()
             if r in rungs.IMAGE_FREE_RUNGS:
                 predicted[t][r] = rungs.IMAGE_FREE_RUNGS[r](train, seqs, held[t], cfg)
+            elif r == "readout":
+                predicted[t][r] = ladder.read_final(feat.extractor, reader, held[t])
             else:
-                feat = tr.body.features
-                reader, _ = readout.for_extractor(cfg, feat.extractor, feat.arrays)
                 predicted[t][r] = ladder.body_rungs(tr.model, feat.extractor, reader, kn.pb[t], held[t],
                                                     cfg.mtrnn.recognition_epochs, cfg.mtrnn.pb_lr)[r]
             seconds[r] += time.perf_counter() - start

@@ -45,6 +45,11 @@ IMAGE_FREE = tuple(IMAGE_FREE_RUNGS)  # the rungs stage's (tba/evaluation/rungs.
 WITH_IMAGES = ("readout", "body")  # body_rungs', the ladder stage's
 
 
+def read_final(ex: fx.Extractor, reader, held: dict) -> np.ndarray:
+    """(H, 2) px: the pixel readout of each held-out motion's true final frame's features."""
+    return readout.predict(reader, fx.extract(ex, held["images"][:, -1]))
+
+
 def body_rungs(model: MTRNN, ex: fx.Extractor, reader, pb: np.ndarray, held: dict, epochs: int,
                lr: float) -> dict[str, np.ndarray]:
     """{readout, body}: (H, 2) px each, for the held-out motions of one tool: the true final
@@ -55,8 +60,7 @@ def body_rungs(model: MTRNN, ex: fx.Extractor, reader, pb: np.ndarray, held: dic
     r = recognition.from_motion(model, x, epochs, lr, pb=pbs, label="ladder: Cs(0) of the motions")
     with torch.no_grad():
         final = model(x, r.cs0, pbs, forward_model(model.sizes))[:, -1, : model.sizes.features].numpy()
-    return {"readout": readout.predict(reader, x[:, -1, : model.sizes.features].numpy()),
-            "body": readout.predict(reader, final)}
+    return {"readout": read_final(ex, reader, held), "body": readout.predict(reader, final)}
 
 
 def in_view(cfg, arrays: dict) -> np.ndarray:

@@ -96,14 +96,20 @@ def logits(theta, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> to
     return run_layers(theta, lay, x, linear_code, 0, len(lay))
 
 
-def loss_from_logits(z: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
+OBJECT_LEVEL = 0.92  # brighter than the hand (0.85): only the white object's pixels (scene gray levels, method.md)
+
+
+def loss_from_logits(z: torch.Tensor, x: torch.Tensor, object_weight: float = 0.0) -> torch.Tensor:
     """Cross-entropy of logistic outputs, summed over pixels, averaged over images: the
-    matching loss of the logistic output, so its Gauss-Newton matrix is PSD (Martens 2010)."""
-    return torch.nn.functional.binary_cross_entropy_with_logits(z, x, reduction="sum") / x.shape[0]
+    matching loss of the logistic output, so its Gauss-Newton matrix is PSD (Martens 2010).
+    With object_weight w, each pixel of the object (x > OBJECT_LEVEL) counts 1 + w times:
+        L = sum_p (1 + w [x_p > OBJECT_LEVEL]) CE(z_p, x_p) / N"""
+    weight = 1.0 + object_weight * (x > OBJECT_LEVEL).to(x) if object_weight > 0 else None
+    return torch.nn.functional.binary_cross_entropy_with_logits(z, x, weight=weight, reduction="sum") / x.shape[0]
 
 
-def loss(theta, lay: Layout, x: torch.Tensor, linear_code: bool = False) -> torch.Tensor:
-    return loss_from_logits(logits(theta, lay, x, linear_code), x)
+def loss(theta, lay: Layout, x: torch.Tensor, linear_code: bool = False, object_weight: float = 0.0) -> torch.Tensor:
+    return loss_from_logits(logits(theta, lay, x, linear_code), x, object_weight)
 
 
 def recon_mse(theta: torch.Tensor, lay: Layout, x: torch.Tensor, linear_code: bool = False,

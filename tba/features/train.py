@@ -106,7 +106,7 @@ def train_dnn(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, report: Option
             for b in torch.randperm(n, generator=gen).split(a.batch):
                 xb = train_x[b.to(dev)]
                 opt.zero_grad(set_to_none=True)
-                value = autoencoder.loss(layers, lay, xb, linear)
+                value = autoencoder.loss(layers, lay, xb, linear, a.object_weight)
                 value.backward()
                 opt.step()
                 total += value.item() * len(b)
