@@ -97,3 +97,13 @@ def test_the_ladder_scores_every_rung_per_tool_on_another_seeds_motions(tiny_pip
 def test_every_rung_is_described_and_computed_by_one_of_the_two_stages():
     assert set(rungs.IMAGE_FREE_RUNGS) == set(ladder.IMAGE_FREE)  # the rungs stage computes these ...
     assert set(ladder.IMAGE_FREE) | set(ladder.WITH_IMAGES) == set(ladder.RUNGS) == set(ladder.WHAT)  # ... ladder the rest
+
+
+def test_the_forward_model_bench_climbs_chosen_rungs_by_the_ladders_code(tiny_pipeline):
+    from tba.bench.forward_model import climb
+
+    cfg, _ = tiny_pipeline
+    m, seconds = climb(cfg, ["nearest", "readout"], ["bare", "T"])
+    assert set(seconds) == {"nearest", "readout"} and m["ladder.stays.moved_x_stays.all"] == 1.0
+    assert {f"ladder.{r}.still_px.T" for r in ("stays", "nearest", "readout")} <= set(m)
+    assert not any(k.startswith("ladder.body.") for k in m)  # a rung not asked for is not climbed

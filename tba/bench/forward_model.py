@@ -20,7 +20,8 @@ import time
 
 from tba import pipeline
 from tba.bench.planted_push import compose
-from tba.evaluation import known, ladder, rungs
+from tba.evaluation import known, ladder
+from tba.evaluation import rungs as image_free
 from tba.features import readout
 from tba.sim.dataset import partition
 from tba.stages import data as datasets
@@ -37,11 +38,11 @@ def climb(cfg, rungs: list[str], tools: list[str]) -> tuple[dict, dict]:
     for t in tools:
         train, held[t] = babble(datasets.tool_cfg(cfg, t)), babble(datasets.heldout_cfg(cfg, t))
         seqs, _ = partition(train, cfg.split)
-        predicted[t] = {"stays": rungs.stays(train, seqs, held[t], cfg)}
+        predicted[t] = {"stays": image_free.stays(train, seqs, held[t], cfg)}
         for r in rungs:
             start = time.perf_counter()
-            if r in rungs.IMAGE_FREE_RUNGS:
-                predicted[t][r] = rungs.IMAGE_FREE_RUNGS[r](train, seqs, held[t], cfg)
+            if r in image_free.IMAGE_FREE_RUNGS:
+                predicted[t][r] = image_free.IMAGE_FREE_RUNGS[r](train, seqs, held[t], cfg)
             elif r == "readout":
                 predicted[t][r] = ladder.read_final(feat.extractor, reader, held[t])
             else:
