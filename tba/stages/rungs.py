@@ -18,7 +18,7 @@ import numpy as np
 
 from tba import artifacts, progress
 from tba.config import keyed, select
-from tba.evaluation import rungs as ladder_rungs
+from tba.evaluation.rungs import IMAGE_FREE_RUNGS
 from tba.sim.dataset import partition
 from tba.stages import data as datasets
 from tba.stages import runner
@@ -46,16 +46,16 @@ def payload(cfg) -> dict:
 
 
 def compute(cfg, st: runner.Stage, ins) -> None:
-    arrays, meta = {}, {"cache_key": st.key, "tools": list(cfg.ladder.tools), "rungs": list(list(ladder_rungs.IMAGE_FREE_RUNGS))}
-    bar = progress.bar(len(cfg.ladder.tools) * len(list(ladder_rungs.IMAGE_FREE_RUNGS)), "rungs", unit="rung")
-    seconds = dict.fromkeys(list(ladder_rungs.IMAGE_FREE_RUNGS), 0.0)
+    arrays, meta = {}, {"cache_key": st.key, "tools": list(cfg.ladder.tools), "rungs": list(IMAGE_FREE_RUNGS)}
+    bar = progress.bar(len(cfg.ladder.tools) * len(IMAGE_FREE_RUNGS), "rungs", unit="rung")
+    seconds = dict.fromkeys(IMAGE_FREE_RUNGS, 0.0)
     for t in cfg.ladder.tools:
         train, held = ins[f"train:{t}"].arrays, ins[f"held:{t}"].arrays
         seqs, _ = partition(train, cfg.split)  # never a held-out sequence of the one split
         arrays[f"train.{t}"] = seqs
-        for name in list(ladder_rungs.IMAGE_FREE_RUNGS):
+        for name, rung in IMAGE_FREE_RUNGS.items():
             start = time.perf_counter()
-            arrays[f"{name}.{t}"] = ladder_rungs.IMAGE_FREE_RUNGS[name](train, seqs, held, cfg).astype(np.float32)
+            arrays[f"{name}.{t}"] = rung(train, seqs, held, cfg).astype(np.float32)
             seconds[name] += time.perf_counter() - start
             bar.update()
     bar.close()
@@ -70,5 +70,5 @@ def load(cfg, st: runner.Stage, ins) -> Rungs:
 
 
 def summary(cfg, r: Rungs, st: runner.Stage) -> tuple[str, dict]:
-    return (f"rungs: {', '.join(list(ladder_rungs.IMAGE_FREE_RUNGS))} on the held-out motions of {', '.join(r.predicted)}",
+    return (f"rungs: {', '.join(IMAGE_FREE_RUNGS)} on the held-out motions of {', '.join(r.predicted)}",
             {"predictions": st.main})
