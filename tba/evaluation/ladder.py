@@ -37,7 +37,7 @@ from tba.sim import visibility
 
 # every rung, in the ladder's order, with what predicts the object's final position (a report's words)
 WHAT = {"stays": "it stays where it started (trivial)", "nearest": "the nearest training motions (baseline)",
-        "reference": "a reference GRU over the joints (baseline, not the paper's)",
+        "reference": "a reference recurrent network over the joints (baseline, not the paper's)",
         "position": "the paper's MTRNN on the recorded position, no images",
         "readout": "the true final frame's features, read", "body": "the body on the features at the tool's PB"}
 RUNGS = tuple(WHAT)
