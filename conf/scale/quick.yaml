@@ -15,4 +15,5 @@ mtrnn:
   pb_epochs: 800
   recognition_epochs: 400
 ladder:
-  epochs: 1000
+  epochs: 500  # the ladder's networks: a trial's budget, not a measurement's (paper: 3,000)
+  position_epochs: 500
