@@ -66,17 +66,11 @@ def body_rungs(model: MTRNN, ex: fx.Extractor, reader, pb: np.ndarray, held: dic
 def in_view(cfg, arrays: dict) -> np.ndarray:
     """(H,) bool: the held-out motions (babbled with cfg) whose object starts and ends inside
     the frame by eval.visible_margin_px and ends at least eval.min_seen_fraction seen, as a
-    goal's must (tba/sim/visibility.py): where the image hides the object, no rung that reads
-    images can place it, so every rung is scored on the same motions without them."""
-    px, cam, margin = arrays["object_px"], cfg.scene.camera, visibility.margin_px(cfg)
-    if margin < 0:
-        return np.ones(len(px), bool)
-    ok = visibility.in_frame(px[:, 0], cam.width, cam.height, margin) & \
-        visibility.in_frame(px[:, -1], cam.width, cam.height, margin)
-    if cfg.eval.min_seen_fraction > 0 and ok.any():
-        ask = np.flatnonzero(ok)
-        ok[ask] = visibility.seen_fraction(cfg, arrays, ask) >= cfg.eval.min_seen_fraction
-    return ok
+    goal's must (tba/sim/visibility.py, the goal sets' own rule with no movement asked): where
+    the image hides the object, no rung that reads images can place it, so every rung is scored
+    on the same motions without them."""
+    why = visibility.reasons(cfg, arrays, min_px=0.0)
+    return ~(why["start_outside"] | why["end_outside"] | why["end_hidden"])
 
 
 def table(predictions: dict, held: dict, view: dict, moved_px: float, still_px: float) -> pd.DataFrame:
