@@ -104,6 +104,14 @@ class Init(str, Enum):
     xavier = "xavier"  # Glorot-uniform
 
 
+class BodyCell(str, Enum):
+    """The body model's recurrent cell (tba/model/cells.py)."""
+
+    mtrnn = "mtrnn"  # the paper's multiple-timescale RNN: leaky logistic units, fast and slow context
+    lstm = "lstm"  # a gated cell with PB inputs (beyond the paper; the Ogata lab's current models)
+    gru = "gru"  # ... its GRU variant
+
+
 class ToolsCs0(str, Enum):
     shared = "shared"  # one Cs(0) per motion, shared by every tool's sequence of that motion, fitted next to PB
     body = "body"  # a tool sequence keeps the Cs(0) the body model recognises on the same motion's bare-hand sequence
@@ -377,6 +385,9 @@ class FeaturesConfig:
 # --------------------------------------------------------------------------- MTRNN
 @dataclass
 class MTRNNConfig:
+    # the recurrent cell: the paper's MTRNN, or a gated cell (lstm, gru) of mtrnn.fast hidden units
+    # with the same IO units, PB nodes and training, and no slow context (no Cs(0); beyond the paper)
+    cell: BodyCell = setting(BodyCell.mtrnn, key="body")
     # IO size is derived: the feature count plus the moving joints (25 + 3 = 28, paper)
     # fast-context neurons Cf (assumed: 28 + 60 + 10 = the paper's 98)
     fast: int = setting(60, AT_LEAST_1, key="body")

@@ -137,6 +137,9 @@ def check_mtrnn(cfg) -> None:
                               f"poses (babble.initial_poses): use a multiple of {poses}")
     if m.residual and m.displacement:
         raise ConfigError("mtrnn.residual and mtrnn.displacement both set what a feature unit predicts: choose one")
+    if m.cell != "mtrnn" and m.cs0_encoder:
+        raise ConfigError(f"mtrnn.cs0_encoder encodes the slow context's start, and mtrnn.cell={m.cell.value} has no "
+                          f"slow context: use mtrnn.cell=mtrnn or mtrnn.cs0_encoder=false")
     if m.zero_cs0 and m.cs0_encoder:
         raise ConfigError("mtrnn.zero_cs0 and mtrnn.cs0_encoder both set the slow context's start: choose one")
     if not m.pb_tools:

@@ -3,11 +3,14 @@ babbling set, it predicts held-out motions (joints given, features closed loop) 
 the mean training sequence and better than itself with Cs(0) at the training mean, and no
 worse than the paper's training (`mtrnn=paper`); EIPL's noisy teacher forcing
 (`mtrnn=eipl`), a body whose slow context starts at zero (`mtrnn.zero_cs0`) or at an encoded first
-frame (`mtrnn=cs0_encoder`) and one with the object loss (`mtrnn=object`) train through the same stage."""
+frame (`mtrnn=cs0_encoder`), one with the object loss (`mtrnn=object`) and an LSTM with PB
+(`mtrnn=lstm`) train through the same stage, and the LSTM's PB is fitted and recognised by the tools stage."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
+import torch
 
 from tba import pipeline
 
@@ -17,15 +20,27 @@ SMALL = ("stage=body", "babble.sequences_per_pose=15", "split.heldout_fraction=0
 
 
 @pytest.fixture(scope="module")
-def bodies(tmp_path_factory, tracking_uri):
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("body") / "cache"
+
+
+@pytest.fixture(scope="module")
+def bodies(cache, tracking_uri):
     from tests.conftest import compose_config
 
-    cache = tmp_path_factory.mktemp("body") / "cache"
     common = ("scale=tiny", "babble.workers=1", f"paths.cache={cache}", f"tracking.uri={tracking_uri}", *SMALL)
     return {name: pipeline.run("body", compose_config(*common, *extra), quiet=True)
             for name, extra in (("default", ()), ("paper", ("mtrnn=paper",)), ("eipl", ("mtrnn=eipl",)),
                                 ("zero_cs0", ("mtrnn.zero_cs0=true",)), ("object", ("mtrnn=object",)),
                                 ("cs0_encoder", ("mtrnn=cs0_encoder",)))}
+
+
+@pytest.fixture(scope="module")
+def lstm_body(cache, tracking_uri):
+    from tests.conftest import compose_config
+
+    return pipeline.run("body", compose_config("scale=tiny", "babble.workers=1", f"paths.cache={cache}",
+                                               f"tracking.uri={tracking_uri}", *SMALL, "mtrnn=lstm"), quiet=True)
 
 
 def test_the_body_predicts_held_out_motions_from_their_joints(bodies):
@@ -84,3 +99,26 @@ def test_a_body_with_a_cs0_encoder_learns_the_encoder_and_no_per_sequence_cs0(bo
     assert m["body.fidelity.feature_mse"] == m["body.fidelity.cs0_mean.feature_mse"]
     assert m["body.fidelity.feature_mse"] < m["body.fidelity.baseline.mean_sequence_mse"], m
     assert m["body.fidelity.feature_mse"] != bodies["zero_cs0"].metrics["body.fidelity.feature_mse"]
+
+
+@pytest.mark.slow
+def test_an_lstm_body_learns_a_forward_model_through_the_body_stage_with_no_cs0(lstm_body):
+    body = lstm_body
+    m = body.metrics
+    assert body.model.sizes.cell == "lstm" and not body.cs0.any()  # no slow context: nothing per sequence
+    assert m["body.fidelity.feature_mse"] == m["body.fidelity.cs0_mean.feature_mse"]
+    assert m["body.fidelity.feature_mse"] < m["body.fidelity.baseline.mean_sequence_mse"], m
+
+
+@pytest.mark.slow
+def test_the_tools_stage_fits_and_recognises_pb_on_an_lstm_body_leaving_it_frozen(lstm_body, cache, tracking_uri):
+    from tests.conftest import compose_config
+
+    cfg = compose_config("scale=tiny", "babble.workers=1", f"paths.cache={cache}", f"tracking.uri={tracking_uri}",
+                         *SMALL[1:], "stage=tools", "mtrnn=lstm", "mtrnn.pb_epochs=300")
+    before = {k: v.detach().clone() for k, v in lstm_body.model.named_parameters() if k != "V"}
+    tools = pipeline.run("tools", cfg, quiet=True)
+    model = tools.body.model
+    assert all(torch.equal(v, dict(model.named_parameters())[k]) for k, v in before.items())  # only V and PB learnt
+    assert model.V.abs().max() > 0 and set(tools.tool) >= {"bare", "I", "T", "L"}
+    assert np.isfinite(tools.pb).all() and np.ptp(tools.pb, axis=0).max() > 0  # PB differs between sequences

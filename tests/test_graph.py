@@ -20,9 +20,10 @@ from tests.conftest import compose_config
 # hash became the import closure (issue #35) these were pinned with the code hash included.
 # body and tools moved when mtrnn.input_noise, mtrnn.zero_cs0, mtrnn.object_weight and mtrnn.cs0_encoder entered
 # the body's key (issue #36), and again when mtrnn.displacement and mtrnn.start_input did, and every key
-# from the extractor on when features.adam.object_weight entered the DNN's (issue #46).
+# from the extractor on when features.adam.object_weight entered the DNN's (issue #46); body and tools
+# again when mtrnn.cell did (issue #46).
 BEFORE = {"babble": "76c9444f621fb31ac961", "extractor": "f42a0876dbcbaca2b7fa", "features": "e9d0beba52dd266e100b",
-          "body": "214386cd84900584fe33", "tools": "bf59f13b5c2bc47fc20c"}
+          "body": "c4b424c04a33acdeac75", "tools": "64c3c7064fa1e521443e"}
 
 
 def test_upstream_keys_hash_the_same_settings_and_upstream_as_before(monkeypatch):

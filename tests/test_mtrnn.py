@@ -7,9 +7,10 @@ import dataclasses
 import numpy as np
 import pytest
 import torch
+import torch.nn as nn
 
 from tba.artifacts import ArtifactError
-from tba.model import checkpoint, fit, recognition
+from tba.model import cells, checkpoint, fit, recognition
 from tba.model import pb as pb_analysis
 from tba.model.mtrnn import MTRNN, Sizes, connectivity, prediction_loss
 
@@ -197,6 +198,41 @@ def test_checkpoints_round_trip_without_pickle_and_refuse_other_sizes(tmp_path):
     assert torch.equal(other.W, model.W) and np.array_equal(arrays["cs0"], np.ones((2, 3)))
     with pytest.raises(ArtifactError, match="fast: checkpoint 6, config 7"):
         checkpoint.load(path, MTRNN(sizes(4, 7, 3, 2)))
+
+
+@pytest.mark.parametrize("cell", ["lstm", "gru"])
+def test_a_gated_body_steps_as_torchs_own_cell_with_pb_in_its_bias(cell):
+    # torch.nn.LSTMCell / GRUCell given W_x, W_h and the per-sequence drive V pb + b as their
+    # input bias: the same hidden state, so the same IO outputs sigma(W_o h + b_o)
+    s = dataclasses.replace(sizes(4, 6, 3, 2), cell=cell)
+    model = cells.build(s, torch.Generator().manual_seed(0))
+    with torch.no_grad():
+        model.V.normal_(0, 0.5, generator=torch.Generator().manual_seed(1))
+        model.b.normal_(0, 0.5, generator=torch.Generator().manual_seed(2))
+    x, pbv = torch.rand(1, 6, 4, generator=torch.Generator().manual_seed(3)), torch.tensor([[0.4, -0.7]])
+    out = model(x, torch.zeros(1, 3), pbv, 0.0)  # teacher-forced: step t reads x[:, t]
+    ref = (nn.LSTMCell if cell == "lstm" else nn.GRUCell)(4, 6)
+    with torch.no_grad():
+        ref.weight_ih.copy_(model.W_x), ref.weight_hh.copy_(model.W_h)
+        ref.bias_ih.copy_((pbv @ model.V.T + model.b)[0]), ref.bias_hh.zero_()
+        h, c, want = torch.zeros(1, 6), torch.zeros(1, 6), []
+        for t in range(5):
+            h, c = ref(x[:, t], (h, c)) if cell == "lstm" else (ref(x[:, t], h), c)
+            want.append(torch.sigmoid(h @ model.W_o.T + model.b_o))
+    assert torch.allclose(out[0], torch.cat(want), atol=1e-6)
+    assert s.ignores_cs0 and not torch.equal(out, model(x, torch.zeros(1, 3), torch.zeros(1, 2), 0.0))  # PB drives it
+
+
+def test_a_gated_body_round_trips_through_a_checkpoint_and_refuses_the_other_cell(tmp_path):
+    s = dataclasses.replace(sizes(4, 6, 3, 2), cell="lstm")
+    model = cells.build(s, torch.Generator().manual_seed(0))
+    path = checkpoint.save(tmp_path / "m.npz", model, {}, {})
+    back = cells.build(s)
+    checkpoint.load(path, back)
+    assert all(torch.equal(a, b) for a, b in zip(model.parameters(), back.parameters()))
+    assert cells.body_weights(model) == ("W_x", "W_h", "b", "W_o", "b_o")  # V, the PB weights, is not the body's
+    with pytest.raises(ArtifactError, match="cell: checkpoint lstm, config gru"):
+        checkpoint.load(path, cells.build(dataclasses.replace(s, cell="gru")))
 
 
 def test_silhouette_matches_a_hand_computed_case():

@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from tba.config import ConfigError
-from tba.model import body_scores, fit, recognition, teacher
+from tba.model import body_scores, cells, fit, recognition, teacher
 from tba.model.mtrnn import MTRNN, Sizes
 from tba.sim.dataset import partition, split_sequences
 
@@ -48,7 +48,7 @@ def train_body(m, sizes: Sizes, train_x: torch.Tensor, aside_x: Optional[torch.T
     kept. With m.object_weight > 0 the object's position in every training frame, object_xy
     (B, T, 2) in frame widths, gives the linear map of the object loss (fit.object_map)."""
     torch.manual_seed(m.seed)
-    model = MTRNN(sizes, torch.Generator().manual_seed(m.seed))
+    model = cells.build(sizes, torch.Generator().manual_seed(m.seed))
     s = model.sizes
     cs0 = torch.zeros(len(train_x), s.slow)
     zero = lambda n: torch.zeros(n, s.pb)  # noqa: E731

@@ -1,5 +1,5 @@
-"""MTRNN checkpoints: weights (W, b, V, E with mtrnn.cs0_encoder, U with mtrnn.start_input) and per-sequence
-tensors as a pickle-free archive.
+"""Body model checkpoints: weights (the MTRNN's W, b, V, E with mtrnn.cs0_encoder, U with
+mtrnn.start_input; a gated cell's own) and per-sequence tensors as a pickle-free archive.
 
 A checkpoint records the sizes it was built for and refuses to load into a model of other
 sizes, naming each difference.
@@ -12,27 +12,28 @@ from pathlib import Path
 
 import numpy as np
 import torch
+import torch.nn as nn
 
 from tba.artifacts import ArtifactError, load_arrays, save_arrays
-from tba.model.mtrnn import MTRNN
 
 FORMAT = "tba.mtrnn"
 VERSION = 1
-WEIGHTS = ("W", "b", "V")
 
 
-def weights(model: MTRNN) -> tuple[str, ...]:
-    return WEIGHTS + tuple(k for k in ("E", "U") if getattr(model, k) is not None)
+def weights(model: nn.Module) -> tuple[str, ...]:
+    """The model's learnt tensors by name (the MTRNN's W, b, V, and E, U where it has them; a
+    gated cell's own, tba/model/gated.py), so one format holds whichever cell mtrnn.cell built."""
+    return tuple(name for name, _ in model.named_parameters())
 
 
-def save(path: Path, model: MTRNN, extra: dict[str, np.ndarray], meta: dict) -> Path:
+def save(path: Path, model: nn.Module, extra: dict[str, np.ndarray], meta: dict) -> Path:
     """Write the model's weights, `extra` arrays (e.g. cs0) and `meta`, atomically."""
     stored = {k: getattr(model, k).detach().cpu().numpy() for k in weights(model)}
     return save_arrays(path, {**stored, **extra},
                        {**meta, "format": FORMAT, "version": VERSION, "sizes": dataclasses.asdict(model.sizes)})
 
 
-def load(path: Path, model: MTRNN) -> tuple[dict[str, np.ndarray], dict]:
+def load(path: Path, model: nn.Module) -> tuple[dict[str, np.ndarray], dict]:
     """Copy the stored weights into `model`; return the other arrays and the meta."""
     arrays, meta = load_arrays(path, what="MTRNN checkpoint")
     if meta.get("format") != FORMAT or meta.get("version") != VERSION:

@@ -54,6 +54,7 @@ class Sizes:
     cs0_encoder: bool = False  # u_s(0) = E x(0), E learnt with W, b: the Cs(0) passed in is ignored
     displacement: bool = False  # feature units predict their change since the first frame (y_f = x_f(0) + sigma(u_f) - 1/2)
     start_input: bool = False  # every unit reads the first frame through weights U (n, io), learnt with W, b
+    cell: str = "mtrnn"  # the recurrent cell: the paper's leaky MTRNN, or a gated one (lstm, gru: tba/model/gated.py)
 
     @classmethod
     def from_config(cls, cfg) -> "Sizes":
@@ -64,7 +65,8 @@ class Sizes:
     @classmethod
     def of(cls, m, features: int, joints: int) -> "Sizes":
         """`features` image features and `joints` joints in IO; the rest from the mtrnn config m by name."""
-        rest = {f.name: m[f.name] for f in dataclasses.fields(cls) if f.name not in ("io", "joints")}
+        rest = {f.name: getattr(m[f.name], "value", m[f.name])  # an enum setting (cell) by its name
+                for f in dataclasses.fields(cls) if f.name not in ("io", "joints")}
         return cls(io=features + joints, joints=joints, **rest)
 
     @property
@@ -73,7 +75,7 @@ class Sizes:
 
     @property
     def ignores_cs0(self) -> bool:  # no per-sequence Cs(0) to learn or recognise
-        return self.zero_cs0 or self.cs0_encoder
+        return self.zero_cs0 or self.cs0_encoder or self.cell != "mtrnn"  # a gated cell has no slow context
 
     @property
     def n(self) -> int:  # neurons with state (IO + Cf + Cs)
@@ -121,28 +123,11 @@ class MTRNN(nn.Module):
     def body_parameters(self) -> list[nn.Parameter]:
         return [self.W, self.b] + [p for p in (self.E, self.U) if p is not None]
 
-    def forward(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float | torch.Tensor,
-                steps: int | None = None) -> torch.Tensor:
-        """teacher (B, T, io), cs0 (B, slow), pb (B, pb), feedback a scalar or (io,) ->
-        predictions y_io (B, steps, io).
-
-        Prediction t is of teacher[:, t + 1]; steps defaults to T - 1. With feedback = 1 on
-        every unit only teacher[:, 0] is read (closed loop).
-        """
+    def begin(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor) -> tuple[tuple, tuple]:
+        """(the state at t = 0: u(0), y(0); what every step reads: the per-sequence constant drive
+        (B, n) and the masked W) for `unroll`."""
         s = self.sizes
-        B, T, io = teacher.shape
-        steps = T - 1 if steps is None else steps
-        if io != s.io or cs0.shape != (B, s.slow) or pb.shape != (B, s.pb):
-            raise ValueError(f"MTRNN with io {s.io}, slow {s.slow}, pb {s.pb} got teacher {list(teacher.shape)}, "
-                             f"cs0 {list(cs0.shape)}, pb {list(pb.shape)}")
-        a = torch.as_tensor(feedback, dtype=teacher.dtype, device=teacher.device)  # () or (io,)
-        closed = bool((a == 1.0).all())
-        if a.ndim > 1 or (a.ndim == 1 and a.shape[0] != io):
-            raise ValueError(f"feedback has shape {list(a.shape)}: one rate, or one per IO unit ({io})")
-        if not closed and steps > T - 1:
-            raise ValueError(f"{steps} steps with feedback {feedback} read teacher frames up to {steps - 1}; "
-                             f"the teacher has {T}: only closed loop (feedback 1) runs past the teacher")
-        W = self.W * self.mask  # (n, n)
+        B = len(teacher)
         drive = pb @ self.V.T + self.b  # (B, n) constant within a sequence: V pb + b
         if s.start_input:
             drive = drive + teacher[:, 0] @ self.U.T  # ... + U x(0)
@@ -151,24 +136,58 @@ class MTRNN(nn.Module):
         else:
             u0_slow = torch.zeros_like(cs0) if s.zero_cs0 else cs0  # u_s(0) = Cs(0), or 0 (mtrnn.zero_cs0)
         u = torch.cat([teacher.new_zeros(B, s.io + s.fast), u0_slow], dim=1)  # (B, n) u(0)
-        y = torch.sigmoid(u)
-        y_io = teacher[:, 0]  # y_io(-1): the first input is the first teacher frame
-        keep, inv_tau = 1.0 - self.inv_tau, self.inv_tau
-        outputs = []
-        for t in range(steps):
-            # x_io(t) = (1 - a) teacher(t) + a y_io(t-1); closed loop (a = 1) needs no teacher
-            x_io = y_io if closed else (1.0 - a) * teacher[:, t] + a * y_io
-            x = torch.cat([x_io, y[:, s.io:]], dim=1)  # (B, n): IO input, context outputs
-            u = keep * u + inv_tau * (x @ W.T + drive)  # u(t) = (1 - 1/tau) u(t-1) + (1/tau)(W x + V pb + b)
-            y = torch.sigmoid(u)  # y(t) = sigma(u(t))
-            y_io = y[:, : s.io]
-            F = s.features
-            if s.residual:  # y_f(t) = x_f(t) + sigma(u_f(t)) - 1/2 on the feature units
-                y_io = torch.cat([x_io[:, :F] + y_io[:, :F] - 0.5, y_io[:, F:]], dim=1)
-            elif s.displacement:  # y_f(t) = x_f(0) + sigma(u_f(t)) - 1/2
-                y_io = torch.cat([teacher[:, 0, :F] + y_io[:, :F] - 0.5, y_io[:, F:]], dim=1)
-            outputs.append(y_io)
-        return torch.stack(outputs, dim=1)  # (B, steps, io)
+        return (u, torch.sigmoid(u)), (drive, self.W * self.mask)
+
+    def step(self, x_io: torch.Tensor, state: tuple, const: tuple) -> tuple[tuple, torch.Tensor]:
+        """One update from the IO input x_io (B, io): (new state, the IO units' outputs sigma(u_io))."""
+        (u, y), (drive, W) = state, const
+        x = torch.cat([x_io, y[:, self.sizes.io:]], dim=1)  # (B, n): IO input, context outputs
+        u = (1.0 - self.inv_tau) * u + self.inv_tau * (x @ W.T + drive)  # u(t) = (1 - 1/tau) u(t-1) + (1/tau)(W x + V pb + b)
+        y = torch.sigmoid(u)  # y(t) = sigma(u(t))
+        return (u, y), y[:, : self.sizes.io]
+
+    def forward(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float | torch.Tensor,
+                steps: int | None = None) -> torch.Tensor:
+        return unroll(self, teacher, cs0, pb, feedback, steps)
+
+
+def unroll(model: nn.Module, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor,
+           feedback: float | torch.Tensor, steps: int | None = None) -> torch.Tensor:
+    """teacher (B, T, io), cs0 (B, slow), pb (B, pb), feedback a scalar or (io,) ->
+    predictions y_io (B, steps, io) of a body model with `begin` and `step` (the MTRNN, or a
+    gated cell, tba/model/gated.py): the IO feedback and the feature units' output forms are
+    the same whatever the cell.
+
+    Prediction t is of teacher[:, t + 1]; steps defaults to T - 1. With feedback = 1 on
+    every unit only teacher[:, 0] is read (closed loop).
+    """
+    s = model.sizes
+    B, T, io = teacher.shape
+    steps = T - 1 if steps is None else steps
+    if io != s.io or cs0.shape != (B, s.slow) or pb.shape != (B, s.pb):
+        raise ValueError(f"{type(model).__name__} with io {s.io}, slow {s.slow}, pb {s.pb} got teacher "
+                         f"{list(teacher.shape)}, cs0 {list(cs0.shape)}, pb {list(pb.shape)}")
+    a = torch.as_tensor(feedback, dtype=teacher.dtype, device=teacher.device)  # () or (io,)
+    closed = bool((a == 1.0).all())
+    if a.ndim > 1 or (a.ndim == 1 and a.shape[0] != io):
+        raise ValueError(f"feedback has shape {list(a.shape)}: one rate, or one per IO unit ({io})")
+    if not closed and steps > T - 1:
+        raise ValueError(f"{steps} steps with feedback {feedback} read teacher frames up to {steps - 1}; "
+                         f"the teacher has {T}: only closed loop (feedback 1) runs past the teacher")
+    state, const = model.begin(teacher, cs0, pb)
+    y_io = teacher[:, 0]  # y_io(-1): the first input is the first teacher frame
+    F = s.features
+    outputs = []
+    for t in range(steps):
+        # x_io(t) = (1 - a) teacher(t) + a y_io(t-1); closed loop (a = 1) needs no teacher
+        x_io = y_io if closed else (1.0 - a) * teacher[:, t] + a * y_io
+        state, y_io = model.step(x_io, state, const)
+        if s.residual:  # y_f(t) = x_f(t) + sigma(u_f(t)) - 1/2 on the feature units
+            y_io = torch.cat([x_io[:, :F] + y_io[:, :F] - 0.5, y_io[:, F:]], dim=1)
+        elif s.displacement:  # y_f(t) = x_f(0) + sigma(u_f(t)) - 1/2
+            y_io = torch.cat([teacher[:, 0, :F] + y_io[:, :F] - 0.5, y_io[:, F:]], dim=1)
+        outputs.append(y_io)
+    return torch.stack(outputs, dim=1)  # (B, steps, io)
 
 
 def prediction_loss(pred: torch.Tensor, teacher: torch.Tensor, start: int = 0,

@@ -14,7 +14,7 @@ import torch
 
 from tba.config import ConfigError, ToolsBody, ToolsCs0, ToolsPb
 from tba.model import fit as fitting
-from tba.model import decomposition, fidelity, pb_space, recognition, teacher
+from tba.model import cells, decomposition, fidelity, pb_space, recognition, teacher
 from tba.model.mtrnn import MTRNN
 from tba.sim.dataset import partition
 
@@ -91,7 +91,7 @@ def fit(cfg, model: MTRNN, ex, data: dict, bare_data: dict) -> Fitted:
                           f"mtrnn.pb_tools={list(m.pb_tools)} to train PB on")
     x = torch.cat([teacher.make(ex, data[t].arrays, seq[tool == t]) for t in dict.fromkeys(tool)])  # (N, T, io)
     plan = cs0_plan(cfg, model, ex, bare_data, tool, seq, role, x)
-    before = {k: getattr(model, k).detach().clone() for k in ("W", "b")}
+    before = {k: getattr(model, k).detach().clone() for k in cells.body_weights(model)}
     with torch.no_grad():  # small random PB weights: zero V would give PB no gradient
         model.V.normal_(0.0, 0.1, generator=torch.Generator().manual_seed(m.seed))
     tr = role == "train"

@@ -16,7 +16,7 @@ from tba.artifacts import ArtifactError
 from tba.config import ToolsBody, ToolsPb
 from tba.features import readout
 from tba.model import pb as pb_analysis
-from tba.model import pb_phases, pb_space
+from tba.model import cells, pb_phases, pb_space
 from tba.model import show as model_show
 from tba.model.mtrnn import MTRNN
 from tba.sim import dataset
@@ -34,7 +34,7 @@ def fit_and_show(cfg, body, data: dict, output: Callable[[str, str], Path], run_
     place with mtrnn.tools_body=tuned) to `data` (tool -> BabbleResult); figures, tables and
     the recording written through output(folder, name)."""
     model, ex = body.model, body.features.extractor
-    frozen = copy.deepcopy(model)  # the body before phase 2 (which tunes W and b with mtrnn.tools_body=tuned)
+    frozen = copy.deepcopy(model)  # the body before phase 2 (which tunes its weights with mtrnn.tools_body=tuned)
     f = pb_phases.fit(cfg, model, ex, data, body.features.data)
     pbv = f.pb.numpy()
     per_tool = cfg.mtrnn.pb_per == ToolsPb.tool
@@ -51,7 +51,7 @@ def fit_and_show(cfg, body, data: dict, output: Callable[[str, str], Path], run_
     artifacts.write_text(output("tables", "pb_variance.md"), pb_space.variance_table(pbv, f.tool, f.role, per_tool))
     model_show.predictions(output("recordings", "tools.rrd"), model, ex, f.x, f.cs0, cfg.mtrnn.record_sequences,
                           run_id, f.pb, "tools")
-    tuned = ({k: getattr(model, k).detach().numpy() for k in ("W", "b")}
+    tuned = ({k: getattr(model, k).detach().numpy() for k in cells.body_weights(model)}
              if cfg.mtrnn.tools_body == ToolsBody.tuned else {})
     return metrics, {"V": model.V.detach().numpy(), **tuned, "pb": pbv, "cs0": f.cs0.numpy(), "tool": f.tool,
                      "seq": f.seq, "role": f.role, "curve_step": np.array([r["step"] for r in f.curve]),

@@ -13,9 +13,9 @@ from __future__ import annotations
 from tba import tracking
 from tba.config import BodyMotions, Motions, keyed, select
 from tba.features import readout
-from tba.model import body_training, checkpoint
+from tba.model import body_training, cells, checkpoint
 from tba.model import show as model_show
-from tba.model.mtrnn import MTRNN, Sizes
+from tba.model.mtrnn import Sizes
 from tba.stages import data as datasets
 from tba.stages import graph, runner
 
@@ -78,7 +78,7 @@ def compute(cfg, st: runner.Stage, ins) -> None:
 
 
 def load(cfg, st: runner.Stage, ins) -> body_training.BodyResult:
-    model = MTRNN(Sizes.from_config(cfg))
+    model = cells.build(Sizes.from_config(cfg))
     arrays, meta = checkpoint.load(st.main, model)
     return body_training.BodyResult(model, arrays["cs0"], arrays["train"], arrays["heldout"], st.main, st.key,
                                     st.hit, st.run_id, st.metrics, ins["features"], _bare(cfg, ins), meta["curve"])
@@ -97,8 +97,9 @@ def log(cfg, st: runner.Stage, r: body_training.BodyResult) -> None:
 
 
 def summary(cfg, r: body_training.BodyResult, st: runner.Stage) -> tuple[str, dict]:
-    mt, rrd = st.metrics, st.outputs / "recordings" / "body.rrd"
-    return (f"body: MTRNN {r.model.sizes.n} nodes + {r.model.sizes.pb} PB on {len(r.train)} bare-hand sequences\n"
+    mt, rrd, s = st.metrics, st.outputs / "recordings" / "body.rrd", r.model.sizes
+    cell = f"MTRNN {s.n} nodes" if s.cell == "mtrnn" else f"{s.cell.upper()} {s.fast} units"
+    return (f"body: {cell} + {s.pb} PB on {len(r.train)} bare-hand sequences\n"
             f"  held out, closed loop after a {cfg.mtrnn.prefix_steps}-step prefix: mse {mt['body.heldout_mse']:.5f}\n"
             f"    (hold the prefix's last frame {mt['body.baseline.hold_prefix_mse']:.5f}, "
             f"mean sequence {mt['body.baseline.mean_sequence_mse']:.5f})\n"

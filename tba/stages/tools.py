@@ -21,7 +21,7 @@ import torch
 from tba import artifacts, tracking
 from tba.artifacts import load_arrays
 from tba.config import ToolsPb, keyed
-from tba.model import pb_phases, pb_space, tools_fit
+from tba.model import cells, pb_phases, pb_space, tools_fit
 from tba.model.mtrnn import MTRNN
 from tba.stages import data as datasets
 from tba.stages import runner
@@ -83,8 +83,8 @@ def load(cfg, st: runner.Stage, ins) -> ToolsResult:
     body = ins["body"]
     arrays, meta = load_arrays(st.main, what="tools result")
     tools_fit.check_stored(st.main, meta, cfg, body.model)
-    with torch.no_grad():  # W and b too where the tools phase tuned them
-        for k in ("V", "W", "b"):
+    with torch.no_grad():  # the body's weights too where the tools phase tuned them
+        for k in ("V", *cells.body_weights(body.model)):
             if k in arrays:
                 getattr(body.model, k).copy_(torch.from_numpy(arrays[k]))
     return ToolsResult(arrays["pb"], arrays["cs0"], arrays["tool"], arrays["seq"], arrays["role"], arrays["V"],
