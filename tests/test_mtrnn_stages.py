@@ -12,7 +12,7 @@ import torch
 from tba import artifacts, cache, pipeline
 from tba.artifacts import ArtifactError
 from tba.features import train as features_train
-from tba.model import decomposition, pb_phases, teacher
+from tba.model import cells, decomposition, pb_phases, teacher
 from tba.model import pb as pb_analysis
 from tba.recording import entity_rows
 from tba.sim import dataset, physics
@@ -144,7 +144,8 @@ def split_cache(tmp_path_factory) -> str:
 
 @pytest.mark.parametrize("select,body_motions,body_select,recipe", [
     ("all", "shared", "all", "default"), ("contact", "shared", "all", "default"), ("contact", "own", "contact", "default"),
-    ("all", "own", "all", "with_tools")])  # with_tools: the body's weights learn from the trained tools too
+    ("all", "own", "all", "with_tools"),  # with_tools: the body's weights learn from the trained tools too
+    ("all", "own", "all", "lstm")])  # a gated body: the same split whatever the cell
 def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, split_cache, select, body_motions,
                                                                         body_select, recipe):
     cfg = make_cfg("stage=tools", f"mtrnn={recipe}", f"paths.cache={split_cache}", f"babble.select={select}",
@@ -174,7 +175,8 @@ def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg
         assert trained and held and not trained & held, (t, stages)
     # the unseen tool is only ever recognised: no weight, the body's included, learns from it
     assert not (tools.role[tools.tool == "L"] == "train").any()
-    tuned = not torch.equal(tools.model.W, pipeline.load("body", cfg).model.W)  # against the body as the body stage left it
+    left = dict(pipeline.load("body", cfg).model.named_parameters())  # the body as the body stage left it
+    tuned = any(not torch.equal(getattr(tools.model, k), left[k]) for k in cells.body_weights(tools.model))
     assert tuned == (recipe == "with_tools")
     # the body learns within its own selection (mtrnn.body_select), whatever PB is fitted on
     kept = set(dataset.selected(body.data.arrays, body_stage.selection(cfg)))

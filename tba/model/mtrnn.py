@@ -1,8 +1,11 @@
 """Multiple-timescale RNN with parametric bias (docs/method.md, "Body model"), nanoGPT-style.
 
 Neuron groups, in this order along the state vector:
-  IO (image features + joints, tau 2) | fast context Cf (tau 5) | slow context Cs (tau 70)
-and PB nodes: per-sequence constants that feed the network through their own weights.
+  IO (image features + joints, tau_io) | fast context Cf (tau_fast) | slow context Cs (tau_slow)
+(their sizes and time constants: MTRNNConfig in tba/config.py) and PB nodes: per-sequence
+constants that feed the network through their own weights. The loop over time, with the IO
+feedback and the feature units' output forms below, is `unroll`, which a gated cell
+(tba/model/gated.py) shares.
 
 Forward step for neuron i (leaky integrator, logistic output):
     u_i(t) = (1 - 1/tau_i) u_i(t-1) + (1/tau_i) (sum_j w_ij x_j(t) + sum_k v_ik pb_k + b_i)
