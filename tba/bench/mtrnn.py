@@ -1,20 +1,24 @@
-"""MTRNN training throughput against torch's nn.RNN of the same total width.
+"""Body training throughput: the MTRNN against torch's nn.RNN of the same total width, and
+the gated bodies (mtrnn.cell=lstm, gru) against the MTRNN.
 
     python -m tba.bench.mtrnn [--batch 150] [--steps 30]
 
 Prints sequence-steps per second of one training step (forward and backward, full BPTT)
-of tba's MTRNN (IO 28, Cf 60, Cs 10, PB 5) and of torch.nn.RNN with 98 tanh hidden units
-on 28 inputs and a linear readout to 28 (the closest optimised peer), measured side by side
-on the same batch, and their ratio.
+of tba's MTRNN (IO 28, Cf 60, Cs 10, PB 5), of torch.nn.RNN with 98 tanh hidden units
+on 28 inputs and a linear readout to 28 (the closest optimised peer), and of the gated
+bodies of 60 units with the same IO and PB, measured side by side on the same batch, and
+their ratios (a gated body's is its cost per epoch against the MTRNN's).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 import torch
 
+from tba.model import cells
 from tba.model.mtrnn import MTRNN, Sizes, prediction_loss
 
 
@@ -57,12 +61,24 @@ def main() -> None:
         h, _ = rnn(teacher[:, :T])
         ((torch.sigmoid(readout(h)) - teacher[:, 1:]) ** 2).mean().backward()
 
+    def gated(cell: str):
+        body = cells.build(dataclasses.replace(sizes, cell=cell), gen)
+
+        def step():
+            body.zero_grad(set_to_none=True)
+            prediction_loss(body(teacher, cs0, pbv, 0.5), teacher).backward()
+        return step
+
     a = throughput(ours, B, T, args.repeats)
     b = throughput(peer, B, T, args.repeats)
+    rates = {cell: throughput(gated(cell), B, T, args.repeats) for cell in ("gru", "lstm")}
     print(f"batch {B} x {T} steps, forward + backward, {torch.get_num_threads()} threads:")
     print(f"  tba MTRNN (98 nodes + 5 PB)     {a:10.0f} sequence-steps/s")
     print(f"  torch nn.RNN (98 hidden)        {b:10.0f} sequence-steps/s")
     print(f"  nn.RNN / MTRNN                  {b / a:10.2f} x (goal: within 2x)")
+    for cell, r in rates.items():
+        print(f"  tba {cell.upper()} body (60 + 5 PB)     {r:10.0f} sequence-steps/s: an epoch costs "
+              f"{a / r:.2f} x the MTRNN's (goal: at most 1.5x)")
 
 
 if __name__ == "__main__":

@@ -50,27 +50,25 @@ class GatedPB(nn.Module):
     def body_parameters(self) -> list[nn.Parameter]:
         return [self.W_x, self.W_h, self.b, self.W_o, self.b_o] + ([self.U] if self.U is not None else [])
 
-    def begin(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor) -> tuple[tuple, torch.Tensor]:
-        """(h(-1) = c(-1) = 0; the per-sequence drive d (B, G H)); Cs(0) is ignored (there is none)."""
-        drive = pb @ self.V.T + self.b  # d = V pb + b
-        if self.U is not None:
-            drive = drive + teacher[:, 0] @ self.U.T  # ... + U x(0)
+    def begin(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor) -> tuple[tuple, tuple]:
+        """(h(-1) = c(-1) = 0; the per-sequence inputs [pb, x(0)] and the weights that read them
+        beside x_io, [W_x V U]); Cs(0) is ignored (there is none)."""
+        const = [pb] + ([teacher[:, 0]] if self.U is not None else [])  # d = V pb + U x(0) + b: read as inputs
+        w_ih = torch.cat([self.W_x, self.V] + ([self.U] if self.U is not None else []), dim=1)  # (G H, io + pb [+ io])
         h = teacher.new_zeros(len(teacher), self.sizes.fast)  # (B, H)
-        return (h, torch.zeros_like(h)), drive
+        return (h, torch.zeros_like(h)), (torch.cat(const, dim=1), w_ih)
 
-    def step(self, x_io: torch.Tensor, state: tuple, drive: torch.Tensor) -> tuple[tuple, torch.Tensor]:
-        (h, c), H = state, self.sizes.fast
+    def step(self, x_io: torch.Tensor, state: tuple, const: tuple) -> tuple[tuple, torch.Tensor]:
+        # torch's own cell ops (torch.lstm_cell, gru_cell: the equations above, one call a step
+        # instead of a dozen from Python) on the input [x_io(t), pb, x(0)], so that
+        # W_x x_io + V pb + U x(0) + b is their input product and bias
+        (h, c), (ctx, w_ih) = state, const
+        x = torch.cat([x_io, ctx], dim=1)  # (B, io + pb [+ io])
         if self.sizes.cell == "lstm":
-            i, f, g, o = (x_io @ self.W_x.T + h @ self.W_h.T + drive).split(H, dim=1)  # 4 x (B, H)
-            c = torch.sigmoid(f) * c + torch.sigmoid(i) * torch.tanh(g)  # c(t) = sigma(f) c(t-1) + sigma(i) tanh(g)
-            h = torch.sigmoid(o) * torch.tanh(c)  # h(t) = sigma(o) tanh(c(t))
+            h, c = torch.lstm_cell(x, (h, c), w_ih, self.W_h, self.b, None)
         else:
-            xr, xz, xn = (x_io @ self.W_x.T + drive).split(H, dim=1)  # 3 x (B, H)
-            hr, hz, hn = (h @ self.W_h.T).split(H, dim=1)
-            r, z = torch.sigmoid(xr + hr), torch.sigmoid(xz + hz)
-            n = torch.tanh(xn + r * hn)  # n = tanh(W_x,n x + d_n + r W_h,n h(t-1))
-            h = (1 - z) * n + z * h  # h(t) = (1 - z) n + z h(t-1)
-        return (h, c), torch.sigmoid(h @ self.W_o.T + self.b_o)  # y_io(t) = sigma(W_o h(t) + b_o)
+            h = torch.gru_cell(x, h, w_ih, self.W_h, self.b, None)
+        return (h, c), torch.sigmoid(torch.addmm(self.b_o, h, self.W_o.T))  # y_io(t) = sigma(W_o h(t) + b_o)
 
     def forward(self, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, feedback: float | torch.Tensor,
                 steps: int | None = None) -> torch.Tensor:
