@@ -347,6 +347,10 @@ class SpatialConfig:
     epochs: int = setting(12, AT_LEAST_1)
     lr: float = setting(2e-3, POSITIVE)  # Adam's learning rate (assumed)
     batch: int = setting(128, AT_LEAST_1)  # images per mini-batch (assumed)
+    # the object's pixels count 1 + w times in the loss, as features.adam.object_weight does the
+    # DNN's (beyond the paper): unweighted, whether a keypoint settles on the 3-pixel object
+    # depends on the training seed (docs/method.md, "Features")
+    object_weight: float = setting(100.0, NON_NEGATIVE)
 
 
 @dataclass

@@ -311,6 +311,38 @@ def test_the_spatial_autoencoders_keypoints_follow_a_planted_object(make_cfg):
     assert np.allclose(back, fx.reconstruct(ex, images[500:510]), atol=1e-5)
 
 
+def _arm_and_object(n: int, seed: int):
+    """Gray frames with a 6x6 block of the arm's gray (0.85) and a 3x3 white object, each
+    placed at random: (images (n, 24, 32), object px (n, 2), arm px (n, 2))."""
+    rng = np.random.default_rng(seed)
+    obj, arm = rng.uniform([3, 3], [29, 21], size=(n, 2)), rng.uniform([4, 4], [28, 20], size=(n, 2))
+    images = np.full((n, 24, 32), 100, np.uint8)
+    for im, (u, v), (a, b) in zip(images, np.round(obj).astype(int), np.round(arm).astype(int)):
+        im[b - 3:b + 3, a - 3:a + 3] = 217
+        im[v - 1:v + 2, u - 1:u + 2] = 255
+    return images, np.round(obj), np.round(arm)
+
+
+@pytest.mark.parametrize("weight, follows", [(0.0, "arm"), (100.0, "object")])
+def test_the_spatial_object_weight_puts_the_one_keypoint_on_the_small_white_object(make_cfg, weight, follows):
+    """One keypoint and two moving things: unweighted, the loss pays most for the arm's 36
+    pixels; with the object's 9 pixels weighted (features.spatial.object_weight) it follows the object."""
+    from tba.features import train
+
+    cfg = make_cfg("features=spatial", "features.spatial.epochs=25", "features.spatial.keypoints=1",
+                   "features.n_features=2", "features.spatial.batch=32", f"features.spatial.object_weight={weight}")
+    images, obj, arm = _arm_and_object(600, seed=0)
+    x = fx.as_pixels(images, (24, 32))
+    params, arch, _ = train.train_spatial(cfg.features, x[:500], x[500:], (24, 32))
+    f = fx.extract(fx.fit("spatial", params, [], 0.0, (24, 32), x[:500], arch=arch), images)
+    lin = lambda g: np.c_[g, np.ones(len(g))]  # noqa: E731
+    miss = {name: np.median(np.linalg.norm(lin(f[500:]) @ np.linalg.lstsq(lin(f[:500]), px[:500], rcond=None)[0]
+                                           - px[500:], axis=1))
+            for name, px in (("object", obj), ("arm", arm))}
+    other = "arm" if follows == "object" else "object"
+    assert miss[follows] < 1.0 and miss[other] > 4.0, miss
+
+
 def test_the_spatial_features_stage_trains_saves_and_reloads_its_extractor(make_cfg, tmp_path):
     cfg = make_cfg("stage=features", "features=spatial", "features.eval_tools=[L]")
     result = pipeline.run("features", cfg, quiet=True)
@@ -322,8 +354,9 @@ def test_the_spatial_features_stage_trains_saves_and_reloads_its_extractor(make_
     assert np.array_equal(fx.extract(fx.load(tmp_path / "ex.npz"), images), f)
     dnn_key = pipeline.key("features", make_cfg("stage=features", "features.eval_tools=[L]"))
     assert result.cache_key != dnn_key
+    # the loss it minimises falls (the held-out pixel error need not: it weighs the object alike)
     curve = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri).get_metric_history(result.run_id,
-                                                                                   "features.curve.heldout_mse")
+                                                                                   "features.curve.train_loss")
     assert len(curve) == cfg.features.spatial.epochs and curve[-1].value < curve[0].value
     with pytest.raises(ConfigError, match=r"features.n_features=25 must equal 2 \* features.spatial.keypoints = 24"):
         validate(make_cfg("features=spatial", "features.n_features=25"))

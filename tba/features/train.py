@@ -144,7 +144,7 @@ def train_spatial(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, image_shap
         total = 0.0
         for b in torch.randperm(n, generator=gen).split(s.batch):
             xb = train_x[b.to(dev)]
-            value = autoencoder.loss_from_logits(net(xb), xb)
+            value = autoencoder.loss_from_logits(net(xb), xb, s.object_weight)
             opt.zero_grad(set_to_none=True)
             value.backward()
             opt.step()
