@@ -46,7 +46,7 @@ def test_a_failing_job_stops_the_running_one_and_the_queue_and_names_the_command
     failing = [sys.executable, "-c", "raise SystemExit(3)"]
     t0 = time.monotonic()
     with pytest.raises(SystemExit, match="exit 3"):
-        reproduce.run_all([slow, failing, slow, slow], workers=2, threads=1)
+        reproduce.run_all([slow, failing, slow, slow], workers=2, n_cores=2)
     # the first may be stopped before it writes; the queued two never start
     assert time.monotonic() - t0 < 30 and (started.read_text() if started.exists() else "") in ("", "x")
 
@@ -57,7 +57,7 @@ def test_a_free_worker_takes_the_next_job_while_the_other_still_runs(tmp_path):
     def job(name: str, seconds: float) -> list[str]:
         return [sys.executable, "-c", f"import time; time.sleep({seconds}); open({str(log)!r}, 'a').write({name!r})"]
 
-    reproduce.run_all([job("long ", 3), job("a ", 0.2), job("b ", 0.2), job("c ", 0.2)], workers=2, threads=1)
+    reproduce.run_all([job("long ", 3), job("a ", 0.2), job("b ", 0.2), job("c ", 0.2)], workers=2, n_cores=2)
     assert log.read_text() == "a b c long "  # the short ones ran one after another beside the long one
 
 
@@ -65,3 +65,44 @@ def test_the_commands_narrow_the_sweep_file_and_pass_the_seed_and_overrides_last
     cmd = reproduce.command(reproduce.QUEUE[0], 4, ["scale=tiny"])
     assert cmd[cmd.index("--config-name") + 1] == "dnn_vs_som"
     assert cmd[-2:] == ["seed=4", "scale=tiny"] and "experiment=fig17" in cmd and "-m" in cmd
+
+
+def test_every_seeds_jobs_share_one_queue_each_after_its_own_seeds_first_job():
+    jobs = reproduce.schedule([0, 1, 2], ["scale=tiny"])
+    n_first = len(reproduce.FIRST) * 3
+    assert len(jobs) == (len(reproduce.FIRST) + len(reproduce.QUEUE)) * 3
+    assert all(not j.after for j in jobs[:n_first]) and all(j.after for j in jobs[n_first:])
+    for j in jobs[n_first:]:
+        assert {jobs[a].seed for a in j.after} == {j.seed} and f"seed={j.seed}" in j.cmd
+    # the queue runs job-major: the longest experiment of every seed before the next experiment
+    assert [j.seed for j in jobs[n_first:n_first + 3]] == [0, 1, 2]
+    assert len({tuple(j.cmd) for j in jobs}) == len(jobs)
+
+
+def _writer(log, name: str, seconds: float) -> list[str]:
+    """A job that sleeps, then appends its name and the threads it was given to `log`."""
+    return [sys.executable, "-c", f"import os, time; time.sleep({seconds}); "
+            f"open({str(log)!r}, 'a').write({name!r} + os.environ['OMP_NUM_THREADS'] + ' ')"]
+
+
+def test_a_job_waits_for_the_jobs_it_reads_while_another_seeds_job_runs(tmp_path):
+    log = tmp_path / "log"
+    done = []
+    jobs = [reproduce.Job(_writer(log, "first0:", 1.5), seed=0), reproduce.Job(_writer(log, "first1:", 0.2), seed=1)]
+    jobs += [reproduce.Job(_writer(log, "later0:", 0.2), seed=0, after=[0]),
+             reproduce.Job(_writer(log, "later1:", 0.2), seed=1, after=[1])]
+    reproduce.run_all(jobs, workers=2, n_cores=4, on_seed_done=lambda s, mine: done.append((s, len(mine))))
+    # seed 1's later job ran while seed 0's first still did; seed 0's waited for its own first
+    assert log.read_text().split() == ["first1:2", "later1:2", "first0:2", "later0:4"]
+    assert jobs[2].start >= jobs[0].end and jobs[3].start < jobs[0].end
+    assert done == [(1, 2), (0, 2)]
+    seconds, seed = reproduce.critical_path(jobs)
+    assert seed == 0 and seconds == pytest.approx((jobs[0].end - jobs[0].start) + (jobs[2].end - jobs[2].start))
+
+
+@pytest.mark.parametrize("workers, threads", [(1, 4), (2, 2), (3, 1)])
+def test_workers_times_threads_fit_the_cores(tmp_path, workers, threads):
+    log = tmp_path / "log"
+    # the third starts as the first ends, beside the second
+    reproduce.run_all([_writer(log, "j:", t) for t in (0.3, 1.5, 0.3)], workers=workers, n_cores=4)
+    assert log.read_text().split() == [f"j:{threads}"] * 3
