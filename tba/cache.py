@@ -41,16 +41,11 @@ def _file(module: str, package: Path) -> Optional[Path]:
 
 
 @functools.lru_cache(maxsize=None)
-def imports(module: str, package: Path = PACKAGE) -> tuple[str, ...]:
-    """The modules of `module`'s own package (its first name: tba, or a user's) that its
-    source imports anywhere, inside functions too, read off the syntax tree (nothing runs)."""
-    f = _file(module, package)
-    if f is None:
-        raise ModuleNotFoundError(f"no module {module!r} to hash")
-    here = module if f.name == "__init__.py" else module.rpartition(".")[0]
-    top = module.partition(".")[0]
+def _imported_names(source: bytes, here: str) -> frozenset[str]:
+    """Every module name `source` (a module of package `here`) imports, relative ones resolved;
+    by source, so a copied tree (tests' planted edits) parses only what it changed."""
     named: set[str] = set()
-    for node in ast.walk(ast.parse(f.read_bytes(), str(f))):
+    for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.Import):
             named.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -60,6 +55,19 @@ def imports(module: str, package: Path = PACKAGE) -> tuple[str, ...]:
                 base = ".".join(parts + [base] if base else parts)
             named.add(base)
             named.update(f"{base}.{a.name}" for a in node.names)  # `from pkg import module`
+    return frozenset(named)
+
+
+@functools.lru_cache(maxsize=None)
+def imports(module: str, package: Path = PACKAGE) -> tuple[str, ...]:
+    """The modules of `module`'s own package (its first name: tba, or a user's) that its
+    source imports anywhere, inside functions too, read off the syntax tree (nothing runs)."""
+    f = _file(module, package)
+    if f is None:
+        raise ModuleNotFoundError(f"no module {module!r} to hash")
+    here = module if f.name == "__init__.py" else module.rpartition(".")[0]
+    top = module.partition(".")[0]
+    named = _imported_names(f.read_bytes(), here)
     found = set()
     for name in named:
         if name.partition(".")[0] != top:
@@ -88,10 +96,14 @@ def closure(roots: tuple[str, ...], package: Path = PACKAGE) -> tuple[str, ...]:
     return tuple(sorted(seen))
 
 
-@functools.lru_cache(maxsize=None)
 def _hash_of(module: str, package: Path) -> str:
     """The hash of a module's code: its syntax tree without docstrings (comments are not in it)."""
-    tree = ast.parse(_file(module, package).read_bytes())
+    return _tree_hash(_file(module, package).read_bytes())
+
+
+@functools.lru_cache(maxsize=None)
+def _tree_hash(source: bytes) -> str:
+    tree = ast.parse(source)
     for node in ast.walk(tree):
         body = getattr(node, "body", None)
         if (isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and body

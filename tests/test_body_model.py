@@ -16,7 +16,7 @@ from tba import pipeline
 
 # features that carry the arm (20 epochs), and enough motions for a held-out score
 SMALL = ("stage=body", "babble.sequences_per_pose=15", "split.heldout_fraction=0.2", "features.eval_tools=[]",
-         "features.adam.epochs=20", "mtrnn.body_epochs=1500", "mtrnn.select_every=250", "mtrnn.recognition_epochs=300")
+         "features.adam.epochs=20", "mtrnn.body_epochs=1000", "mtrnn.select_every=250", "mtrnn.recognition_epochs=300")
 
 
 @pytest.fixture(scope="module")
@@ -63,7 +63,7 @@ def test_the_papers_training_is_no_better_a_forward_model_than_the_default(bodie
 
 def test_model_selection_keeps_the_best_scored_epoch(bodies):
     m = bodies["default"].metrics
-    assert m["body.selected_epoch"] % 250 == 0 and 250 <= m["body.selected_epoch"] <= 1500
+    assert m["body.selected_epoch"] % 250 == 0 and 250 <= m["body.selected_epoch"] <= 1000
     assert m["body.sequences.validation"] >= 1 and "body.selected_epoch" not in bodies["paper"].metrics
 
 

@@ -35,7 +35,7 @@ class Sim:
     fixed_value: np.ndarray
     object_qpos: int  # address of the object's free joint (x y z qw qx qy qz)
     object_geom: int
-    part_bit: np.ndarray  # (ngeom,) int: 1 for the hand, 2 << i for tool segment i, 0 otherwise
+    part_bit: list[int]  # per geom: 1 for the hand, 2 << i for tool segment i, 0 otherwise
 
 
 def make_sim(xml: str, scene) -> Sim:
@@ -62,7 +62,7 @@ def make_sim(xml: str, scene) -> Sim:
         fixed_value=np.array([j.fixed for j in joints if not j.moving], float),
         object_qpos=addr("object"),
         object_geom=int(model.geom("object").id),
-        part_bit=np.array([part_bit(n) for n in names], np.int64),
+        part_bit=[part_bit(n) for n in names],
     )
 
 
@@ -96,7 +96,11 @@ def touching_parts(sim: Sim) -> int:
     n = sim.data.ncon
     if n == 0:
         return 0
-    return int(np.bitwise_or.reduce(sim.part_bit[sim.data.contact.geom[:n]].ravel()))
+    # called every control update: plain ints over the few pairs cost a tenth of a numpy reduce
+    bits, parts = sim.part_bit, 0
+    for a, b in sim.data.contact.geom[:n].tolist():
+        parts |= bits[a] | bits[b]
+    return parts
 
 
 def project(sim: Sim, points: np.ndarray) -> np.ndarray:
