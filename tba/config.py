@@ -675,6 +675,12 @@ class Config:
     # stage=generate: plan for this image file instead of the goal sets
     goal_image: Optional[str] = setting(None, why="enters generate's goal-image key as the image's digest")
     seed: int = setting(0, NON_NEGATIVE, key="babble")  # drives babbling, the split, the features and the MTRNN
+    # torch's threads for a stage's model work, whatever OMP_NUM_THREADS says. Not speed alone:
+    # the count changes how torch splits its sums, so results differ in their last bits, and a
+    # push in contact grows those into pixels (the tiny pipeline's goals land up to 10 px apart
+    # at 1 and 2 threads). So it enters every key that torch computes, and a reproduction gives
+    # the same numbers on any number of workers.
+    threads: int = setting(1, AT_LEAST_1, key="extractor body tools rungs ladder generate evaluate")
     tool: ToolConfig = setting(factory=ToolConfig, key="babble")
     scene: SceneConfig = setting(factory=SceneConfig, key="babble")
     babble: BabbleConfig = field(default_factory=BabbleConfig)

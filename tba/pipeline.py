@@ -129,6 +129,7 @@ def run(stage: str, cfg, quiet: bool = False, parent: Optional[str] = None):
         st.result_key = key(stage, cfg)
         ins = Inputs(cfg, declared(stage, cfg), st)
         if not st.hit:
+            set_threads(cfg, torch=stage != "babble")  # babbling runs no torch (and need not import it)
             m.compute(cfg, st, ins)
         result = m.load(cfg, st, ins)  # first: a hit's entry is checked before anything is logged from it
         st.publish()
@@ -137,6 +138,22 @@ def run(stage: str, cfg, quiet: bool = False, parent: Optional[str] = None):
     if not quiet:
         print(runner.summary(st, *m.summary(cfg, result, st)))
     return result
+
+
+def set_threads(cfg, torch: bool = True) -> None:
+    """The threads of torch and of the BLAS libraries (numpy's and scipy's OpenBLAS) to
+    cfg.threads: both split their sums by the thread count (tba/config.py, `threads`)."""
+    import os
+
+    from threadpoolctl import threadpool_limits
+
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):  # libraries loaded later
+        os.environ[var] = str(cfg.threads)
+    threadpool_limits(cfg.threads)  # the ones loaded already
+    if torch:
+        import torch as torch_
+
+        torch_.set_num_threads(cfg.threads)
 
 
 def load(stage: str, cfg):

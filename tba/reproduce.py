@@ -8,7 +8,7 @@ One seed is one pass through the jobs of SWEEPS (the experiments of conf/experim
 whole pipeline, babbling included, is replicated per seed, and within a seed every stage is
 computed once and reused from the cache. Every seed's jobs share one queue of `--workers`
 workers: a seed's FIRST job before its QUEUE's, each job taken by the first worker to be free,
-with cores // (the jobs that can run now) threads. Progress is a line per job (the sweeps' own
+each with the config's `threads` (one), so the numbers are the same on any number of workers. Progress is a line per job (the sweeps' own
 `[sweep]` lines) and per seed; the critical path (the longest seed's first job and its longest
 job after it) is printed at the end; the per-stage wall and CPU times land in MLflow, where
 the report reads them.
@@ -32,9 +32,10 @@ SWEEPS = ("dnn_vs_som", "paper_dnn")
 TBA = [sys.executable, "-m", "tba.cli"]  # this interpreter's tba, whatever PATH holds
 # A job is (sweep, overrides narrowing it); tests/test_reproduce.py checks that FIRST and QUEUE
 # run every job of SWEEPS once. FIRST is the DNN extractor, which every later job of its seed
-# reads; its large matrix products use the threads it gets (all the cores when it runs alone).
-# The rest is MTRNN work bound by per-step overhead, where a second thread gains 7-20 %
-# (measured, B = 150-600): two jobs of one thread each nearly double it. A job is one
+# reads. Every job computes on one thread (the config's `threads`): the DNN's matrix products
+# gained from a second one when it ran alone, but a thread count the schedule hands out would
+# change the numbers; the MTRNN work is bound by per-step overhead, where a second thread
+# gained 7-20 % (measured, B = 150-600), so two jobs of one thread each nearly double it. A job is one
 # experiment, taken by whichever worker is free, longest first, so that no fixed lane of several
 # experiments idles beside another's remainder. A job that needs a stage another worker is
 # computing waits on its cache lock: the PB experiments come after the DNN body they read,
@@ -82,14 +83,12 @@ def cores() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
-def run_all(jobs: list[Job] | list[list[str]], workers: int, n_cores: int | None = None,
-            on_seed_done=None) -> list[Job]:
+def run_all(jobs: list[Job] | list[list[str]], workers: int, on_seed_done=None) -> list[Job]:
     """The jobs, `workers` at a time, each started as a worker frees and its `after` have ended,
-    with n_cores // (the jobs that can run now) threads (OMP_NUM_THREADS); the first failure
-    stops the rest. `on_seed_done(seed, jobs)` is called as a seed's last job ends. A SIGTERM
+    each with the config's `threads` (1: a thread count given by the schedule would change the
+    numbers, tba/config.py); the first failure stops the rest. `on_seed_done(seed, jobs)` is called as a seed's last job ends. A SIGTERM
     to the reproduction goes to every running sweep, which closes its runs KILLED."""
     jobs = [j if isinstance(j, Job) else Job(j) for j in jobs]
-    n_cores = n_cores or cores()
     todo, running = list(range(len(jobs))), {}
 
     def ready() -> list[int]:
@@ -100,11 +99,9 @@ def run_all(jobs: list[Job] | list[list[str]], workers: int, n_cores: int | None
         while todo or running:
             while len(running) < workers and (can := ready()):
                 i = can[0]
-                threads = max(1, n_cores // min(workers, len(running) + len(can)))
-                env = dict(os.environ, OMP_NUM_THREADS=str(threads))
                 todo.remove(i)
                 jobs[i].start = time.monotonic()
-                running[i] = subprocess.Popen(jobs[i].cmd, stdin=subprocess.DEVNULL, env=env)
+                running[i] = subprocess.Popen(jobs[i].cmd, stdin=subprocess.DEVNULL)
             for i, child in list(running.items()):
                 code = child.poll()
                 if code is None:

@@ -74,6 +74,26 @@ def test_reproduce_prints_a_line_as_each_job_starts_and_ends_and_one_per_seed(st
     assert all(re.search(rf"\[reproduce\] seed {s} done in \d+m\d\ds", stdout) for s in SEEDS)
 
 
+@pytest.mark.parametrize("workers", [1, 3])
+def test_one_or_three_workers_give_the_report_numbers_two_workers_give(store, tmp_path, workers):
+    # every job computes on the config's one thread, so the schedule cannot move a number (with
+    # the threads it once handed out, the tiny pipeline's goals landed up to 10 px apart)
+    env = {"MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'mlflow.db'}", "TBA_CACHE_DIR": str(tmp_path / "cache")}
+    out = run(tmp_path, env, "-m", "tba.reproduce", "--seeds", str(SEEDS[0]), "--no-report", "--workers", str(workers),
+              *TINY, f"hydra.sweep.dir={tmp_path / 'multirun'}")
+    assert out.returncode == 0 and f"on {workers} worker" in out.stdout, out.stdout[-3000:] + out.stderr[-3000:]
+    numbers = {}
+    for name, (cwd, e) in {"mine": (tmp_path, env), "two": (store[0], store[1])}.items():
+        got = tba(cwd, e, "stage=report", f"report.name={name}", f"report.root={tmp_path / 'reports'}",
+                  f"report.seeds=[{SEEDS[0]}]")
+        assert got.returncode == 0, got.stderr[-3000:]
+        nums = pd.read_csv(tmp_path / "reports" / name / "numbers.csv")
+        cols = ["figure", "quantity", "features", "seed", "value"]
+        numbers[name] = nums[cols].sort_values(cols[:4]).reset_index(drop=True)
+    assert len(numbers["mine"]) > 100
+    pd.testing.assert_frame_equal(numbers["mine"], numbers["two"], check_exact=True)
+
+
 def report(store, *overrides: str, name: str = "t") -> tuple[subprocess.CompletedProcess, Path]:
     tmp, env, _ = store
     out = tba(tmp, env, "stage=report", f"report.name={name}", f"report.root={tmp / 'reports'}", *overrides)

@@ -46,7 +46,7 @@ def test_a_failing_job_stops_the_running_one_and_the_queue_and_names_the_command
     failing = [sys.executable, "-c", "raise SystemExit(3)"]
     t0 = time.monotonic()
     with pytest.raises(SystemExit, match="exit 3"):
-        reproduce.run_all([slow, failing, slow, slow], workers=2, n_cores=2)
+        reproduce.run_all([slow, failing, slow, slow], workers=2)
     # the first may be stopped before it writes; the queued two never start
     assert time.monotonic() - t0 < 30 and (started.read_text() if started.exists() else "") in ("", "x")
 
@@ -57,7 +57,7 @@ def test_a_free_worker_takes_the_next_job_while_the_other_still_runs(tmp_path):
     def job(name: str, seconds: float) -> list[str]:
         return [sys.executable, "-c", f"import time; time.sleep({seconds}); open({str(log)!r}, 'a').write({name!r})"]
 
-    reproduce.run_all([job("long ", 3), job("a ", 0.2), job("b ", 0.2), job("c ", 0.2)], workers=2, n_cores=2)
+    reproduce.run_all([job("long ", 3), job("a ", 0.2), job("b ", 0.2), job("c ", 0.2)], workers=2)
     assert log.read_text() == "a b c long "  # the short ones ran one after another beside the long one
 
 
@@ -80,9 +80,8 @@ def test_every_seeds_jobs_share_one_queue_each_after_its_own_seeds_first_job():
 
 
 def _writer(log, name: str, seconds: float) -> list[str]:
-    """A job that sleeps, then appends its name and the threads it was given to `log`."""
-    return [sys.executable, "-c", f"import os, time; time.sleep({seconds}); "
-            f"open({str(log)!r}, 'a').write({name!r} + os.environ['OMP_NUM_THREADS'] + ' ')"]
+    """A job that sleeps, then appends its name to `log`."""
+    return [sys.executable, "-c", f"import time; time.sleep({seconds}); open({str(log)!r}, 'a').write({name!r} + ' ')"]
 
 
 def test_a_job_waits_for_the_jobs_it_reads_while_another_seeds_job_runs(tmp_path):
@@ -91,18 +90,27 @@ def test_a_job_waits_for_the_jobs_it_reads_while_another_seeds_job_runs(tmp_path
     jobs = [reproduce.Job(_writer(log, "first0:", 1.5), seed=0), reproduce.Job(_writer(log, "first1:", 0.2), seed=1)]
     jobs += [reproduce.Job(_writer(log, "later0:", 0.2), seed=0, after=[0]),
              reproduce.Job(_writer(log, "later1:", 0.2), seed=1, after=[1])]
-    reproduce.run_all(jobs, workers=2, n_cores=4, on_seed_done=lambda s, mine: done.append((s, len(mine))))
+    reproduce.run_all(jobs, workers=2, on_seed_done=lambda s, mine: done.append((s, len(mine))))
     # seed 1's later job ran while seed 0's first still did; seed 0's waited for its own first
-    assert log.read_text().split() == ["first1:2", "later1:2", "first0:2", "later0:4"]
+    assert log.read_text().split() == ["first1:", "later1:", "first0:", "later0:"]
     assert jobs[2].start >= jobs[0].end and jobs[3].start < jobs[0].end
     assert done == [(1, 2), (0, 2)]
     seconds, seed = reproduce.critical_path(jobs)
     assert seed == 0 and seconds == pytest.approx((jobs[0].end - jobs[0].start) + (jobs[2].end - jobs[2].start))
 
 
-@pytest.mark.parametrize("workers, threads", [(1, 4), (2, 2), (3, 1)])
-def test_workers_times_threads_fit_the_cores(tmp_path, workers, threads):
-    log = tmp_path / "log"
-    # the third starts as the first ends, beside the second
-    reproduce.run_all([_writer(log, "j:", t) for t in (0.3, 1.5, 0.3)], workers=workers, n_cores=4)
-    assert log.read_text().split() == [f"j:{threads}"] * 3
+def test_a_stage_computes_on_the_configs_threads_whatever_the_process_started_with(make_cfg):
+    # the thread count changes torch's and OpenBLAS's sums, so a stage sets both to cfg.threads
+    # (the tiny pipeline's stored results hold at OMP_NUM_THREADS=2 only so, measured)
+    import os
+
+    import torch
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    from tba import pipeline
+
+    torch.set_num_threads(2)
+    with threadpool_limits(2):
+        pipeline.set_threads(make_cfg("threads=1"))
+        assert torch.get_num_threads() == 1 and {p["num_threads"] for p in threadpool_info()} == {1}
+        assert os.environ["OPENBLAS_NUM_THREADS"] == "1"  # for a BLAS library loaded later
