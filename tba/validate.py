@@ -162,18 +162,32 @@ def check_eval(cfg) -> None:
         raise ConfigError("eval.tools is empty: name the tools to evaluate")
     if not e.radii:
         raise ConfigError("eval.radii is empty: give the success radii in pixels")
-    from tba.evaluation import methods
+    if plans(cfg.stage):  # resolving the methods imports them all (torch): seconds a babble run need not pay
+        from tba.evaluation import methods
 
-    names = [m.name for m in methods.selected(cfg)]  # every name known, plan among them, none twice
-    for m in e.compare_also:
-        if m == "plan" or m not in names:
-            raise ConfigError(f"eval.compare_also names {m!r}: give methods of eval.methods={names} other than plan "
-                              f"(plan is compared with every method anyway)")
+        names = [m.name for m in methods.selected(cfg)]  # every name known, plan among them, none twice
+        for m in e.compare_also:
+            if m == "plan" or m not in names:
+                raise ConfigError(f"eval.compare_also names {m!r}: give methods of eval.methods={names} other than "
+                                  f"plan (plan is compared with every method anyway)")
     if not cfg.plan.optimise or set(cfg.plan.optimise) - {"cs0", "pb"}:
         raise ConfigError(f"plan.optimise={list(cfg.plan.optimise)} must name cs0 and/or pb")
     if cfg.plan.loss_steps > cfg.babble.samples - 1:
         raise ConfigError(f"plan.loss_steps={cfg.plan.loss_steps} exceeds the babble.samples - 1 = "
                           f"{cfg.babble.samples - 1} predicted frames")
+
+
+def plans(stage: str) -> bool:
+    """Whether `stage` runs the planning methods: generate, or a stage built on its results."""
+    from tba.stages import graph
+
+    todo = [stage]
+    while todo:
+        s = todo.pop()
+        if s == "generate":
+            return True
+        todo += graph.UPSTREAM.get(s, ())
+    return False
 
 
 def check_stage(cfg) -> None:

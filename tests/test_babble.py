@@ -181,3 +181,23 @@ def test_replaying_a_motion_from_its_samples_reaches_the_same_outcome(make_cfg):
     assert moved > 0  # the check covered pushes, not only an object left alone
     with pytest.raises(ValueError, match="joint samples of shape"):
         physics.sample_setpoints(samples[:-1], cfg.babble, cfg.scene)
+
+
+def test_an_episode_stopped_at_a_sample_is_the_whole_episodes_prefix_bit_for_bit(make_cfg):
+    # re-planning looks at what a motion did up to sample s; stopping there must show exactly
+    # what running the whole motion shows up to there, pushes included
+    cfg = make_cfg("tool=T", "babble.sequences_per_pose=2")
+    data = babble.simulate(cfg)
+    sim = physics.make_sim(compile_scene(cfg.scene, cfg.tool), cfg.scene)
+    s = cfg.babble.samples // 2
+    i = int(np.argmax(np.linalg.norm(data["object_px"][:, s] - data["object_px"][:, 0], axis=-1)))  # the most pushed
+    samples = data["joints"][i].astype(np.float64)
+    setpoints = physics.sample_setpoints(samples, cfg.babble, cfg.scene)
+    whole = physics.run_setpoints(sim, samples[0], setpoints, cfg.babble, cfg.scene, data["object_pos"][i, 0, :2])
+    part = physics.run_setpoints(sim, samples[0], setpoints, cfg.babble, cfg.scene, data["object_pos"][i, 0, :2],
+                                 until=s)
+    assert np.linalg.norm(part["object_px"][-1] - part["object_px"][0]) > 0.5  # the prefix moved the object
+    for k in ("images", "joints", "object_px", "contact_parts"):
+        assert len(part[k]) == s + 1 and np.array_equal(part[k], whole[k][: s + 1]), k
+    with pytest.raises(ValueError, match="stops at a sample"):
+        physics.run_setpoints(sim, samples[0], setpoints, cfg.babble, cfg.scene, until=cfg.babble.samples)

@@ -21,9 +21,10 @@ from tests.conftest import compose_config
 # body and tools moved when mtrnn.input_noise, mtrnn.zero_cs0, mtrnn.object_weight and mtrnn.cs0_encoder entered
 # the body's key (issue #36), and again when mtrnn.displacement and mtrnn.start_input did, and every key
 # from the extractor on when features.adam.object_weight entered the DNN's (issue #46); body and tools
-# again when mtrnn.cell did (issue #46).
-BEFORE = {"babble": "76c9444f621fb31ac961", "extractor": "f42a0876dbcbaca2b7fa", "features": "e9d0beba52dd266e100b",
-          "body": "c4b424c04a33acdeac75", "tools": "64c3c7064fa1e521443e"}
+# again when mtrnn.cell did (issue #46); every key from the extractor on when `threads` entered them
+# (issue #47: the thread count moves the numbers).
+BEFORE = {"babble": "76c9444f621fb31ac961", "extractor": "90f2c6392844137b4e89", "features": "d8dd6df52e2576a61b6d",
+          "body": "3336661a0d36d4b19b2a", "tools": "7318931f2be868fe6727"}
 
 
 def test_upstream_keys_hash_the_same_settings_and_upstream_as_before(monkeypatch):

@@ -8,7 +8,8 @@ Prints, from one run on this machine:
    trajectories (Physics.step(nstep) per set-point, Physics.render at 32x24 with the MJCF default
    lighting: shadows on, multisampling), and their ratio;
 2. single-process episodes/s of executing a motion when the camera renders every sample, the
-   last one only (an evaluated motion) or none (the oracle's candidates);
+   last one only (an evaluated motion) or none (the oracle's candidates), and of its physics
+   alone stepped in C by mujoco.rollout (what a loop outside Python could gain at most);
 3. wall time of paper-scale babbling (75 sequences per initial pose) for the trained tools
    (bare, I, T) and for all seven, using every core, and whether the parallel result is
    bit-identical to a single-process run.
@@ -96,7 +97,32 @@ def episodes_per_s(cfg, points: np.ndarray, starts: np.ndarray) -> dict[str, flo
             start = time.perf_counter()
             physics.run_setpoints(sim, pts[0], sp, cfg.babble, cfg.scene, xy, render)
             seconds[render] += time.perf_counter() - start
+    seconds["rollout"] = rollout_seconds(sim, setpoints, points, starts, cfg)
     return {k: len(points) / v for k, v in seconds.items()}
+
+
+def rollout_seconds(sim, setpoints: list, points: np.ndarray, starts: np.ndarray, cfg) -> float:
+    """The same episodes' physics alone, stepped in C by mujoco.rollout (settling included, no
+    contact check, sampling or frame): the most that moving the loop out of Python could gain."""
+    import mujoco
+    from mujoco import rollout
+
+    m, d = sim.model, sim.data
+    steps, _ = physics.timing(cfg.babble, cfg.scene)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state = np.empty(mujoco.mj_stateSize(m, spec))
+    total = 0.0
+    for sp, pts, xy in zip(setpoints, points, starts):
+        start = time.perf_counter()
+        mujoco.mj_resetData(m, d)
+        d.qpos[sim.moving_qpos], d.qpos[sim.fixed_qpos] = pts[0], sim.fixed_value
+        d.qpos[sim.object_qpos:sim.object_qpos + 2] = xy
+        d.ctrl[:] = pts[0]
+        mujoco.mj_step(m, d, nstep=int(round(physics.SETTLE_S / m.opt.timestep)))
+        mujoco.mj_getState(m, d, state, spec)
+        rollout.rollout(m, d, state[None], np.repeat(sp, steps, axis=0)[None])  # ctrl per physics step
+        total += time.perf_counter() - start
+    return total
 
 
 def babble_tools(tools: list[str], workers: int) -> tuple[float, dict]:
@@ -135,6 +161,8 @@ def main() -> None:
     print(f"executing a motion, single process: {eps['all']:.1f} episodes/s rendering every sample, "
           f"{eps['last']:.1f} the last ({eps['last'] / eps['all']:.2f} x), {eps['none']:.1f} none "
           f"({eps['none'] / eps['all']:.2f} x)")
+    print(f"  its physics alone in C (mujoco.rollout, no contact check or sampling): {eps['rollout']:.1f} "
+          f"episodes/s, {eps['rollout'] / eps['none']:.2f} x rendering none")
 
     workers = worker_count(cfg.babble)
     for tools, target in ((TRAINED, 20.0), (ALL, 45.0)):

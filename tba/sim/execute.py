@@ -10,6 +10,7 @@ image. Jobs run in babbling's spawned worker processes, one simulator per scene 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
@@ -25,6 +26,7 @@ class Job:
     object_xy: np.ndarray  # (2,) object start on the desk (m)
     keep: bool = False  # return every sample's arrays (images, joints, object), not only the outcome
     final_image: bool = True  # render the last frame (an outcome alone needs none: the oracle's candidates)
+    until: Optional[int] = None  # stop at this sample: the outcome and arrays are of the prefix up to it
 
 
 _WORKER_SIMS: dict[str, physics.Sim] = {}
@@ -41,7 +43,7 @@ def _run(xml: str, scene, babble, jobs: list[Job]) -> list[dict]:
         samples[0] = j.initial  # the arm starts at rest there: no jump to a first set-point
         render = "all" if j.keep else "last" if j.final_image else "none"
         r = physics.run_setpoints(sim, np.asarray(j.initial, float), physics.sample_setpoints(samples, babble, scene),
-                                  babble, scene, j.object_xy, render)
+                                  babble, scene, j.object_xy, render, j.until)
         summary = {"final_px": r["object_px"][-1], "start_px": r["object_px"][0], "final_pos": r["object_pos"][-1],
                    "joints": r["joints"]}
         if render != "none":

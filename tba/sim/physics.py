@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
@@ -168,7 +169,7 @@ def run_sequence(sim: Sim, points: np.ndarray, babble, scene, object_xy=None) ->
 
 
 def run_setpoints(sim: Sim, initial: np.ndarray, setpoints: np.ndarray, babble, scene,
-                  object_xy=None, render: str = "all") -> dict[str, np.ndarray]:
+                  object_xy=None, render: str = "all", until: Optional[int] = None) -> dict[str, np.ndarray]:
     """The one stepping loop: from `initial` at rest, follow `setpoints` (controls * (T - 1), J),
     one per control update, and sample every babble.sample_period_s.
 
@@ -177,6 +178,8 @@ def run_setpoints(sim: Sim, initial: np.ndarray, setpoints: np.ndarray, babble, 
     settled; `contact_parts` is the bit mask of what touched the object since the previous sample.
     The camera renders every sample (render="all": `images`), the last one only ("last":
     `final_image`, about a quarter of an episode's time saved) or none; the physics is the same.
+    With `until`, the episode stops at that sample (arrays of until + 1 samples): what a longer
+    run shows up to there, at a fraction of its time (re-planning looks at a prefix).
     """
     m, d = sim.model, sim.data
     steps, controls = timing(babble, scene)
@@ -193,7 +196,10 @@ def run_setpoints(sim: Sim, initial: np.ndarray, setpoints: np.ndarray, babble, 
     mujoco.mj_step(m, d, nstep=int(round(SETTLE_S / m.opt.timestep)))
     mujoco.mj_forward(m, d)
 
+    if until is not None and not 0 <= until < T:
+        raise ValueError(f"until={until}: an episode of {T} samples stops at a sample 0 .. {T - 1}")
     J = len(sim.moving_qpos)
+    T = T if until is None else until + 1
     out = {
         "joints": np.empty((T, J), np.float32),
         "targets": np.empty((T, J), np.float32),

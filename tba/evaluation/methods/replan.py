@@ -22,7 +22,8 @@ from tba.sim import execute
 def observe(ctx: Context, g: Goals, samples: np.ndarray, s: int) -> np.ndarray:
     """(B, s + 1, io) what executing `samples` shows up to sample s: each frame's features and
     the measured joints, normalised as the model's teacher."""
-    jobs = [execute.Job(g.start_joints[i], samples[i], g.object_xy[i], keep=True) for i in range(len(samples))]
+    # run to sample s only: the set-points up to there are those of the whole motion's
+    jobs = [execute.Job(g.start_joints[i], samples[i], g.object_xy[i], keep=True, until=s) for i in range(len(samples))]
     outs = execute.execute(g.gc, jobs, ctx.pool(len(jobs)), label=f"replan {g.tool}: execute to sample {s}")
     seen = {"images": np.stack([o["images"][: s + 1] for o in outs]),
             "joints": np.stack([o["joints"][: s + 1] for o in outs]), "joint_range": kn_.joint_range(ctx.cfg)}
