@@ -96,6 +96,7 @@ def closure(roots: tuple[str, ...], package: Path = PACKAGE) -> tuple[str, ...]:
     return tuple(sorted(seen))
 
 
+@functools.lru_cache(maxsize=None)
 def _hash_of(module: str, package: Path) -> str:
     """The hash of a module's code: its syntax tree without docstrings (comments are not in it)."""
     return _tree_hash(_file(module, package).read_bytes())
