@@ -323,6 +323,7 @@ def _arm_and_object(n: int, seed: int):
     return images, np.round(obj), np.round(arm)
 
 
+@pytest.mark.slow  # 11-26 s: kept out of the default suite's 5 minutes
 @pytest.mark.parametrize("weight, follows", [(0.0, "arm"), (100.0, "object")])
 def test_the_spatial_object_weight_puts_the_one_keypoint_on_the_small_white_object(make_cfg, weight, follows):
     """One keypoint and two moving things: unweighted, the loss pays most for the arm's 36

@@ -109,6 +109,7 @@ def test_a_sweep_logs_runs_and_artifacts_to_an_mlflow_server_on_loopback(tmp_pat
         proc.wait(timeout=30)
 
 
+@pytest.mark.slow  # 11-26 s: kept out of the default suite's 5 minutes
 def test_two_processes_computing_the_same_cache_entry_both_succeed_with_one_entry(tmp_path):
     uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
     env = {**os.environ, "MLFLOW_TRACKING_URI": uri}
@@ -126,6 +127,7 @@ def test_two_processes_computing_the_same_cache_entry_both_succeed_with_one_entr
     assert sorted(r.data.tags["tba.cache_hit"] for r in runs) == ["false", "true"]  # one computed, one reused
 
 
+@pytest.mark.slow  # 11-26 s: kept out of the default suite's 5 minutes
 def test_a_sigterm_stops_a_local_sweep_and_closes_its_runs_killed(tmp_path):
     uri = f"sqlite:///{tmp_path / 'mlflow.db'}"
     client = mlflow.MlflowClient(uri)

@@ -119,6 +119,7 @@ def test_an_unreachable_tracking_server_fails_within_seconds_naming_it(tmp_path)
     assert not (tmp_path / "cache").exists()
 
 
+@pytest.mark.slow  # 11-26 s: kept out of the default suite's 5 minutes
 def test_several_processes_on_one_fresh_sqlite_store_all_keep_their_runs(tmp_path):
     uri = f"sqlite:///{tmp_path / 'fresh.db'}"
     procs = [_tba(tmp_path, uri, "stage=babble", f"tool={t}") for t in ("bare", "I", "T")]
