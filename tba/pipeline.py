@@ -58,6 +58,7 @@ def _upstream_keys(stage: str, cfg) -> dict[str, str]:
     return {label: key(s, c) for label, (s, c) in declared(stage, cfg).items()}
 
 
+@graph.shared
 def key(stage: str, cfg) -> str:
     """The cache key of the stage's result: the one results built on it depend on."""
     m = module(stage)
@@ -73,6 +74,7 @@ def key(stage: str, cfg) -> str:
     return graph.memo(stage, cfg, compute)
 
 
+@graph.shared
 def entry_key(stage: str, cfg) -> str:
     """The key of the stage's cache entry (its result's key but where the stage says otherwise)."""
     m = module(stage)

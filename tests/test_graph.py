@@ -57,6 +57,16 @@ def test_within_an_invocation_a_key_is_computed_once_and_outside_every_time():
     assert graph.invocation(lambda: pipeline.key("tools", other))() != a
 
 
+def test_one_key_asked_outside_a_run_derives_each_upstream_config_and_key_once_as_a_run_does():
+    cfg = compose_config("scale=tiny", "stage=evaluate")
+    graph.computed.clear()
+    outside = pipeline.key("evaluate", cfg)
+    once = dict(graph.computed)
+    graph.computed.clear()
+    assert graph.invocation(lambda: pipeline.key("evaluate", cfg))() == outside
+    assert once == dict(graph.computed) and once["babble"] > 1  # the same work: each tool's babbling once
+
+
 @pytest.mark.parametrize("stage", sorted(graph.UPSTREAM))
 def test_every_stage_declares_what_the_runner_needs_and_reads_only_the_upstream_the_graph_gives_it(stage):
     from tba.config import STAGES

@@ -48,20 +48,32 @@ def memo(name: str, cfg, compute: Callable[[], object], *args) -> object:
     return table[k][1]
 
 
+def shared(fn: Callable) -> Callable:
+    """Decorate a function of configs: the outermost call opens the memo, nested calls share it
+    (a key asked for outside a run derives each upstream config and key once, not once a path)."""
+
+    @functools.wraps(fn)
+    def wrapped(*args, **kwargs):
+        if _MEMO.get() is not None:
+            return fn(*args, **kwargs)
+        token = _MEMO.set({})
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            _MEMO.reset(token)
+
+    return wrapped
+
+
 def invocation(run: Callable) -> Callable:
     """Decorate a stage's run: the outermost call opens the memo, nested calls share it."""
+    run = shared(run)
 
     @functools.wraps(run)
     def wrapped(*args, **kwargs):
         depth = _DEPTH.set(_DEPTH.get() + 1)
         try:
-            if _MEMO.get() is not None:
-                return run(*args, **kwargs)
-            token = _MEMO.set({})
-            try:
-                return run(*args, **kwargs)
-            finally:
-                _MEMO.reset(token)
+            return run(*args, **kwargs)
         finally:
             _DEPTH.reset(depth)
 
