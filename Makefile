@@ -28,8 +28,11 @@ test-slurm: $(STAMP)
 	  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurm-wlm munge; }
 	$(BIN)/python -m pytest -m slurm
 
+# the simulation's frames/s; then one quick-scale seed reproduced before issue 47's cuts and now,
+# and on 1 against 2 workers (three cold reproductions: about an hour on 2 cores)
 bench: $(STAMP)
 	$(BIN)/python -m tba.bench.babble
+	$(BIN)/python -m tba.bench.reproduce --before ebb48d2
 
 # DNN vs SOM and HF vs Adam at paper scale (about 15 minutes)
 compare-features: $(STAMP)

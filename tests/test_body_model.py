@@ -49,8 +49,8 @@ def test_the_body_predicts_held_out_motions_from_their_joints(bodies):
 
 def test_the_papers_training_is_no_better_a_forward_model_than_the_default(bodies):
     # At paper scale the paper's training misses held-out motions by 0.94x the mean sequence's
-    # error and the default by 0.48x (docs/method.md); at this size the two come out close
-    # (0.0128 vs 0.0126 here), so only their order is checked: the default's training choices
+    # error and the default by 0.48x (docs/method.md); at this size the two come out close, so
+    # only their order is checked: the default's training choices
     # (closed-loop features, joint weight, selection) must not make the forward model worse.
     m, default = bodies("paper").metrics, bodies("default").metrics
     assert m["body.fidelity.feature_mse"] >= default["body.fidelity.feature_mse"], (

@@ -44,7 +44,7 @@ def store(tmp_path_factory):
     """Every experiment of the paper for two seeds at tiny scale, as `make reproduce` runs them."""
     tmp = tmp_path_factory.mktemp("reproduce")
     env = {"MLFLOW_TRACKING_URI": f"sqlite:///{tmp / 'mlflow.db'}", "TBA_CACHE_DIR": str(tmp / "cache")}
-    out = run(tmp, env, "-m", "tba.reproduce", "--seeds", ",".join(map(str, SEEDS)), "--no-report", *TINY,
+    out = run(tmp, env, "-m", "tba.reproduce", "--seeds", ",".join(map(str, SEEDS)), "--no-report", "--workers", "2", *TINY,
               f"hydra.sweep.dir={tmp / 'multirun'}")
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     return tmp, env, out.stdout

@@ -4,6 +4,9 @@ files once, so running side by side neither drops nor repeats an experiment."""
 from __future__ import annotations
 
 import itertools
+import os
+import signal
+import subprocess
 import sys
 import time
 from collections import Counter
@@ -99,18 +102,71 @@ def test_a_job_waits_for_the_jobs_it_reads_while_another_seeds_job_runs(tmp_path
     assert seed == 0 and seconds == pytest.approx((jobs[0].end - jobs[0].start) + (jobs[2].end - jobs[2].start))
 
 
-def test_a_stage_computes_on_the_configs_threads_whatever_the_process_started_with(make_cfg):
-    # the thread count changes torch's and OpenBLAS's sums, so a stage sets both to cfg.threads
-    # (the tiny pipeline's stored results hold at OMP_NUM_THREADS=2 only so, measured)
-    import os
-
+def test_a_stage_computes_on_the_configs_threads_whatever_the_process_started_with(make_cfg, monkeypatch):
+    # the thread count changes torch's and OpenBLAS's sums, so the runner sets both to
+    # cfg.threads before a stage computes (the tiny pipeline's stored results hold at
+    # OMP_NUM_THREADS=2 only so, measured); checked inside a real stage's compute
     import torch
     from threadpoolctl import threadpool_info, threadpool_limits
 
     from tba import pipeline
+    from tba.stages import features
 
+    class Seen(Exception):
+        pass
+
+    def compute(cfg, st, ins):
+        raise Seen(torch.get_num_threads(), {p["num_threads"] for p in threadpool_info()},
+                   os.environ["OPENBLAS_NUM_THREADS"])
+
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        monkeypatch.setenv(var, "2")  # as the process started; restored after the test
+    monkeypatch.setattr(features, "compute", compute)
+    before = torch.get_num_threads()
     torch.set_num_threads(2)
-    with threadpool_limits(2):
-        pipeline.set_threads(make_cfg("threads=1"))
-        assert torch.get_num_threads() == 1 and {p["num_threads"] for p in threadpool_info()} == {1}
-        assert os.environ["OPENBLAS_NUM_THREADS"] == "1"  # for a BLAS library loaded later
+    try:
+        with threadpool_limits(2), pytest.raises(Seen) as seen:
+            pipeline.run("features", make_cfg("threads=1", "features=som"), quiet=True)
+    finally:
+        torch.set_num_threads(before)
+    # torch's, the loaded BLAS libraries' and, for a library loaded later, the variable's
+    assert seen.value.args == (1, {1}, "1")
+
+
+def test_a_sigterm_stops_every_running_job_starts_no_other_and_ends_in_one_line_with_143(tmp_path):
+    pids, later = tmp_path / "pids", tmp_path / "later"
+    sleeper = f"import os, time; open({str(pids)!r}, 'a').write(f'{{os.getpid()}} '); time.sleep(60)"
+    writer = f"open({str(later)!r}, 'w')"
+    script = (f"import sys\nfrom tba import reproduce\n"
+              f"jobs = [reproduce.Job([sys.executable, '-c', {sleeper!r}], seed=s) for s in (0, 1)]\n"
+              f"jobs.append(reproduce.Job([sys.executable, '-c', {writer!r}], seed=0, after=[0]))\n"
+              f"reproduce.run_all(jobs, workers=3)\n")
+    proc = subprocess.Popen([sys.executable, "-c", script], stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and len(pids.read_text().split() if pids.exists() else []) < 2:
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGTERM)
+    out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 143, err
+    assert err.strip().splitlines() == [err.strip()] and "stopped by SIGTERM: 2 running job(s)" in err
+    assert "1 not started" in err and not later.exists()  # the job after the first never started
+    for pid in map(int, pids.read_text().split()):
+        with pytest.raises(ProcessLookupError):  # no job left running
+            os.kill(pid, 0)
+
+
+def test_through_slurm_every_job_names_the_slurm_launcher_and_the_report_drops_its_keys():
+    launch = reproduce.launched("slurm", "tba-reproduce-1")
+    jobs = reproduce.schedule([0], ["scale=tiny", "hydra.launcher.partition=cpu"], launch)
+    assert all(j.cmd[-4:] == ["hydra/launcher=slurm", "hydra.launcher.name=tba-reproduce-1", "scale=tiny",
+                              "hydra.launcher.partition=cpu"] for j in jobs)  # named, so a stop can scancel them
+    assert reproduce.single_run(["scale=tiny", "hydra.launcher.partition=cpu", "+hydra.launcher.use_srun=false",
+                                 "hydra/launcher=slurm"]) == ["scale=tiny"]
+    assert reproduce.launched("local", "x") == () and all("hydra/launcher=slurm" not in j.cmd
+                                                         for j in reproduce.schedule([0], ["scale=tiny"]))
+
+
+def test_every_job_of_a_seed_writes_its_own_output_folder():
+    subdirs = [next(a for a in j.cmd if a.startswith("hydra.sweep.subdir=")) for j in reproduce.schedule([0, 1], [])]
+    assert len(set(subdirs)) == len(subdirs) and all(s.endswith("-${hydra.job.num}") for s in subdirs)

@@ -5,6 +5,7 @@ cache. Needs root and `apt-get install -y slurm-wlm munge` (`make test-slurm` in
 from __future__ import annotations
 
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -12,6 +13,7 @@ import time
 from pathlib import Path
 
 import mlflow
+import pandas as pd
 import pytest
 
 from tba import server, slurm_local
@@ -121,3 +123,68 @@ def test_a_job_cancelled_mid_run_is_closed_and_resubmitting_finishes_it_reusing_
     assert all(hits[t] == "true" for t in finished_first) and "false" in hits.values()  # the rest reused
     assert len(list((tmp_path / "cache" / "babble").iterdir())) == 2
     assert os.path.exists(cluster / "jobcomp.log")
+
+
+def test_the_tiny_reproduction_through_slurm_builds_the_report_a_local_run_of_the_seed_builds(cluster, mlflow_uri,
+                                                                                             tmp_path):
+    # every job computes on the config's one thread, so where it runs cannot move a number
+    common = [sys.executable, "-m", "tba.reproduce", "--seeds", "1"]
+    tiny = ["scale=tiny", "babble.workers=1", f"report.root={tmp_path / 'reports'}"]
+    before = set(slurm_local.job_states(cluster))
+    slurm = subprocess.run(
+        [*common, "--name", "slurm", "--launcher", "slurm", *tiny, f"hydra.launcher.partition={slurm_local.PARTITION}",
+         "hydra.launcher.timeout_min=20", "hydra.launcher.cpus_per_task=1", "hydra.launcher.mem_gb=2",
+         f"hydra.sweep.dir={tmp_path / 'multirun'}"],
+        cwd=tmp_path, env=env_of(cluster, mlflow_uri, tmp_path), capture_output=True, text=True,
+        stdin=subprocess.DEVNULL, timeout=1500)
+    assert slurm.returncode == 0, slurm.stdout[-3000:] + slurm.stderr[-3000:]
+    assert "through SLURM" in slurm.stdout
+    jobs = finished_jobs(cluster, before, 9)  # one SLURM job per experiment and extractor
+    assert len(jobs) == 9 and set(jobs.values()) == {"COMPLETED"}, jobs
+    local_env = {**os.environ, "MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'local.db'}",
+                 "TBA_CACHE_DIR": str(tmp_path / "local_cache")}
+    local = subprocess.run([*common, "--name", "local", "--workers", "2", *tiny,
+                            f"hydra.sweep.dir={tmp_path / 'local_multirun'}"],
+                           cwd=tmp_path, env=local_env, capture_output=True, text=True, stdin=subprocess.DEVNULL,
+                           timeout=1500)
+    assert local.returncode == 0, local.stdout[-3000:] + local.stderr[-3000:]
+    cols = ["figure", "quantity", "features", "seed", "value"]
+    numbers = {name: pd.read_csv(tmp_path / "reports" / name / "numbers.csv")[cols].sort_values(cols[:4])
+               .reset_index(drop=True) for name in ("slurm", "local")}
+    assert len(numbers["slurm"]) > 100
+    pd.testing.assert_frame_equal(numbers["slurm"], numbers["local"], check_exact=True)
+
+
+def test_a_sigterm_to_the_reproduction_through_slurm_cancels_its_jobs_and_leaves_no_run_running(cluster, mlflow_uri,
+                                                                                                tmp_path):
+    env = env_of(cluster, mlflow_uri, tmp_path)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "tba.reproduce", "--seeds", "3", "--no-report", "--launcher", "slurm", "scale=tiny",
+         "babble.workers=1", f"hydra.launcher.partition={slurm_local.PARTITION}", "hydra.launcher.timeout_min=10",
+         "hydra.launcher.cpus_per_task=1", "hydra.launcher.mem_gb=2", f"hydra.sweep.dir={tmp_path / 'multirun'}"],
+        cwd=tmp_path, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    name = f"tba-reproduce-{proc.pid}"
+    client = mlflow.MlflowClient(mlflow_uri)
+
+    def ours(status: str = "") -> list:
+        exp = client.get_experiment_by_name("tba")
+        query = "tags.`tba.seed` = '3'" + (f" and attributes.status = '{status}'" if status else "")
+        return client.search_runs([exp.experiment_id], query) if exp else []
+
+    def queued() -> list[str]:
+        q = subprocess.run(["squeue", "-h", "-n", name, "-o", "%i"], env=env, capture_output=True, text=True)
+        return q.stdout.split()
+
+    deadline = time.monotonic() + 240
+    while time.monotonic() < deadline and not (queued() and ours("RUNNING")):
+        time.sleep(0.5)
+    assert queued() and ours("RUNNING"), "the first job never ran on the cluster"
+    proc.send_signal(signal.SIGTERM)
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 143, err[-3000:]
+    assert "Traceback" not in err and "stopped by SIGTERM" in err.strip().splitlines()[-1]
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and (queued() or ours("RUNNING")):  # scancel's SIGTERM closes them KILLED
+        time.sleep(0.5)
+    assert not queued(), "a job of the stopped reproduction is still queued or running"
+    assert ours() and not ours("RUNNING") and any(r.info.status == "KILLED" for r in ours())
