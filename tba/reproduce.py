@@ -8,11 +8,11 @@
 One seed is one pass through the jobs of SWEEPS (the experiments of conf/experiment/): the
 whole pipeline, babbling included, is replicated per seed, and within a seed every stage is
 computed once and reused from the cache. Every seed's jobs share one queue of `--workers`
-workers: a seed's FIRST job before its QUEUE's, each job taken by the first worker to be free,
-each with the config's `threads` (one), so the numbers are the same on any number of workers. Progress is a line per job (the sweeps' own
-`[sweep]` lines) and per seed; the critical path (the longest seed's first job and its longest
-job after it) is printed at the end; the per-stage wall and CPU times land in MLflow, where
-the report reads them. With `--launcher slurm` every job is a sweep submitted through
+workers: a seed's FIRST job before the QUEUE's jobs that read it, each job taken by the first
+worker to be free, each with the config's `threads` (one), so the numbers are the same on any
+number of workers. Progress is a line per job (the sweeps' own `[sweep]` lines) and per seed;
+the critical path (the longest chain of a job and the job it waits for) is printed at the end;
+the per-stage wall and CPU times land in MLflow, where the report reads them. With `--launcher slurm` every job is a sweep submitted through
 conf/hydra/launcher/slurm.yaml, each submitted as soon as the jobs it reads have ended; SLURM
 decides what runs, and the report is built here from the tracking server's store.
 """
@@ -35,21 +35,23 @@ SWEEPS = ("dnn_vs_som", "paper_dnn")
 TBA = [sys.executable, "-m", "tba.cli"]  # this interpreter's tba, whatever PATH holds
 # A job is (sweep, overrides narrowing it); tests/test_reproduce.py checks that FIRST and QUEUE
 # run every job of SWEEPS once. FIRST is the DNN extractor, which every later job of its seed
-# reads. Every job computes on one thread (the config's `threads`): the DNN's matrix products
-# gained from a second one when it ran alone, but a thread count the schedule hands out would
-# change the numbers; the MTRNN work is bound by per-step overhead, where a second thread
-# gained 7-20 % (measured, B = 150-600), so two jobs of one thread each nearly double it. A job is one
-# experiment, taken by whichever worker is free, longest first, so that no fixed lane of several
+# that uses it reads (`reads_first`); a SOM job reads only the babbling, so it starts beside
+# FIRST and waits for the babbling under its cache lock. Every job computes on one thread (the
+# config's `threads`): the DNN's matrix products gained from a second one when it ran alone,
+# but a thread count the schedule hands out would change the numbers; the MTRNN work is bound
+# by per-step overhead, where a second thread gained 7-20 % (measured, B = 150-600), so two jobs
+# of one thread each nearly double it. A job is one experiment, taken by whichever worker is
+# free, first ready in QUEUE's order (longest first), so that no fixed lane of several
 # experiments idles beside another's remainder. A job that needs a stage another worker is
 # computing waits on its cache lock: the PB experiments come after the DNN body they read,
 # fig23 (fig17's DNN evaluation under its own name, a cache hit) last. Measured on seed 0
-# (8b15b11, two fixed lanes): fig17's DNN chain and then fig18_22 were 47 of the 57 minutes,
-# which no order of one seed's jobs shortens; the other lane ended 6 minutes earlier.
+# (a87af87, 2 workers): every job after FIRST, FIRST ran alone for 5m45s of the 31m; fig17's
+# SOM job started with it moves the image-free rungs both fig17 jobs read off the DNN chain.
 FIRST = (("dnn_vs_som", ("experiment=fig10_12", "features=dnn")),)
 QUEUE = (
     ("dnn_vs_som", ("experiment=fig17", "features=dnn")),
-    ("dnn_vs_som", ("experiment=fig10_12", "features=som")),
     ("dnn_vs_som", ("experiment=fig17", "features=som")),
+    ("dnn_vs_som", ("experiment=fig10_12", "features=som")),
     ("paper_dnn", ("experiment=fig18_22",)),
     ("paper_dnn", ("experiment=fig14",)),
     ("paper_dnn", ("experiment=fig13",)),
@@ -100,12 +102,20 @@ class Job:
     end: float | None = None
 
 
+def reads_first(job: tuple[str, tuple[str, ...]]) -> bool:
+    """Whether `job` reads its seed's FIRST extractor: every job but one naming another."""
+    first = {o for _, narrowing in FIRST for o in narrowing if o.startswith("features=")}
+    own = {o for o in job[1] if o.startswith("features=")}
+    return not own or bool(own & first)
+
+
 def schedule(seeds: list[int], overrides: list[str], launcher: tuple[str, ...] = ()) -> list[Job]:
     """Every seed's FIRST jobs, then the QUEUE's jobs seed by seed in QUEUE's order (longest
-    first), each after its own seed's FIRST (they read the DNN features it computes)."""
+    first), each that reads FIRST's extractor after its own seed's FIRST."""
     jobs = [Job(command(job, s, overrides, launcher), s) for job in FIRST for s in seeds]
     first = {s: [i for i, j in enumerate(jobs) if j.seed == s] for s in seeds}
-    return jobs + [Job(command(job, s, overrides, launcher), s, first[s]) for job in QUEUE for s in seeds]
+    return jobs + [Job(command(job, s, overrides, launcher), s, first[s] if reads_first(job) else [])
+                   for job in QUEUE for s in seeds]
 
 
 def cores() -> int:
@@ -185,15 +195,13 @@ def run_all(jobs: list[Job] | list[list[str]], workers: int, on_seed_done=None, 
 
 
 def critical_path(jobs: list[Job]) -> tuple[float, int]:
-    """(seconds, seed) of the longest chain a seed's jobs allow: its first jobs one after
-    another, then its longest job after them; no number of workers makes a seed shorter."""
-    chains = {}
-    for s in {j.seed for j in jobs}:
-        mine = [j for j in jobs if j.seed == s]
-        first = sum(j.end - j.start for j in mine if not j.after)
-        chains[s] = first + max((j.end - j.start for j in mine if j.after), default=0.0)
-    seed = max(chains, key=chains.get)
-    return chains[seed], seed
+    """(seconds, seed) of the longest chain of jobs, each after the one it waited for: no
+    number of workers makes a reproduction shorter."""
+    def chain(i: int) -> float:
+        return jobs[i].end - jobs[i].start + max((chain(a) for a in jobs[i].after), default=0.0)
+
+    longest = max(range(len(jobs)), key=chain)
+    return chain(longest), jobs[longest].seed
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -221,7 +229,7 @@ def main(argv: list[str] | None = None) -> None:
               f" and caches in {os.environ.get('TBA_CACHE_DIR', 'cache')}: both must be reachable from "
               f"every node (docs/cluster.md)", flush=True)
     print(f"[reproduce] seeds {','.join(map(str, seeds))}: {len(jobs)} jobs ({len(FIRST)} first and {len(QUEUE)} "
-          f"after it a seed) on {args.workers} worker{'s' * (args.workers > 1)}, {cores()} cores", flush=True)
+          f"more a seed, those that read the first after it) on {args.workers} worker{'s' * (args.workers > 1)}, {cores()} cores", flush=True)
 
     def seed_done(seed: int, mine: list[Job]) -> None:
         span = max(j.end for j in mine) - min(j.start for j in mine)
@@ -231,8 +239,8 @@ def main(argv: list[str] | None = None) -> None:
             on_stop=(lambda: cancel(name)) if args.launcher == "slurm" else None)
     path, seed = critical_path(jobs)
     print(f"[reproduce] experiments done in {clock(time.monotonic() - t0)} on {args.workers} "
-          f"worker{'s' * (args.workers > 1)}; critical path {clock(path)} (seed {seed}: its first job, then its "
-          f"longest)", flush=True)
+          f"worker{'s' * (args.workers > 1)}; critical path {clock(path)} (seed {seed}: its longest job after the "
+          f"job it waits for)", flush=True)
     if not args.no_report:
         seed_list = "[" + ",".join(map(str, seeds)) + "]"
         run_all([[*TBA, "stage=report", f"report.name={args.name}", f"report.seeds={seed_list}",

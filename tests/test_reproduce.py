@@ -70,16 +70,26 @@ def test_the_commands_narrow_the_sweep_file_and_pass_the_seed_and_overrides_last
     assert cmd[-2:] == ["seed=4", "scale=tiny"] and "experiment=fig17" in cmd and "-m" in cmd
 
 
-def test_every_seeds_jobs_share_one_queue_each_after_its_own_seeds_first_job():
+def test_every_seeds_jobs_share_one_queue_each_reading_the_dnn_after_its_own_seeds_first_job():
     jobs = reproduce.schedule([0, 1, 2], ["scale=tiny"])
     n_first = len(reproduce.FIRST) * 3
     assert len(jobs) == (len(reproduce.FIRST) + len(reproduce.QUEUE)) * 3
-    assert all(not j.after for j in jobs[:n_first]) and all(j.after for j in jobs[n_first:])
+    assert all(not j.after for j in jobs[:n_first])
     for j in jobs[n_first:]:
-        assert {jobs[a].seed for a in j.after} == {j.seed} and f"seed={j.seed}" in j.cmd
+        som = "features=som" in j.cmd  # reads the babbling only: it starts beside its seed's DNN job
+        assert (not j.after) if som else {jobs[a].seed for a in j.after} == {j.seed}, j.cmd
+        assert f"seed={j.seed}" in j.cmd
+    assert sum("features=som" in j.cmd for j in jobs) == 2 * 3  # fig10_12's and fig17's SOM jobs
     # the queue runs job-major: the longest experiment of every seed before the next experiment
     assert [j.seed for j in jobs[n_first:n_first + 3]] == [0, 1, 2]
     assert len({tuple(j.cmd) for j in jobs}) == len(jobs)
+
+
+def test_on_two_workers_a_seeds_longest_som_job_runs_beside_its_dnn_job():
+    jobs = reproduce.schedule([0], ["scale=tiny"])
+    ready = [j for j in jobs if not j.after]  # what two free workers take at the start, in order
+    assert "features=dnn" in ready[0].cmd and "experiment=fig10_12" in ready[0].cmd
+    assert "features=som" in ready[1].cmd and "experiment=fig17" in ready[1].cmd
 
 
 def _writer(log, name: str, seconds: float) -> list[str]:
@@ -100,6 +110,17 @@ def test_a_job_waits_for_the_jobs_it_reads_while_another_seeds_job_runs(tmp_path
     assert done == [(1, 2), (0, 2)]
     seconds, seed = reproduce.critical_path(jobs)
     assert seed == 0 and seconds == pytest.approx((jobs[0].end - jobs[0].start) + (jobs[2].end - jobs[2].start))
+
+
+def test_the_critical_path_is_the_longest_chain_of_a_job_and_the_jobs_it_waited_for():
+    def job(start, end, after=()):
+        return reproduce.Job(["x"], seed=0, after=list(after), start=start, end=end)
+
+    # a job that waited for none (a SOM job) is a chain of its own, longer here than first + later
+    jobs = [job(0, 5), job(5, 9, [0]), job(0, 12)]
+    assert reproduce.critical_path(jobs) == (12, 0)
+    jobs[1].end = 20
+    assert reproduce.critical_path(jobs) == (20, 0)
 
 
 def test_a_stage_computes_on_the_configs_threads_whatever_the_process_started_with(make_cfg, monkeypatch):
