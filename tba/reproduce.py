@@ -45,8 +45,9 @@ TBA = [sys.executable, "-m", "tba.cli"]  # this interpreter's tba, whatever PATH
 # experiments idles beside another's remainder. A job that needs a stage another worker is
 # computing waits on its cache lock: the PB experiments come after the DNN body they read,
 # fig23 (fig17's DNN evaluation under its own name, a cache hit) last. Measured on seed 0
-# (a87af87, 2 workers): every job after FIRST, FIRST ran alone for 5m45s of the 31m; fig17's
-# SOM job started with it moves the image-free rungs both fig17 jobs read off the DNN chain.
+# (2 workers): with every job after FIRST, FIRST ran alone for 5m45s and the seed took 31m00s
+# (critical path 25m10s); with the SOM jobs beside it 30m55s (critical path 23m04s): the two
+# cores are busy either way, so a seed's wall is its CPU over two (docs/benchmarks.md).
 FIRST = (("dnn_vs_som", ("experiment=fig10_12", "features=dnn")),)
 QUEUE = (
     ("dnn_vs_som", ("experiment=fig17", "features=dnn")),
