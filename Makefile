@@ -29,7 +29,7 @@ test-slurm: $(STAMP)
 	$(BIN)/python -m pytest -m slurm
 
 # the simulation's frames/s; then one quick-scale seed reproduced before issue 47's cuts and now,
-# and on 1 against 2 workers (three cold reproductions: about an hour on 2 cores)
+# and on 1 against 2 workers (three cold reproductions: 25 minutes on 2 cores)
 bench: $(STAMP)
 	$(BIN)/python -m tba.bench.babble
 	$(BIN)/python -m tba.bench.reproduce --before ebb48d2

@@ -44,8 +44,9 @@ def test_off_a_terminal_a_slow_loop_prints_at_least_every_30_seconds(monkeypatch
 def test_a_stage_writing_to_a_pipe_shows_its_lines_before_it_ends(tmp_path):
     env = {**os.environ, "MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'mlflow.db'}",
            "TBA_CACHE_DIR": str(tmp_path / "cache")}
+    # 60 sequences a pose: tiny's 2 babble in about 1 s on a fast core, too close to the margins below
     proc = subprocess.Popen([sys.executable, "-m", "tba.cli", "stage=babble", "scale=tiny", "babble.workers=1",
-                             f"hydra.run.dir={tmp_path / 'out'}"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                             "babble.sequences_per_pose=60", f"hydra.run.dir={tmp_path / 'out'}"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
                             stdin=subprocess.DEVNULL, text=True, env=env, cwd=tmp_path)
     arrived = [(time.monotonic(), line) for line in proc.stdout]
     end = time.monotonic()
