@@ -12,7 +12,7 @@ run: $(STAMP)
 # Two pytest workers of one thread each: every test is one process's work, so two of them use
 # both cores, and one thread each keeps torch's thread pools from fighting over them; tests are
 # grouped (tests/conftest.py) so the tiny pipeline is built on one worker only (default suite on
-# this 2-core machine: about 650 test-seconds, 6-7 min this way; WORKERS=0: one process)
+# a 2-core AMD EPYC: 127 s this way, at 25d3a28; WORKERS=0: one process)
 WORKERS ?= 2
 PYTEST  := OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(if $(filter-out 0,$(WORKERS)),-n $(WORKERS) --dist loadgroup)
 
