@@ -12,9 +12,10 @@ workers: a seed's FIRST job before the QUEUE's jobs that read it, each job taken
 worker to be free, each with the config's `threads` (one), so the numbers are the same on any
 number of workers. Progress is a line per job (the sweeps' own `[sweep]` lines) and per seed;
 the critical path (the longest chain of a job and the job it waits for) is printed at the end;
-the per-stage wall and CPU times land in MLflow, where the report reads them. With `--launcher slurm` every job is a sweep submitted through
-conf/hydra/launcher/slurm.yaml, each submitted as soon as the jobs it reads have ended; SLURM
-decides what runs, and the report is built here from the tracking server's store.
+the per-stage wall and CPU times land in MLflow, where the report reads them. With
+`--launcher slurm` every job is a sweep submitted through conf/hydra/launcher/slurm.yaml, each
+submitted as soon as the jobs it reads have ended; SLURM decides what runs, and the report is
+built here from the tracking server's store.
 """
 
 from __future__ import annotations

@@ -31,6 +31,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from tba.progress import clock
+
 ROOT = Path(__file__).resolve().parents[2]
 
 # run inside a tree's interpreter path, so the episodes are that commit's simulation code
@@ -93,10 +95,6 @@ def worktree(rev: str, where: Path) -> Path:
     except subprocess.CalledProcessError as e:
         raise SystemExit(f"[bench] cannot check out --before {rev}: {e.stderr.strip()}") from None
     return where
-
-
-def clock(seconds: float) -> str:
-    return f"{int(seconds // 60)}m{int(seconds % 60):02d}s"
 
 
 def main() -> None:
