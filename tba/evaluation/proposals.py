@@ -1,4 +1,4 @@
-"""Every method's proposed motions for the goal sets (docs/method.md, "Generation"): per tool of
+"""Every method's proposed motions for the goal sets (docs/method.md, "Planning from a goal image"): per tool of
 eval.tools its goal episodes (tba/sim/goals.py), what each method sees of a goal
 (methods.Goals), and the per-goal rows the generate stage stores and evaluate executes.
 """

@@ -1,4 +1,4 @@
-"""Stage `generate`: motions from goal images (docs/method.md, "Generation").
+"""Stage `generate`: motions from goal images (docs/method.md, "Planning from a goal image").
 
 For every tool of eval.tools, a goal set (tba/sim/goals.py: episodes babbled with
 eval.goal_seed whose object moved) and, per goal, the motion each method of eval.methods

@@ -1,4 +1,4 @@
-"""The methods a goal is attempted with, behind one interface (docs/method.md, "Methods").
+"""The methods a goal is attempted with, behind one interface (docs/method.md, "The compared methods").
 
 A method proposes joints for a batch of one tool's goals: `propose(ctx, goals, name)` returns
 {samples (B, T, J) rad (a NaN row: goal not attempted), loss (B,), steps (B,) model
