@@ -38,7 +38,7 @@ bench: $(STAMP)
 compare-features: $(STAMP)
 	$(BIN)/python -m tba.bench.features
 
-# every paper experiment at paper scale for seeds 0, 1, 2, then reports/paper/ (hours on 2 cores)
+# every paper experiment at paper scale for seeds 0, 1, 2, then reports/paper/ (1h35m on a 2-core AMD EPYC, at 55bbf5c)
 reproduce: $(STAMP)
 	$(BIN)/python -m tba.reproduce --seeds 0,1,2 --name paper
 

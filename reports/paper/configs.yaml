@@ -30,6 +30,7 @@ common:
   features.adam.batch: '128'
   features.adam.epochs: '130'
   features.adam.lr: '0.001'
+  features.adam.object_weight: '0.0'
   features.adam.weight_decay: '0.0'
   features.eval_every: '1'
   features.eval_tools: '[''L'', ''J'', ''Y'', ''C'']'
@@ -65,17 +66,29 @@ common:
   features.spatial.epochs: '12'
   features.spatial.keypoints: '12'
   features.spatial.lr: '0.002'
+  features.spatial.object_weight: '100.0'
   features.spatial.sigma_px: '1.3'
   features.time_budget_s: '0.0'
   features.tools: '[''bare'', ''I'', ''T'']'
   goal_image: None
+  ladder.cell: gru
+  ladder.epochs: '3000'
+  ladder.heldout_per_pose: None
+  ladder.hidden: '64'
+  ladder.k: '5'
+  ladder.lr: '0.003'
+  ladder.moved_px: '2.0'
+  ladder.position_epochs: '3000'
+  ladder.still_px: '0.5'
   mtrnn.body_batch: '0'
   mtrnn.body_epochs: '20000'
   mtrnn.body_motions: own
   mtrnn.body_select: all
   mtrnn.body_sequences: None
+  mtrnn.cell: mtrnn
   mtrnn.cs0_encoder: 'False'
   mtrnn.cs0_penalty: '0.0'
+  mtrnn.displacement: 'False'
   mtrnn.fast: '60'
   mtrnn.feedback: '0.5'
   mtrnn.feedback_features: '1.0'
@@ -96,6 +109,7 @@ common:
   mtrnn.select_every: '500'
   mtrnn.select_recognition_epochs: '200'
   mtrnn.slow: '10'
+  mtrnn.start_input: 'False'
   mtrnn.tau_fast: '1.0'
   mtrnn.tau_io: '1.0'
   mtrnn.tau_slow: '70.0'
@@ -169,6 +183,7 @@ common:
   scene.physics.integrator: implicitfast
   scene.physics.timestep: '0.002'
   split.heldout_fraction: '0.1'
+  threads: '1'
   tool.gray: '0.0'
   tool.height: '0.04'
   tool.mass: '0.1'
@@ -182,7 +197,7 @@ common:
   tracking.record_sequences: '4'
   tracking.uri: sqlite:mlflow.db
 per_run:
-  fig10_12 dnn seed 0 (88dc9173d0194eb1a6e5eb8b546801c4):
+  fig10_12 dnn seed 0 (6354998e628943779b4d5b106de9b0c0):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -192,11 +207,13 @@ per_run:
     experiment_name: fig10_12
     features.kind: dnn
     features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '0'
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 dnn seed 1 (b8951b9df46446ec9071b3378ae8e362):
+  fig10_12 dnn seed 1 (bce1bf1b3af047efbb63ac5438054156):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -206,11 +223,13 @@ per_run:
     experiment_name: fig10_12
     features.kind: dnn
     features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 dnn seed 2 (17e3265c33964c719add81f2650820b0):
+  fig10_12 dnn seed 2 (a5fb0443d1f549f7a056c4cf81f10675):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -220,11 +239,13 @@ per_run:
     experiment_name: fig10_12
     features.kind: dnn
     features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '2'
     seed: '2'
     split.seed: '2'
     stage: features
-  fig10_12 som seed 0 (6488c6b4a66d49ff8d3ee17dc6456a5f):
+  fig10_12 som seed 0 (1b25564efc5c46e9ba4eff5bc8553256):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -234,11 +255,13 @@ per_run:
     experiment_name: fig10_12
     features.kind: som
     features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '0'
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 som seed 1 (aebad33c747b4128ba0398fd22697ec5):
+  fig10_12 som seed 1 (356d66f96f6e4f16a737efe75580f622):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -248,11 +271,13 @@ per_run:
     experiment_name: fig10_12
     features.kind: som
     features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 som seed 2 (4e0f991742fa426ba343051780cbdfeb):
+  fig10_12 som seed 2 (aad88ed7c360437c83caa0bb40685f99):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -262,11 +287,13 @@ per_run:
     experiment_name: fig10_12
     features.kind: som
     features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '2'
     seed: '2'
     split.seed: '2'
     stage: features
-  fig13 dnn seed 0 (19093407d0f74160a2488878990a209a):
+  fig13 dnn seed 0 (576e919cb79348f4b15d97dcc2f29c7d):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -276,11 +303,13 @@ per_run:
     experiment_name: fig13
     features.kind: dnn
     features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '0'
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig13 dnn seed 1 (5f0311b305c14095879aabcc1eeeb2ed):
+  fig13 dnn seed 1 (260cae97ca244ee88b9e9185b139e3dd):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -290,11 +319,13 @@ per_run:
     experiment_name: fig13
     features.kind: dnn
     features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig13 dnn seed 2 (999319a1c15b4686bb4ab80d0fdc2308):
+  fig13 dnn seed 2 (a184bd73817b4c2c87b3fa01edaecbc1):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -304,11 +335,13 @@ per_run:
     experiment_name: fig13
     features.kind: dnn
     features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '2'
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig14 dnn seed 0 (201b223b346b4ac28d651ec1ed111ad9):
+  fig14 dnn seed 0 (0411269e6b45456397018f3fc1a1fa5a):
     babble.select: contact
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -318,11 +351,13 @@ per_run:
     experiment_name: fig14
     features.kind: dnn
     features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '0'
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig14 dnn seed 1 (10cf11411797448fb4eaa6808ac80cbb):
+  fig14 dnn seed 1 (4fd512854f5b45a0a4ec5b4125d48ec6):
     babble.select: contact
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -332,11 +367,13 @@ per_run:
     experiment_name: fig14
     features.kind: dnn
     features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig14 dnn seed 2 (1ec7dcfaeb494cfbac7306df6b03c486):
+  fig14 dnn seed 2 (3f2c2b806ed94a5e96a781475443f8fa):
     babble.select: contact
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -346,11 +383,13 @@ per_run:
     experiment_name: fig14
     features.kind: dnn
     features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '2'
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig15_16 dnn seed 0 (66225147003145258d8a93503cc1882b):
+  fig15_16 dnn seed 0 (411ff090770e4ede8e04a1852d2563e2):
     babble.select: contact
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -360,11 +399,13 @@ per_run:
     experiment_name: fig15_16
     features.kind: dnn
     features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '0'
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig15_16 dnn seed 1 (0c06a7a661a841bf8134e1d6a34cf46d):
+  fig15_16 dnn seed 1 (58f332fea98841d395cb92f705208b3a):
     babble.select: contact
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -374,11 +415,13 @@ per_run:
     experiment_name: fig15_16
     features.kind: dnn
     features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig15_16 dnn seed 2 (bd49ef9726484bf28a3e1acb305510f4):
+  fig15_16 dnn seed 2 (0fb11f09e6d444a09c01399b6fa02ccc):
     babble.select: contact
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -388,11 +431,13 @@ per_run:
     experiment_name: fig15_16
     features.kind: dnn
     features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '2'
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig17 dnn seed 0 (d47311f40b6548178f38a6ca66b9ffec):
+  fig17 dnn seed 0 (5d3d6d029a5046d498fcef2782dd730b):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -402,11 +447,13 @@ per_run:
     experiment_name: fig17
     features.kind: dnn
     features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '0'
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 dnn seed 1 (6996764ab72048c4b41414e3321229ad):
+  fig17 dnn seed 1 (6749554e7dae439db48161598af1aa85):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -416,11 +463,13 @@ per_run:
     experiment_name: fig17
     features.kind: dnn
     features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 dnn seed 2 (eae4203847fd4d5dbcd7e20fefbc66b4):
+  fig17 dnn seed 2 (cfad903f920940fcbca8edeb02964268):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -430,11 +479,13 @@ per_run:
     experiment_name: fig17
     features.kind: dnn
     features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '2'
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig17 som seed 0 (25599729184143eeab10fa243955a4bd):
+  fig17 som seed 0 (b7f240531f9c4d4b869438ede03a3a5a):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -444,11 +495,13 @@ per_run:
     experiment_name: fig17
     features.kind: som
     features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '0'
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 som seed 1 (d1135affc1a44039b25d6540b0d638f1):
+  fig17 som seed 1 (f25026bbf4aa497fa94b7ef8306eda78):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -458,11 +511,13 @@ per_run:
     experiment_name: fig17
     features.kind: som
     features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 som seed 2 (ecae2b3efc4b4e9ba275142b0eed08b1):
+  fig17 som seed 2 (42bf2440a7874738a86438cf6e534bd0):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -472,11 +527,13 @@ per_run:
     experiment_name: fig17
     features.kind: som
     features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '2'
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig18_22 dnn seed 0 (dd647e7cddf1473f8be73c97bed1d283):
+  fig18_22 dnn seed 0 (44c34ad79fa643d09fec78da9bde4e05):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -486,11 +543,13 @@ per_run:
     experiment_name: fig18_22
     features.kind: dnn
     features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''T'', ''L'', ''Y'']'
     mtrnn.seed: '0'
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig18_22 dnn seed 1 (d133cd95418a46809a0c1bd9c5576fc4):
+  fig18_22 dnn seed 1 (2561a0323eef4d4ab834b1b4a1bfe020):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -500,11 +559,13 @@ per_run:
     experiment_name: fig18_22
     features.kind: dnn
     features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''T'', ''L'', ''Y'']'
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig18_22 dnn seed 2 (7fb317cc6aa44e9681089d1e3ed23b70):
+  fig18_22 dnn seed 2 (038d7240cae245ce8e70ee49bd592a1f):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -514,48 +575,56 @@ per_run:
     experiment_name: fig18_22
     features.kind: dnn
     features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''T'', ''L'', ''Y'']'
     mtrnn.seed: '2'
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig23 dnn seed 0 (4700b05b170a45f7b84bd3398f2544ef):
+  fig23 dnn seed 0 (dd16235fda394ee585856d1cbc80e4fe):
     babble.select: all
     eval.goal_seed: '1000003'
-    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig23
     features.kind: dnn
     features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '0'
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig23 dnn seed 1 (8c7ccd3cae5c40d3a962bc00a266a131):
+  fig23 dnn seed 1 (5bd5b64fa5aa4c9f8fc02ec49c66f820):
     babble.select: all
     eval.goal_seed: '1000004'
-    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig23
     features.kind: dnn
     features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '1'
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig23 dnn seed 2 (3618c684397843d3adbd5dae0156c9f8):
+  fig23 dnn seed 2 (f1bfdc22533f496a90ebdf5b1bbcf38a):
     babble.select: all
     eval.goal_seed: '1000005'
-    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
+    eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
     eval.object_offset: '[0.0, 0.0]'
     eval.object_spread: None
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig23
     features.kind: dnn
     features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     mtrnn.seed: '2'
     seed: '2'
     split.seed: '2'
