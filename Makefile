@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-slow test-slurm bench compare-features reproduce report server setup clean-cache
+.PHONY: run test test-slow test-slurm test-ui ui bench compare-features reproduce report server setup clean-cache
 
 run: $(STAMP)
 	$(BIN)/tba stage=evaluate scale=quick
@@ -28,6 +28,13 @@ test-slurm: $(STAMP)
 	  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurm-wlm munge; }
 	$(BIN)/python -m pytest -m slurm
 
+# MLflow's UI in a real browser (root; installs Debian's chromium and playwright's Python client if missing)
+test-ui: $(STAMP)
+	@command -v chromium >/dev/null || \
+	  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends chromium; }
+	@$(BIN)/python -c "import playwright" 2>/dev/null || $(BIN)/pip install -q playwright
+	$(BIN)/python -m pytest -m ui
+
 # the simulation's frames/s; then one quick-scale seed reproduced before issue 47's cuts and now,
 # and on 1 against 2 workers (three cold reproductions: 25 minutes on 2 cores)
 bench: $(STAMP)
@@ -45,6 +52,10 @@ reproduce: $(STAMP)
 # the report of what the store holds (reports/generated/ unless REPORT=NAME)
 report: $(STAMP)
 	$(BIN)/tba stage=report report.name=$(or $(REPORT),generated)
+
+# MLflow's UI on the store, its address printed: experiment tba's runs table (tba/ui.py)
+ui: $(STAMP)
+	$(BIN)/python -m tba.ui
 
 # an MLflow tracking server on 127.0.0.1:5000 for sweeps to log to (README, "A SLURM cluster")
 server: $(STAMP)

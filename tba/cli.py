@@ -18,6 +18,7 @@ from omegaconf import DictConfig
 import tba  # noqa: F401  (GL settings before anything loads mujoco)
 from tba.artifacts import ArtifactError
 from tba.config import CONF_DIR, ConfigError, register_configs
+from tba.tracking import StoreError
 
 
 def run_stage(cfg: DictConfig):
@@ -42,7 +43,7 @@ def _main(cfg: DictConfig) -> None:
         pass
     try:
         run_stage(cfg)
-    except (ConfigError, ArtifactError) as err:
+    except (ConfigError, ArtifactError, StoreError) as err:
         print(f"tba: error: {err}", file=sys.stderr)
         sys.exit(2)
 

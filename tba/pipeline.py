@@ -28,7 +28,7 @@ from collections.abc import Mapping
 from types import ModuleType
 from typing import Optional
 
-from tba import cache
+from tba import cache, tracking
 from tba.config import keyed, select
 from tba.stages import graph, runner
 from tba.validate import validate
@@ -94,10 +94,11 @@ class Inputs(Mapping):
 
     def __init__(self, cfg, declared_inputs: dict, st: Optional[runner.Stage]):
         self._declared, self._st, self._got = declared_inputs, st, {}
+        self.extra: list[tuple[str, tuple]] = []  # (label, (stage, cfg)) of results found needed while computing
 
     def __getitem__(self, label: str):
         if label not in self._got:
-            self._got[label] = self.result(*self._declared[label])
+            self._got[label] = self._result(*self._declared[label])
         return self._got[label]
 
     def __iter__(self):
@@ -107,6 +108,10 @@ class Inputs(Mapping):
         return len(self._declared)
 
     def result(self, stage: str, cfg):
+        self.extra.append((stage, (stage, cfg)))
+        return self._result(stage, cfg)
+
+    def _result(self, stage: str, cfg):
         if self._st is None or self._st.hit:
             r = load(stage, cfg)
             if r is not None:
@@ -134,12 +139,38 @@ def run(stage: str, cfg, quiet: bool = False, parent: Optional[str] = None):
             set_threads(cfg, torch=stage != "babble")  # babbling runs no torch (and need not import it)
             m.compute(cfg, st, ins)
         result = m.load(cfg, st, ins)  # first: a hit's entry is checked before anything is logged from it
-        st.publish()
+        st.publish(headline_patterns(m, cfg), tool_names(cfg))
+        used = [consumed(label, s, c) for label, (s, c) in [*declared(stage, cfg).items(), *ins.extra]]
+        tracking.log_inputs(st.run, list({(name, k): (label, name, k, e) for label, name, k, e in used}.values()))
         if hasattr(m, "log"):
             m.log(cfg, st, result)
     if not quiet:
         print(runner.summary(st, *m.summary(cfg, result, st)))
     return result
+
+
+def consumed(label: str, stage: str, cfg) -> tuple[str, str, str, object]:
+    """(label, dataset name, cache key, cache entry) of an upstream result a run consumed."""
+    m = module(stage)
+    tool = m.tool(cfg) if hasattr(m, "tool") else None
+    return label, f"{stage}-{tool}" if tool else stage, key(stage, cfg), cache.entry(cfg.paths.cache, stage,
+                                                                                   entry_key(stage, cfg))
+
+
+def headline_patterns(m: ModuleType, cfg) -> tuple[str, ...]:
+    """The stage's HEADLINE metric patterns, `{R}` spelt as each of eval.headline_radii."""
+    from tba.evaluation.stats import radius_name
+
+    radii = [radius_name(r) for r in cfg.eval.headline_radii]
+    return tuple(q for p in m.HEADLINE for q in ([p.replace("{R}", r) for r in radii] if "{R}" in p else [p]))
+
+
+def tool_names(cfg) -> set[str]:
+    """Every tool a metric name may break a result down by: the shipped and the user's tool
+    files, and the tools this config names."""
+    from tba.sim.tools import known_tools
+
+    return {*known_tools(), cfg.tool.name, *cfg.eval.tools, *cfg.mtrnn.pb_tools, *cfg.mtrnn.recognize_tools}
 
 
 def set_threads(cfg, torch: bool = True) -> None:

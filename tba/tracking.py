@@ -16,6 +16,7 @@ import ctypes
 import functools
 import logging
 import os
+import re
 import subprocess
 import time
 from contextlib import contextmanager
@@ -69,16 +70,27 @@ def terminated(err: BaseException | None) -> bool:
     return False
 
 
+class StoreError(Exception):
+    """The tracking store cannot be read or written (not a database, a schema of another MLflow,
+    locked past the retries): said in one line with the fix, as a bad config is."""
+
+
 def _retry(fn, *args, attempts: int = 8, **kwargs):
-    """SQLite admits one writer: a second process briefly sees 'database is locked'."""
+    """SQLite admits one writer: a second process briefly sees 'database is locked' (8 tries,
+    about 25 s in all, then a StoreError that says so)."""
     from mlflow.exceptions import MlflowException
 
     for i in range(attempts):
         try:
             return fn(*args, **kwargs)
         except MlflowException as err:
-            if "locked" not in str(err).lower() or i == attempts - 1:
+            if "locked" not in str(err).lower():
                 raise
+            if i == attempts - 1:
+                raise StoreError(f"the MLflow store stayed locked through {attempts} tries over "
+                                 f"{0.1 * (2**attempts - 1):.0f} s: another process holds a write on it (a "
+                                 "crashed one, or a file system without locks, such as some network mounts); end "
+                                 "it, or put the store on a local disk (tracking.uri=sqlite:///PATH.db)") from None
             time.sleep(0.1 * 2**i)
 
 
@@ -112,6 +124,8 @@ def check_store(tracking) -> None:
             db.parent.mkdir(parents=True, exist_ok=True)
         except OSError as err:
             raise ConfigError(f"tracking.uri={uri!r}: cannot create {db.parent} ({err.strerror})") from None
+        if db.exists():
+            _client(uri)  # opens the store now: one that cannot be read is said before any work
     elif scheme not in SQL_SCHEMES:
         raise ConfigError(f"tracking.uri={uri!r} is not a store tba can use: MLflow 3 refuses file stores; "
                           f"use sqlite:///PATH.db or http://HOST:PORT, or {fix}")
@@ -127,10 +141,42 @@ def _client(uri: str) -> "mlflow.MlflowClient":  # noqa: F821
     db = sqlite_path(uri)
     if db is None:
         return mlflow.MlflowClient(tracking_uri=uri)
-    with FileLock(str(db) + ".lock"):
-        client = mlflow.MlflowClient(tracking_uri=uri)
-        client.search_experiments(max_results=1)  # creates and migrates the schema
+    try:
+        with FileLock(str(db) + ".lock"):
+            client = mlflow.MlflowClient(tracking_uri=uri)
+            _retry(client.search_experiments, max_results=1)  # creates and migrates the schema
+    except StoreError:
+        raise
+    except Exception as err:  # SQLAlchemy's and alembic's own, not MLflow's: said in one line
+        raise StoreError(unreadable(uri, err)) from None
     return client
+
+
+def known_revision(rev: str) -> bool:
+    """Whether this MLflow has a migration to schema revision `rev` (its files are REV_name.py)."""
+    from mlflow.store import db_migrations
+
+    return any((Path(db_migrations.__file__).parent / "versions").glob(f"{rev}_*.py"))
+
+
+def unreadable(uri: str, err: BaseException) -> str:
+    """What is wrong with a store MLflow could not open, and the fix, in one line."""
+    import mlflow
+
+    text = " ".join(str(err).split())
+    first = text.split(" [SQL:")[0]
+    if "not a database" in text or "file is encrypted" in text:
+        return (f"tracking.uri={uri}: the file is not an SQLite database ({first}); point tracking.uri at an "
+                "MLflow store or a new file (sqlite:///mlflow.db), or move this file away")
+    found = re.search(r"found version (\w+)", text)
+    if found and not known_revision(found.group(1)):
+        return (f"tracking.uri={uri}: the store was written by a newer MLflow than this {mlflow.__version__} (its "
+                f"schema revision {found.group(1)} is not one this MLflow knows); install the MLflow that wrote "
+                "it (pip install -U mlflow) or use another store")
+    if "out-of-date database schema" in text:
+        return (f"tracking.uri={uri}: the store's schema is older than MLflow {mlflow.__version__}'s; upgrade "
+                f"it with `mlflow db upgrade {uri}` (back the file up first) or use another store")
+    return f"tracking.uri={uri}: MLflow cannot open the store ({type(err).__name__}: {first[:300]})"
 
 
 def client_for(tracking) -> "mlflow.MlflowClient":  # noqa: F821
@@ -145,14 +191,24 @@ def artifact_location(tracking) -> Optional[str]:
     return (db.parent / "mlartifacts").as_uri() if db is not None else None
 
 
+# MLflow 3's UI opens an experiment of no kind on its GenAI pages (traces, evaluations); this kind
+# opens it on its runs table. A store made before tba set it gets it on first use.
+EXPERIMENT_TAGS = {"mlflow.experimentKind": "custom_model_development",
+                   "mlflow.note.content": "tba: one run per stage execution, nested under the run that needed it "
+                                          "or its sweep's; docs/method.md, 'Tracking', says what each logs"}
+
+
 def experiment_id(client, tracking) -> str:
-    """The experiment's id, created if new (under the store's lock for SQLite)."""
+    """The experiment's id, created if new (under the store's lock for SQLite), of EXPERIMENT_TAGS."""
     from contextlib import nullcontext
 
     from filelock import FileLock
 
     exp = _retry(client.get_experiment_by_name, tracking.experiment)
     if exp is not None:
+        for key, value in EXPERIMENT_TAGS.items():
+            if key not in exp.tags:  # a user's own note or kind stays
+                _retry(client.set_experiment_tag, exp.experiment_id, key, value)
         return exp.experiment_id
     db = sqlite_path(tracking.uri)
     with FileLock(str(db) + ".lock") if db is not None else nullcontext():
@@ -161,7 +217,7 @@ def experiment_id(client, tracking) -> str:
             return exp.experiment_id
         try:
             return _retry(client.create_experiment, tracking.experiment,
-                          artifact_location=artifact_location(tracking))
+                          artifact_location=artifact_location(tracking), tags=EXPERIMENT_TAGS)
         except Exception:  # another process (a server's other client) created it first
             exp = _retry(client.get_experiment_by_name, tracking.experiment)
             if exp is None:
@@ -276,6 +332,85 @@ def stage_run(cfg: DictConfig, stage: str, cache_key: str, tool: Optional[str] =
     cpu = sum(b - a for a, b in zip(start[:4], end[:4]))
     log_metrics(sr, {"run.cpu_seconds": cpu, "run.wall_seconds": end.elapsed - start.elapsed})
     _retry(client.set_terminated, run_id, "FINISHED")
+
+
+# Every run logs these MLflow metrics whatever its stage says (its own cost)
+ALWAYS = ("run.cpu_seconds", "run.wall_seconds")
+METRICS_TABLE = "metrics.csv"  # every metric of a run, headline or not: an artifact at its root
+
+
+def headline(metrics: dict[str, float], patterns: tuple[str, ...], tools: set[str]) -> dict[str, float]:
+    """The metrics a run logs as MLflow metrics: those matching one of the stage's HEADLINE
+    patterns (fnmatch) that break nothing down by tool (no name component is a tool's; the
+    aggregates `.all`, `.trained`, `.heldout`, `.unseen` stay). The rest, the full grids, go to
+    the run's METRICS_TABLE only, so the UI's charts and compare view show a few dozen names."""
+    from fnmatch import fnmatchcase
+
+    def per_tool(name: str) -> bool:
+        return any(part in tools for part in name.split(".")[1:])
+
+    return {k: v for k, v in metrics.items()
+            if k in ALWAYS or (not per_tool(k) and any(fnmatchcase(k, p) for p in patterns))}
+
+
+def log_table(sr: StageRun, metrics: dict[str, float]) -> None:
+    """Every metric of the run as METRICS_TABLE (name, value), which the UI shows as a table and
+    the report reads (tba/report/runs.py)."""
+    text = "name,value\n" + "".join(f"{k},{float(v)!r}\n" for k, v in sorted(metrics.items()))
+    _retry(sr.client.log_text, sr.run_id, text, METRICS_TABLE)
+    set_tag(sr, "tba.metrics_table", METRICS_TABLE)
+
+
+def read_table(path: str | Path) -> dict[str, float]:
+    import csv
+
+    with open(path, newline="") as f:
+        return {row["name"]: float(row["value"]) for row in csv.DictReader(f)}
+
+
+def run_metrics(client, run_id: str) -> dict[str, float]:
+    """Every metric of a run: its metrics table where it has one, else its MLflow metrics.
+    `tracking.run_metrics(mlflow.MlflowClient(URI), RUN_ID)` outside tba alike."""
+    import tempfile
+
+    run = _retry(client.get_run, run_id)
+    if run.data.tags.get("tba.metrics_table") != METRICS_TABLE:
+        return dict(run.data.metrics)
+    with tempfile.TemporaryDirectory() as tmp:
+        return {**run.data.metrics, **read_table(client.download_artifacts(run_id, METRICS_TABLE, tmp))}
+
+
+def log_inputs(sr: StageRun, inputs: list[tuple[str, str, str, Path]]) -> None:
+    """The upstream results a run consumed, as MLflow datasets (the run page's "Datasets used"):
+    each (label, name, cache key, cache entry) with its cache key as digest, so two runs that
+    read one babbling show one dataset, and its entry as source."""
+    import json
+
+    from mlflow.entities import Dataset, DatasetInput, InputTag
+
+    datasets = [DatasetInput(Dataset(name=name, digest=key, source_type="local",
+                                     source=json.dumps({"uri": entry.resolve().as_uri()})),
+                             tags=[InputTag("mlflow.data.context", label)])
+                for label, name, key, entry in inputs]
+    if datasets:
+        _retry(sr.client.log_inputs, sr.run_id, datasets=datasets)
+
+
+def log_torch_model(sr: StageRun, model, name: str) -> None:
+    """`model` (a torch module of tba's) as an MLflow PyTorch model at the run's artifact path
+    `name`: `mlflow.pytorch.load_model("runs:/RUN_ID/NAME")` gives it back (with tba installed,
+    whose classes it is pickled as)."""
+    import tempfile
+
+    import mlflow.pytorch
+    import torch
+
+    with tempfile.TemporaryDirectory() as tmp:
+        # requirements named: inferring them would load the model in a subprocess (seconds)
+        # pickled, not traced (MLflow's pt2 traces forward on an example; a body steps through time)
+        mlflow.pytorch.save_model(model, Path(tmp) / name, pip_requirements=[f"torch=={torch.__version__}"],
+                                  serialization_format="pickle")
+        _retry(sr.client.log_artifacts, sr.run_id, str(Path(tmp) / name), name)
 
 
 def log_metrics(sr: StageRun, metrics: dict[str, float], step: int = 0) -> None:

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tba import pipeline
+from tba import pipeline, tracking
 from tba.config import ConfigError, keyed, select
 from tba.evaluation import (
     execution,
@@ -63,7 +63,7 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
     run = client.get_run(st.run.run_id)
     assert run.info.status == "FINISHED"
-    m = run.data.metrics
+    m = tracking.run_metrics(client, st.run.run_id)  # every metric: the run's table
     names = ["plan", "paper", "none", "shoot", "shoot10x", "nearest", "replay", "oracle", "outcome", "outcome_px",
              "outcome_gp", "outcome_gp_pb"]
     for tool in TOOLS + ["all"]:
@@ -103,11 +103,11 @@ def test_evaluate_runs_the_pipeline_and_logs_every_method_for_every_tool(evaluat
     child = {r.data.tags["tba.stage"]: r for r in runs}
     assert sorted(child) == ["generate", "ladder"]
     # the ladder's headline is the evaluate run's too, beside the chain
-    lm = child["ladder"].data.metrics
+    lm = tracking.run_metrics(client, child["ladder"].info.run_id)
     assert lm["ladder.body.moved_px.all"] == m["eval.ladder.body.moved_px.all"]
     assert m["eval.ladder.stays.moved_x_stays.all"] == 1.0 and "eval.ladder.reference.worst_x_stays" in m
     # the episodes passed over for the goal sets, by reason, per tool and over all, as generate counted them
-    gm = child["generate"].data.metrics
+    gm = tracking.run_metrics(client, child["generate"].info.run_id)
     for r in visibility.REASONS:
         assert m[f"eval.left_out.{r}.all"] == sum(gm[f"generate.left_out.{r}.{t}"] for t in TOOLS)
     assert m["eval.left_out.still.all"] > 0 and m["eval.visible_margin_px"] == pytest.approx(1.46, abs=0.02)
@@ -609,3 +609,24 @@ def test_the_tiny_pipeline_gives_the_stored_results_bit_for_bit(evaluated):
     assert metrics.keys() == want_metrics.keys()
     same = lambda a, b: a == b or (np.isnan(a) and np.isnan(b))  # noqa: E731
     assert [k for k in metrics if not same(metrics[k], want_metrics[k])] == []
+
+
+def test_every_run_logs_at_most_100_mlflow_metrics_the_headlines_and_every_metric_in_its_table(evaluated):
+    cfg, st = evaluated
+    client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
+    runs = client.search_runs([client.get_experiment_by_name(cfg.tracking.experiment).experiment_id],
+                              "attributes.status = 'FINISHED'")
+    stages = {r.data.tags.get("tba.stage") for r in runs if len(r.data.metrics) > 2}
+    assert {"babble", "features", "body", "tools", "generate", "ladder", "evaluate"} <= stages
+    for r in runs:
+        assert len(r.data.metrics) <= 100, (r.data.tags.get("tba.stage"), len(r.data.metrics))
+    logged = client.get_run(st.run.run_id).data.metrics
+    table = tracking.run_metrics(client, st.run.run_id)
+    assert len(table) > 1000  # the grids: in the table only
+    assert all(k in table and (v == table[k] or np.isnan(v) and np.isnan(table[k])) for k, v in logged.items())
+    headline = ["eval.success.all.r2", "eval.success.all.r4", "eval.nearest.success.all.r4", "eval.none.success.all.r2",
+                "eval.oracle.success.all.r4", "eval.compare.nearest.all.r4.p_holm", "eval.chain.fidelity_px.all",
+                "eval.chain.fidelity_baseline_px.all", "eval.chain.features_px.all", "eval.ladder.reference.moved_x_stays.all",
+                "eval.goals.all"]
+    assert set(headline) <= set(logged)
+    assert {"eval.success.T.r2", "eval.success.all.r0.5", "eval.success.all.r2.lo"} <= set(table) - set(logged)

@@ -8,7 +8,7 @@ import pytest
 import torch
 from hydra.errors import ConfigCompositionException
 
-from tba import pipeline
+from tba import pipeline, tracking
 from tba.artifacts import ArtifactError
 from tba.config import ConfigError
 from tba.features import extractor as fx
@@ -96,7 +96,7 @@ def test_the_features_stage_logs_per_tool_metrics_figures_and_a_recording(traine
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
     run = client.get_run(result.run_id)
     assert run.info.status == "FINISHED" and run.data.tags["tba.stage"] == "features"
-    m = run.data.metrics
+    m = tracking.run_metrics(client, result.run_id)
     train_seqs, heldout = features_train.split(cfg, result.arrays)
     mean = np.concatenate([result.data[t].arrays["images"][s] for t, s in train_seqs.items()]).mean((0, 1)) / 255
     for t in ("bare", "I", "T", "L", "C"):

@@ -16,7 +16,7 @@ from pathlib import Path
 import mlflow
 import pytest
 
-from tba import server
+from tba import server, tracking
 
 TOOLS = ("bare", "I", "T", "L")
 
@@ -38,11 +38,12 @@ def stage_runs(uri: str, stage: str) -> list:
             and "tba.multirun" not in r.data.tags]
 
 
-def assert_runs_hold_their_entries_metrics(tmp: Path, runs: list) -> None:
-    """Every metric a stage stored in its cache entry reached its MLflow run."""
+def assert_runs_hold_their_entries_metrics(tmp: Path, uri: str, runs: list) -> None:
+    """Every metric a stage stored in its cache entry reached its MLflow run (its table)."""
     for r in runs:
         stored = json.loads((tmp / "cache" / "babble" / r.data.tags["tba.cache_key"] / "metrics.json").read_text())
-        assert stored and {k: v for k, v in r.data.metrics.items() if not k.startswith("run.")} == stored
+        logged = tracking.run_metrics(mlflow.MlflowClient(uri), r.info.run_id)
+        assert stored and {k: v for k, v in logged.items() if not k.startswith("run.")} == stored
 
 
 @pytest.mark.slow
@@ -55,7 +56,7 @@ def test_joblib_runs_four_babbling_jobs_two_at_a_time_on_a_fresh_sqlite_store(tm
     runs = stage_runs(uri, "babble")
     assert sorted(r.data.tags["tba.tool"] for r in runs) == sorted(TOOLS)
     assert all(r.info.status == "FINISHED" for r in runs)
-    assert_runs_hold_their_entries_metrics(tmp_path, runs)
+    assert_runs_hold_their_entries_metrics(tmp_path, uri, runs)
     assert all(r.data.metrics["babble.workers"] == 1 for r in runs)
     parent = mlflow.MlflowClient(uri).get_run(runs[0].data.tags["mlflow.parentRunId"])
     assert parent.info.status == "FINISHED" and {r.data.tags["mlflow.parentRunId"] for r in runs} == {parent.info.run_id}
@@ -101,7 +102,7 @@ def test_a_sweep_logs_runs_and_artifacts_to_an_mlflow_server_on_loopback(tmp_pat
         runs = stage_runs(uri, "babble")
         assert sorted(r.data.tags["tba.tool"] for r in runs) == ["T", "bare"]
         assert all(r.info.status == "FINISHED" for r in runs)
-        assert_runs_hold_their_entries_metrics(tmp_path, runs)
+        assert_runs_hold_their_entries_metrics(tmp_path, uri, runs)
         files = [a.path for a in mlflow.MlflowClient(uri).list_artifacts(runs[0].info.run_id, "figures")]
         assert files and (tmp_path / "server" / "mlartifacts").is_dir()  # the server stored them itself
     finally:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import torch
 
-from tba import artifacts, cache, pipeline
+from tba import artifacts, cache, pipeline, tracking
 from tba.artifacts import ArtifactError
 from tba.features import train as features_train
 from tba.model import cells, decomposition, pb_phases, teacher
@@ -29,7 +29,7 @@ def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tiny_pipelin
     client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
     run = client.get_run(result.run_id)
     assert run.info.status == "FINISHED"
-    m = run.data.metrics
+    m = tracking.run_metrics(client, result.run_id)
     # the logged silhouette is the one of the stored PB values (recomputed independently)
     assert m["pb.silhouette"] == pytest.approx(pb_analysis.silhouette(result.pb, result.tool))
     for t in ("bare", "I", "T", "L", "C"):
@@ -68,7 +68,7 @@ def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tiny_pipelin
     # body ran nested in the tools run, features in body, babbling once per tool in features
     body_runs = [r for r in _children(client, result.run_id) if r.data.tags["tba.stage"] == "body"]
     assert len(body_runs) == 1
-    bm = body_runs[0].data.metrics
+    bm = tracking.run_metrics(client, body_runs[0].info.run_id)
     assert {"body.heldout_mse", "body.baseline.hold_prefix_mse", "body.heldout_mse.full_fit_open_loop"} <= set(bm)
     # training lowers its own loss (the logged curve, the training mode throughout); the
     # held-out comparison with the mean sequence is tests/test_body_model.py's
@@ -128,7 +128,8 @@ def test_a_cache_hit_redoes_no_work_and_babbles_nothing(tiny_pipeline, monkeypat
     assert _children(client, again.run_id) == []  # no upstream stage ran
     hit = client.get_run(again.run_id)
     assert hit.data.tags["tba.cache_hit"] == "true"
-    stage_metrics = lambda run: {k: v for k, v in run.data.metrics.items() if not k.startswith("run.")}  # noqa: E731
+    stage_metrics = lambda run: {k: v for k, v in tracking.run_metrics(client, run.info.run_id).items()  # noqa: E731
+                                 if not k.startswith("run.")}
     assert stage_metrics(hit) == stage_metrics(client.get_run(result.run_id))
     # what the hit itself cost: a fraction of the computation it replaces
     assert hit.data.metrics["run.cpu_seconds"] < client.get_run(result.run_id).data.metrics["run.cpu_seconds"]
@@ -304,3 +305,37 @@ def test_purposeful_selection_keeps_distinctive_touches_and_real_pushes(make_cfg
     arrays["tool_segments"] = np.int16(0)
     arrays["contact_parts"][arrays["contact"]] = physics.part_bit("hand")
     assert list(dataset.selected(arrays, cfg.babble)) == [0, 1, 2]
+
+
+def test_a_body_loads_from_its_run_id_alone_and_reproduces_its_held_out_error(tiny_pipeline):
+    from tba.features import extractor as fx
+    from tba.model import fit, recognition
+
+    cfg, result = tiny_pipeline
+    client = mlflow.MlflowClient(tracking_uri=cfg.tracking.uri)
+    body_run = next(r for r in _children(client, result.run_id) if r.data.tags["tba.stage"] == "body")
+    features_run = next(r for r in _children(client, body_run.info.run_id) if r.data.tags["tba.stage"] == "features")
+    mlflow.set_tracking_uri(cfg.tracking.uri)  # what a user of the store sets (or MLFLOW_TRACKING_URI)
+    try:
+        body = mlflow.pytorch.load_model(f"runs:/{body_run.info.run_id}/body")  # the documented one-liner
+        ex = fx.load(mlflow.artifacts.download_artifacts(f"runs:/{features_run.info.run_id}/model/extractor.npz"))
+        tuned = mlflow.pytorch.load_model(f"runs:/{result.run_id}/body")
+    finally:
+        mlflow.set_tracking_uri(None)
+    # the body's held-out error, whole-sequence Cs(0) then open loop, from the run's model and
+    # extractor and the babbling alone
+    stored = pipeline.load("body", cfg)
+    held_x = teacher.make(ex, stored.data.arrays, stored.heldout)
+    m = cfg.mtrnn
+    full = recognition.recognise(body, held_x, m.recognition_epochs, m.pb_lr, fit.training_feedback(m, body.sizes),
+                                 with_pb=False, label="recognition (held out)")
+    again = fit.mse(body, held_x, full.cs0, torch.zeros(len(held_x), body.sizes.pb), 0.0)
+    logged = tracking.run_metrics(client, body_run.info.run_id)["body.heldout_mse.full_fit_open_loop"]
+    assert again == pytest.approx(logged, rel=1e-4)
+    # the tools run's model is the body PB drives, its V the tools phase's
+    assert torch.equal(tuned.V, torch.from_numpy(result.V))
+    # the body run names what it learnt from: the extractor and its bare-hand babbling, by cache key
+    used = {d.dataset.name: d.dataset for d in client.get_run(body_run.info.run_id).inputs.dataset_inputs}
+    assert set(used) == {"features", "babble-bare"}
+    assert used["features"].digest == features_run.data.tags["tba.extractor_key"] == stored.features.cache_key
+    assert used["babble-bare"].digest == stored.data.cache_key

@@ -3,6 +3,7 @@ its MLflow store: the same commands a user runs, as subprocesses with no standar
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 import shutil
@@ -16,6 +17,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from tba import tracking
 from tba.evaluation import ladder
 from tba.experiments import PAPER
 from tba.report.intervals import bounds
@@ -118,6 +120,7 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     nums = pd.read_csv(folder / "numbers.csv")
     client = mlflow.MlflowClient(store[1]["MLFLOW_TRACKING_URI"])
     from_metrics = nums[~nums.source.str.startswith("tables/")]  # the rest are computed from a run's tables
+    tables = functools.lru_cache(maxsize=None)(lambda run_id: tracking.run_metrics(client, run_id))
     # the comparisons on the goals, from the fig17 runs' per-goal tables
     assert {"dnn_minus_som.plan.all.r4.p", "unseen_minus_trained.plan.r4.diff_lo"} <= \
         set(nums[nums.source.str.startswith("tables/goals.csv")].quantity)
@@ -126,7 +129,7 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     assert {"residual.before.tool_share", "residual.after.tool_share", "residual.before.tool_share_chance"} <= \
         set(nums[nums.figure == "fig13"].quantity)
     for row in from_metrics.itertuples():
-        assert client.get_run(row.run_id).data.metrics[row.source] == pytest.approx(row.value, rel=1e-12)
+        assert tables(row.run_id)[row.source] == pytest.approx(row.value, rel=1e-12)
     # the summary is the mean over seeds of those numbers, and the claims table names every figure
     summary = pd.read_csv(folder / "summary.csv")
     r = summary[(summary.figure == "fig17") & (summary.quantity == "plan.success.all.r4") & (summary.features == "dnn")]
@@ -145,6 +148,16 @@ def test_the_report_draws_every_figure_and_its_numbers_are_the_mlflow_metrics(st
     claims = pd.read_csv(folder / "claims.csv", keep_default_na=False)  # "n/a" is a verdict, not a missing value
     assert set(claims.figure) == set(PAPER) and set(claims.holds) <= {"yes", "no", "n/a"}
     assert claims.threshold.notna().all() and claims.test.notna().all()  # what decides each claim, stated
+    # the report is also a run of its own: its files as artifacts, tagged with the runs it read
+    runs = client.search_runs([client.get_experiment_by_name("tba").experiment_id],
+                              "tags.`tba.stage` = 'report' and attributes.status = 'FINISHED'", order_by=["start_time DESC"])
+    rep = runs[0]
+    logged = {a.path for a in client.list_artifacts(rep.info.run_id, "report")}
+    logged |= {a.path for a in client.list_artifacts(rep.info.run_id, "report/figures")}
+    assert {"report/README.md", "report/claims.csv", "report/numbers.csv",
+            "report/figures/fig17_success_vs_radius.png"} <= logged
+    assert set(rep.data.tags["tba.report_runs"].split()) == set(nums.run_id)
+    assert rep.data.metrics["report.claims_hold"] == (claims.holds == "yes").sum()
     assert readme.index("## Summary") < readme.index("## The paper's claims here")
     # link (b) rung by rung: the forward-model ladder of every fig17 run, in the summary's chain
     assert {f"ladder.{r}.moved_x_stays.all" for r in ladder.RUNGS} <= set(nums[nums.figure == "fig17"].quantity)
@@ -241,7 +254,7 @@ def test_the_babble_amount_sweep_gets_its_table_and_figure_in_the_report(store, 
     assert sorted(table.sequences) == [8, 12]
     client = mlflow.MlflowClient(env2["MLFLOW_TRACKING_URI"])
     for _, row in table.iterrows():  # the success rates are the primary runs' own metrics
-        metrics = client.get_run(row.run_id).data.metrics
+        metrics = tracking.run_metrics(client, row.run_id)
         assert metrics["eval.paper.success.all.r4"] == pytest.approx(row["paper planner r4"])
     assert (table.body_s > 0).all() and (folder / "figures" / "babble_amount.png").stat().st_size > 1000
     readme = (folder / "README.md").read_text()
@@ -263,7 +276,7 @@ def test_the_forward_model_sweep_gets_one_row_per_recipe_with_its_fidelity_and_s
     assert sorted(table.recipe) == ["default", "zero_cs0"] and set(table.features) == {"dnn"}
     client = mlflow.MlflowClient(env2["MLFLOW_TRACKING_URI"])
     for _, row in table.iterrows():  # each number is its own run's metric
-        metrics = client.get_run(row.run_id).data.metrics
+        metrics = tracking.run_metrics(client, row.run_id)
         assert metrics["eval.chain.fidelity_px.all"] == pytest.approx(row.link_b_px)
         assert metrics["eval.nearest.success.all.r4"] == pytest.approx(row["nearest r4"])
         tool = row.worst_tool  # the worst tool's ratio is that tool's own link (b) over its "stays"
@@ -272,9 +285,11 @@ def test_the_forward_model_sweep_gets_one_row_per_recipe_with_its_fidelity_and_s
     assert table.link_b_px.nunique() == 2 and (table.body_train_min > 0).all()  # two bodies, each trained
     assert (folder / "figures" / "forward_model.png").stat().st_size > 1000
     assert "| zero_cs0 |" in (folder / "README.md").read_text()
-    # a row of a store not read here (an earlier session's) is kept, in its place, unless --fresh
+    # a row of a store not read here (an earlier session's) is kept, in its place, unless --fresh;
+    # one of a recipe this store reran (on other seeds, of what the name meant then) is replaced
     earlier = table.iloc[[0]].assign(run_id="run-of-another-store", recipe="paper", seed=9)
-    pd.concat([table, earlier]).to_csv(folder / "forward_model.csv", index=False)
+    stale = table.iloc[[0]].assign(run_id="run-of-an-older-default", recipe="default", seed=8)
+    pd.concat([table, earlier, stale]).to_csv(folder / "forward_model.csv", index=False)
     again = lambda *extra: subprocess.run([sys.executable, "-m", "tba.report.forward_model", "--scale", "tiny",  # noqa
                                            "--out", str(folder), *extra], cwd=tmp_path, env={**os.environ, **env2},
                                           capture_output=True, text=True, timeout=600)
@@ -305,7 +320,7 @@ def test_a_users_own_tool_gets_its_pb_and_success_in_the_report(store, tmp_path)
     table = pd.read_csv(folder / "own_tools.csv")
     assert list(table.tool) == ["rake"] and int(table.seed.iloc[0]) == SEEDS[0] and int(table.goals.iloc[0]) == 3
     client = mlflow.MlflowClient(env2["MLFLOW_TRACKING_URI"])
-    metrics = client.get_run(table["run id"].iloc[0]).data.metrics
+    metrics = tracking.run_metrics(client, table["run id"].iloc[0])
     assert metrics["eval.success.rake.r4"] == pytest.approx(table["success r4"].iloc[0])
     assert table.PB.iloc[0].startswith("(") and 0 <= table["worst shipped unseen r4"].iloc[0] <= 1
     assert "## Tools of your own" in (folder / "README.md").read_text()

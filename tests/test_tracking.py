@@ -163,3 +163,60 @@ def test_a_termination_inside_a_foreign_call_still_counts_as_a_termination():
         libc.abs(Stopped())
     assert terminated(caught.value)
     assert not terminated(ctypes.ArgumentError("argument 1: TypeError: wrong type"))
+
+
+def test_the_experiment_is_of_the_model_development_kind_so_the_ui_opens_on_its_runs(finished):
+    cfg, _, client, _ = finished
+    assert client.get_experiment_by_name(cfg.tracking.experiment).tags["mlflow.experimentKind"] == \
+        "custom_model_development"
+
+
+def test_a_store_made_before_the_kind_was_set_gets_it_on_first_use_and_keeps_a_users_note(make_cfg, tmp_path):
+    uri = f"sqlite:///{tmp_path / 'old.db'}"
+    cfg = make_cfg(f"tracking.uri={uri}")
+    client = mlflow.MlflowClient(uri)
+    exp = client.create_experiment(cfg.tracking.experiment, tags={"mlflow.note.content": "my own note"})
+    assert tracking.experiment_id(client, cfg.tracking) == exp
+    tags = client.get_experiment(exp).tags
+    assert tags["mlflow.experimentKind"] == "custom_model_development" and tags["mlflow.note.content"] == "my own note"
+
+
+def _newer_schema(db: Path) -> None:
+    import sqlite3
+
+    mlflow.MlflowClient(f"sqlite:///{db}").search_experiments()  # a real store ...
+    with sqlite3.connect(db) as con:  # ... as a later MLflow would have migrated it
+        con.execute("update alembic_version set version_num = 'ffffffffffff'")
+
+
+@pytest.mark.parametrize("kind", ["text", "newer"])
+def test_a_store_that_cannot_be_read_is_named_in_one_line_with_its_fix_and_left_as_it_was(tmp_path, kind):
+    db = tmp_path / "store.db"
+    if kind == "text":
+        db.write_text("notes, not a database\n")
+    else:
+        _newer_schema(db)
+    before = db.read_bytes()
+    proc = _tba(tmp_path, f"sqlite:///{db}", "stage=babble")
+    _, err = proc.communicate(timeout=120)
+    lines = err.strip().splitlines()
+    assert proc.returncode == 2 and "Traceback" not in err and len(lines) == 1, err
+    want = {"text": ("not an SQLite database", "move this file away"),
+            "newer": ("newer MLflow", "ffffffffffff", "pip install -U mlflow")}[kind]
+    assert all(w in lines[0] for w in want) and str(db) in lines[0]
+    assert db.read_bytes() == before and not (tmp_path / "cache").exists()
+
+
+def test_a_store_locked_past_the_retries_is_named_as_locked(tmp_path):
+    import sqlite3
+
+    uri = f"sqlite:///{tmp_path / 'locked.db'}"
+    client = tracking._client(uri)
+    holder = sqlite3.connect(tmp_path / "locked.db", isolation_level=None)
+    holder.execute("begin exclusive")  # a writer that never commits (a hung process)
+    try:
+        with pytest.raises(tracking.StoreError, match="stayed locked through 2 tries"):
+            tracking._retry(client.create_experiment, "held", attempts=2)
+    finally:
+        holder.execute("rollback")
+        holder.close()

@@ -34,6 +34,8 @@ INTRO = ("Each row is a body recipe (`mtrnn=` option and overrides, conf/mtrnn/)
          "trained tools' sequences and the body's training minutes; the csv adds the paired p of the planner against "
          "the nearest motion.")
 EXPERIMENT = "forward_model"
+# what a row ran: a rerun of a recipe on its features replaces that pair's earlier rows
+CONDITION = ("features", "recipe")
 # the planners and the baselines a planner must beat, as the evaluate run names them
 METHODS = {"plan": "eval.success", "nearest": "eval.nearest.success", "none": "eval.none.success",
            "outcome_gp": "eval.outcome_gp.success"}

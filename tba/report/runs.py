@@ -10,6 +10,7 @@ nested ones carry the time each stage took.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -50,6 +51,7 @@ def search(client, experiment: str) -> pd.DataFrame:
         mlflow.set_tracking_uri(before)
     if df.empty:
         return df
+    df = with_tables(client, df)
     for col in ("tags.tba.experiment", "tags.tba.stage", "tags.tba.features", "tags.tba.seed", "tags.tba.scale",
                 "tags.tba.git_commit", "tags.tba.cache_hit", "tags.tba.cache_key", "tags.mlflow.parentRunId",
                 "tags.tba.overrides", "params.stage"):
@@ -64,6 +66,32 @@ def search(client, experiment: str) -> pd.DataFrame:
     df["cpu_seconds"] = df["metrics.run.cpu_seconds"] if "metrics.run.cpu_seconds" in df else np.nan
     df["primary"] = df["tags.tba.stage"].notna() & (df["tags.tba.stage"] == df["params.stage"])
     return df
+
+
+def with_tables(client, df: pd.DataFrame) -> pd.DataFrame:
+    """df with every metric of each run's metrics table (tracking.METRICS_TABLE: the full grids,
+    which the run logs as MLflow metrics only in part) as its `metrics.NAME` columns; a run
+    without a table keeps the metrics it logged."""
+    import tempfile
+    from concurrent.futures import ThreadPoolExecutor
+
+    from tba.tracking import METRICS_TABLE, read_table
+
+    tag = "tags.tba.metrics_table"
+    ids = list(df.run_id[df[tag] == METRICS_TABLE]) if tag in df else []
+    if not ids:
+        return df
+    with tempfile.TemporaryDirectory() as tmp:
+        def table(run_id: str) -> pd.Series:
+            got = read_table(client.download_artifacts(run_id, METRICS_TABLE, str(Path(tmp) / run_id)))
+            return pd.Series(got).add_prefix("metrics.")
+
+        with ThreadPoolExecutor(8) as pool:  # a tracking server answers one request at a time per connection
+            full = pd.DataFrame(dict(zip(ids, pool.map(table, ids)))).T
+    cols = [c for c in df if c.startswith("metrics.")]
+    logged = df.set_index("run_id")[cols]
+    merged = full.reindex(logged.index).combine_first(logged).reindex(logged.index)
+    return pd.concat([df.drop(columns=cols).reset_index(drop=True), merged.reset_index(drop=True)], axis=1)
 
 
 def select(df: pd.DataFrame, report) -> Selection:

@@ -18,11 +18,18 @@ from tba.report.text import md_table, store_name
 
 def with_kept_rows(study: ModuleType, csv: Path, t: pd.DataFrame) -> tuple[pd.DataFrame, int]:
     """t with the rows of an earlier table (csv) whose runs it lacks: a study grows over
-    sessions whose stores are gone, each row keeping its run id and commit. (table, rows kept)"""
+    sessions whose stores are gone, each row keeping its run id and commit. A study's CONDITION
+    (columns naming what a row ran, e.g. a recipe on its features) rerun here replaces every
+    earlier row of it, all seeds: a rerun is the current code's, and the earlier rows of that
+    name may be of what the name meant before (a changed default). (table, rows kept)"""
     if not csv.exists():
         return t, 0
     old = pd.read_csv(csv)
     keep = old[~old.run_id.isin(t.run_id)] if not t.empty else old
+    condition = list(getattr(study, "CONDITION", ()))
+    if condition and not t.empty:
+        rerun = pd.MultiIndex.from_frame(t[condition].astype(str))
+        keep = keep[~pd.MultiIndex.from_frame(keep[condition].astype(str)).isin(rerun)]
     if keep.empty:
         return t, 0
     merged = pd.concat([t, keep], ignore_index=True) if not t.empty else keep.reset_index(drop=True)

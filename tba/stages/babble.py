@@ -24,6 +24,8 @@ from tba.stages import runner
 STAGE = "babble"
 VERSION = dataset.VERSION
 MAIN = "dataset.npz"
+# the MLflow metrics of its run, by tool only in the run's metrics.csv (tracking.headline)
+HEADLINE = ("babble.*",)
 # what determines the data: the seed, the scene, the tool and the protocol; never worker
 # counts, chunk sizes or the selection later stages apply
 KEY = keyed(STAGE)  # the settings declared key="babble" in tba/config.py

@@ -22,6 +22,8 @@ from tba.stages import graph, runner
 STAGE = "body"
 VERSION = 2
 MAIN = "body.npz"
+# the MLflow metrics of its run, by tool only in the run's metrics.csv (tracking.headline)
+HEADLINE = ("body.*",)
 KEY = keyed(STAGE)  # the settings declared key="body" in tba/config.py
 
 
@@ -94,6 +96,7 @@ def run_name(cfg) -> str:
 
 def log(cfg, st: runner.Stage, r: body_training.BodyResult) -> None:
     tracking.log_curve(st.run, r.curve, "body.curve", ("loss",))
+    tracking.log_torch_model(st.run, r.model, "body")  # mlflow.pytorch.load_model("runs:/RUN_ID/body")
 
 
 def summary(cfg, r: body_training.BodyResult, st: runner.Stage) -> tuple[str, dict]:

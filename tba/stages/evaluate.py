@@ -29,6 +29,15 @@ from tba.stages import runner
 STAGE = "evaluate"
 VERSION = 2
 MAIN = "evaluated.txt"
+# the MLflow metrics of its run (the rest, every tool, radius, bound and test, are in the run's
+# metrics.csv; tracking.headline): over all tools at the headline radii ({R}) every method's
+# success, the planner's clustered interval and its paired test against each method (Holm p),
+# the chain's links beside their trivial answers, and the ladder's rungs (x "it stays", still
+# objects): 71 names with fig17's nine methods, 6 more a method
+HEADLINE = ("eval.success.all.{R}", "eval.*.success.all.{R}", "eval.success.all.{R}.cluster_lo",
+            "eval.success.all.{R}.cluster_hi", "eval.compare.*.all.{R}.p_holm",
+            "eval.chain.*.all", "eval.ladder.*.moved_x_stays.all", "eval.ladder.*.still_px.all",
+            "eval.ladder.*.worst_x_stays", "eval.goals.all", "eval.final_error_px.all", "eval.cm_per_px")
 
 
 @dataclass

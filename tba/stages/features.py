@@ -32,6 +32,8 @@ STAGE = "features"
 EXTRACTOR = "extractor"
 VERSION = 2
 MAIN = "evaluation.json"
+# the MLflow metrics of its run, by tool only in the run's metrics.csv (tracking.headline)
+HEADLINE = ("features.*",)
 
 
 def inputs(cfg) -> dict:
@@ -96,6 +98,8 @@ def run_name(cfg) -> str:
 
 def log(cfg, st: runner.Stage, r: train.FeaturesResult) -> None:
     tracking.set_tag(st.run, "tba.extractor_key", r.cache_key)
+    # tba.features.extractor.load(mlflow.artifacts.download_artifacts("runs:/RUN_ID/model/extractor.npz"))
+    tracking.log_artifact(st.run, r.path, "model")
     tracking.log_curve(st.run, r.curve, "features.curve", ("train_loss", "heldout_mse", "seconds", "epochs", "rho",
                                                            "damping", "cg_iterations", "cg_stop", "accepted"))
 

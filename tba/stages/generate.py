@@ -22,6 +22,8 @@ STAGE = "generate"
 VERSION = 2
 FORMAT = proposals.FORMAT
 MAIN = "generated.npz"
+# the MLflow metrics of its run, by tool only in the run's metrics.csv (tracking.headline)
+HEADLINE = ("generate.*",)
 
 
 def tool_cfgs(cfg) -> dict:

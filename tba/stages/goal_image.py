@@ -17,6 +17,8 @@ from tba.stages import runner
 STAGE = "goal_image"
 VERSION = 2
 MAIN = "generated.npz"
+# the MLflow metrics of its run, by tool only in the run's metrics.csv (tracking.headline)
+HEADLINE = ("generate.*",)
 
 
 def inputs(cfg) -> dict:

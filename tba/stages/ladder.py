@@ -26,6 +26,8 @@ from tba.stages import runner
 STAGE = "ladder"
 VERSION = 1
 MAIN = "ladder_motions.csv"
+# the MLflow metrics of its run, by tool only in the run's metrics.csv (tracking.headline)
+HEADLINE = ("ladder.*",)
 
 
 @dataclass

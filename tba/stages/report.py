@@ -44,8 +44,14 @@ def run(cfg, quiet: bool = False) -> dict:
         tmp = Path(scratch) / cfg.report.name
         result = build.build(cfg, sel, tmp, Downloads(cfg.tracking.uri, Path(scratch) / "artifacts"))
         tracking.set_tag(sr, "tba.report_runs", " ".join(sel.primary.run_id)[:5000])
-        for f in ("README.md", "claims.csv", "numbers.csv"):
-            tracking.log_artifact(sr, tmp / f, "report")
+        c = result["claims"]
+        tracking.log_metrics(sr, {"report.claims_hold": (c.holds == "yes").sum(), "report.claims": len(c),
+                                  "report.claims_tested": (c.holds != "n/a").sum(), "report.runs": len(sel.primary)})
+        # the whole report, README, figures, claims, numbers and configs, as the run's artifacts
+        # under report/, in the folder layout its README's links expect
+        for f in sorted(p for p in tmp.rglob("*") if p.is_file()):
+            rel = f.parent.relative_to(tmp)
+            tracking.log_artifact(sr, f, "/".join(("report", *rel.parts)))
         _swap_in(tmp, dest)
     result.update(selection=sel, path=dest)
     if not quiet:

@@ -26,6 +26,8 @@ from tba.stages import runner
 STAGE = "rungs"
 VERSION = 1
 MAIN = "rungs.npz"
+# the MLflow metrics of its run, by tool only in the run's metrics.csv (tracking.headline)
+HEADLINE = ("rungs.*",)
 
 
 @dataclass

@@ -69,11 +69,14 @@ class Stage:
         self.metrics.clear()
         self.metrics.update(metrics)
 
-    def publish(self) -> None:
-        """Log the metrics and every output file of the entry to this stage's run."""
+    def publish(self, patterns: tuple[str, ...] = (), tools: set[str] = frozenset()) -> None:
+        """Log the entry's metrics and every output file of it to this stage's run: as MLflow
+        metrics those of the stage's HEADLINE `patterns` that `tracking.headline` keeps, all of
+        them in the run's metrics table."""
         if not self.metrics:
             self.load_metrics()
-        tracking.log_metrics(self.run, self.metrics)
+        tracking.log_metrics(self.run, tracking.headline(self.metrics, patterns, tools))
+        tracking.log_table(self.run, self.metrics)
         if self.outputs.is_dir():
             for folder in sorted(p for p in self.outputs.iterdir() if p.is_dir()):
                 for f in sorted(folder.iterdir()):

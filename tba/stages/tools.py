@@ -29,6 +29,8 @@ from tba.stages import runner
 STAGE = "tools"
 VERSION = 2
 MAIN = "tools.npz"
+# the MLflow metrics of its run, by tool only in the run's metrics.csv (tracking.headline)
+HEADLINE = ("pb.*",)
 FORMAT = "tba.tools"
 KEY = keyed(STAGE)  # the settings declared key="tools" in tba/config.py
 
@@ -94,6 +96,9 @@ def load(cfg, st: runner.Stage, ins) -> ToolsResult:
 
 def log(cfg, st: runner.Stage, r: ToolsResult) -> None:
     tracking.log_curve(st.run, r.curve, "pb.curve", ("loss",))
+    # the body PB bends (its V, and its weights where the tools phase tuned them): beside the PB
+    # values of tables/pb.csv, mlflow.pytorch.load_model("runs:/RUN_ID/body") gives the model they drive
+    tracking.log_torch_model(st.run, r.model, "body")
 
 
 def summary(cfg, r: ToolsResult, st: runner.Stage) -> tuple[str, dict]:
