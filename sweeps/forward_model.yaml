@@ -12,4 +12,4 @@ hydra:
     params:
       experiment: forward_model
       features: dnn,spatial
-      mtrnn: default,paper,eipl,with_tools,object,zero_cs0,cs0_encoder
+      mtrnn: default,paper,eipl,with_tools,object,zero_cs0,cs0_encoder,gru,gru_with_tools
