@@ -661,13 +661,9 @@ class LadderConfig:
     still_px: float = setting(0.5, NON_NEGATIVE, key="ladder")
 
 
-# the pipeline's stages in order (tba/stages/NAME.py; what each consumes: tba/stages/graph.py)
-STAGES = ("babble", "features", "body", "tools", "rungs", "ladder", "generate", "evaluate", "report")
-
-
 @dataclass
 class Config:
-    # one of STAGES, the one to run; it runs or reuses what it needs upstream
+    # one of tba.stages.NAMED, the one to run; it runs or reuses what it needs upstream
     stage: str = setting("babble", why="which stage runs, not what it computes")
     # set by an experiment file (conf/experiment/): runs are tagged tba.experiment with it, so a
     # report selects a figure's runs by name

@@ -1,36 +1,28 @@
-"""The runner: every stage run, loaded and keyed from its declaration, over graph.UPSTREAM.
+"""The runner: every stage run, loaded and keyed from its declaration.
 
-A stage module (tba/stages/<name>.py) declares, and imports no other stage:
-
-    STAGE, VERSION, MAIN     its name, its format's version, the entry's file written last
-    inputs(cfg)              {label: (stage, config)}: the upstream results it consumes
-    compute(cfg, st, ins)    on a miss: write the entry (st.output(...), st.save_metrics, st.main)
-    load(cfg, st, ins)       the result, read from the entry (after compute, or on a hit)
-    summary(cfg, r, st)      (headline, {label: path}) printed when it ends
-
-and, where the default does not fit, payload(cfg) (the settings its key hashes: by default
-those declared key=STAGE in tba/config.py), code(cfg) (modules besides its own),
-key(cfg, upstream) / entry_key(cfg, upstream, key) (the key downstream results depend on,
-and the entry's where it differs), log(cfg, st, r) (tags, curves), tool(cfg), run_name(cfg).
-An uncached stage (report) declares run(cfg) instead.
+A stage module (tba/stages/<name>.py) declares itself as `SPEC`, a tba.stages.stage.Stage
+(its name, version, main file, inputs, compute, load, summary, and where the defaults do not
+fit, the settings and code its key hashes, its key, its entry's key, what it logs, its tool and
+run name; the inputs rule is there), and imports no other stage; tba.stages.STAGES lists the
+stages and what each may consume. An uncached stage (report) is a tba.stages.stage.Uncached.
 
 run(stage, cfg) validates the config once, derives every key once (graph.memo), opens the
-stage's cache entry and MLflow run (tba/stages/runner.py: lock, FAILED on error) and hands
-compute and load the inputs as a mapping that produces each upstream result when first read:
-on a miss by running it as a nested MLflow run (a cache hit there costs a load), on a hit by
-loading it from the cache without a run (running it only where it cannot be loaded).
+stage's cache entry and MLflow run (tba/stages/entry.py: lock, FAILED on error) and hands
+compute and load the inputs (`Inputs`: each upstream result produced when first read).
 """
 
 from __future__ import annotations
 
 import importlib
 from collections.abc import Mapping
-from types import ModuleType
 from typing import Optional
 
 from tba import cache, tracking
 from tba.config import keyed, select
-from tba.stages import graph, runner
+from tba import stages
+from tba.stages import graph
+from tba.stages.entry import Entry, opened, summary
+from tba.stages.stage import Stage, Uncached
 from tba.validate import validate
 
 
@@ -39,18 +31,19 @@ def requested(cfg) -> str:
     return "goal_image" if cfg.stage == "generate" and cfg.goal_image else cfg.stage
 
 
-def module(stage: str) -> ModuleType:
-    if stage not in graph.UPSTREAM:
-        raise ValueError(f"unknown stage {stage!r}: the stages are {', '.join(graph.UPSTREAM)}")
-    return importlib.import_module(f"tba.stages.{stage}")
+def spec(stage: str) -> Stage | Uncached:
+    """What the stage declares (its module's SPEC)."""
+    if stage not in stages.STAGES:
+        raise ValueError(f"unknown stage {stage!r}: the stages are {', '.join(stages.STAGES)}")
+    return importlib.import_module(f"tba.stages.{stage}").SPEC
 
 
 def declared(stage: str, cfg) -> dict:
-    """The stage's inputs, each checked to be of a stage graph.UPSTREAM says it consumes."""
-    ins = graph.memo(f"{stage}.inputs", cfg, lambda: module(stage).inputs(cfg))
-    wrong = sorted({s for s, _ in ins.values()} - set(graph.UPSTREAM[stage]))
+    """The stage's inputs, each checked to be of a stage tba.stages.STAGES says it consumes."""
+    ins = graph.memo(f"{stage}.inputs", cfg, lambda: spec(stage).inputs(cfg))
+    wrong = sorted({s for s, _ in ins.values()} - set(stages.STAGES[stage]))
     if wrong:
-        raise RuntimeError(f"stage {stage} reads {wrong}, which graph.UPSTREAM does not list for it")
+        raise RuntimeError(f"stage {stage} reads {wrong}, which tba.stages.STAGES does not list for it")
     return ins
 
 
@@ -61,15 +54,15 @@ def _upstream_keys(stage: str, cfg) -> dict[str, str]:
 @graph.shared
 def key(stage: str, cfg) -> str:
     """The cache key of the stage's result: the one results built on it depend on."""
-    m = module(stage)
+    m = spec(stage)
 
     def compute() -> str:
         ups = _upstream_keys(stage, cfg)
-        if hasattr(m, "key"):
+        if m.key is not None:
             return m.key(cfg, ups)
-        payload = m.payload(cfg) if hasattr(m, "payload") else select(cfg, keyed(stage))
-        code = [m.__name__, *(m.code(cfg) if hasattr(m, "code") else [])]
-        return cache.key(stage, m.VERSION, payload, list(ups.items()), code)
+        payload = m.payload(cfg) if m.payload is not None else select(cfg, keyed(stage))
+        code = [f"tba.stages.{stage}", *m.code(cfg)]
+        return cache.key(stage, m.version, payload, list(ups.items()), code)
 
     return graph.memo(stage, cfg, compute)
 
@@ -77,8 +70,8 @@ def key(stage: str, cfg) -> str:
 @graph.shared
 def entry_key(stage: str, cfg) -> str:
     """The key of the stage's cache entry (its result's key but where the stage says otherwise)."""
-    m = module(stage)
-    if not hasattr(m, "entry_key"):
+    m = spec(stage)
+    if m.entry_key is None:
         return key(stage, cfg)
     return graph.memo(f"{stage}.entry", cfg, lambda: m.entry_key(cfg, _upstream_keys(stage, cfg), key(stage, cfg)))
 
@@ -92,7 +85,7 @@ class Inputs(Mapping):
     docstring); `result(stage, cfg)` produces a result the stage finds it needs while
     computing (a goal set's babbling, a tool first named at evaluation)."""
 
-    def __init__(self, cfg, declared_inputs: dict, st: Optional[runner.Stage]):
+    def __init__(self, cfg, declared_inputs: dict, st: Optional[Entry]):
         self._declared, self._st, self._got = declared_inputs, st, {}
         self.extra: list[tuple[str, tuple]] = []  # (label, (stage, cfg)) of results found needed while computing
 
@@ -127,12 +120,11 @@ def run(stage: str, cfg, quiet: bool = False, parent: Optional[str] = None):
     run (nested under `parent`), its summary printed unless quiet."""
     if graph.outermost():  # nested calls run on configs derived from this one
         validate(cfg)
-    m = module(stage)
-    if hasattr(m, "run"):
+    m = spec(stage)
+    if isinstance(m, Uncached):
         return m.run(cfg, quiet)
-    tool = m.tool(cfg) if hasattr(m, "tool") else None
-    name = m.run_name(cfg) if hasattr(m, "run_name") else None
-    with runner.begin(cfg, stage, entry_key(stage, cfg), m.MAIN, tool=tool, run_name=name, parent=parent) as st:
+    with opened(cfg, stage, entry_key(stage, cfg), m.main, tool=m.tool(cfg), run_name=m.run_name(cfg),
+                parent=parent) as st:
         st.result_key = key(stage, cfg)
         ins = Inputs(cfg, declared(stage, cfg), st)
         if not st.hit:
@@ -142,27 +134,25 @@ def run(stage: str, cfg, quiet: bool = False, parent: Optional[str] = None):
         st.publish(headline_patterns(m, cfg), tool_names(cfg))
         used = [consumed(label, s, c) for label, (s, c) in [*declared(stage, cfg).items(), *ins.extra]]
         tracking.log_inputs(st.run, list({(name, k): (label, name, k, e) for label, name, k, e in used}.values()))
-        if hasattr(m, "log"):
-            m.log(cfg, st, result)
+        m.log(cfg, st, result)
     if not quiet:
-        print(runner.summary(st, *m.summary(cfg, result, st)))
+        print(summary(st, *m.summary(cfg, result, st)))
     return result
 
 
 def consumed(label: str, stage: str, cfg) -> tuple[str, str, str, object]:
     """(label, dataset name, cache key, cache entry) of an upstream result a run consumed."""
-    m = module(stage)
-    tool = m.tool(cfg) if hasattr(m, "tool") else None
+    tool = spec(stage).tool(cfg)
     return label, f"{stage}-{tool}" if tool else stage, key(stage, cfg), cache.entry(cfg.paths.cache, stage,
                                                                                    entry_key(stage, cfg))
 
 
-def headline_patterns(m: ModuleType, cfg) -> tuple[str, ...]:
-    """The stage's HEADLINE metric patterns, `{R}` spelt as each of eval.headline_radii."""
+def headline_patterns(m: Stage, cfg) -> tuple[str, ...]:
+    """The stage's headline metric patterns, `{R}` spelt as each of eval.headline_radii."""
     from tba.evaluation.stats import radius_name
 
     radii = [radius_name(r) for r in cfg.eval.headline_radii]
-    return tuple(q for p in m.HEADLINE for q in ([p.replace("{R}", r) for r in radii] if "{R}" in p else [p]))
+    return tuple(q for p in m.headline for q in ([p.replace("{R}", r) for r in radii] if "{R}" in p else [p]))
 
 
 def tool_names(cfg) -> set[str]:
@@ -192,11 +182,11 @@ def set_threads(cfg, torch: bool = True) -> None:
 def load(stage: str, cfg):
     """The stage's cached result with the upstream results it holds, without a run; None where
     it or one of them is not in the cache."""
-    m = module(stage)
+    m = spec(stage)
     entry = cache.entry(cfg.paths.cache, stage, entry_key(stage, cfg))
-    if not (entry / m.MAIN).exists():
+    if not (entry / m.main).exists():
         return None
-    st = runner.Stage(stage, entry_key(stage, cfg), entry, entry / m.MAIN, True, None, result_key=key(stage, cfg))
+    st = Entry(stage, entry_key(stage, cfg), entry, entry / m.main, True, None, result_key=key(stage, cfg))
     try:
         return m.load(cfg, st, Inputs(cfg, declared(stage, cfg), None))
     except _Missing:

@@ -16,7 +16,8 @@ from typing import Iterator
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
-from tba.config import STAGES, ConfigError, Kind, range_of, to_container
+from tba import stages
+from tba.config import ConfigError, Kind, range_of, to_container
 
 
 def numeric_leaves(cfg: DictConfig, prefix: str = "") -> Iterator[tuple[str, object]]:
@@ -179,20 +180,12 @@ def check_eval(cfg) -> None:
 
 def plans(stage: str) -> bool:
     """Whether `stage` runs the planning methods: generate, or a stage built on its results."""
-    from tba.stages import graph
-
-    todo = [stage]
-    while todo:
-        s = todo.pop()
-        if s == "generate":
-            return True
-        todo += graph.UPSTREAM.get(s, ())
-    return False
+    return stage in stages.STAGES and "generate" in stages.closure(stage)
 
 
 def check_stage(cfg) -> None:
-    if cfg.stage not in STAGES:
-        raise ConfigError(f"stage={cfg.stage!r} is not a stage; choose one of {', '.join(STAGES)}")
+    if cfg.stage not in stages.NAMED:
+        raise ConfigError(f"stage={cfg.stage!r} is not a stage; choose one of {', '.join(stages.NAMED)}")
 
 
 @functools.lru_cache(maxsize=64)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from tba import cache, pipeline
+from tba import cache, pipeline, stages
 from tba.config import declarations, keyed, select
 from tba.evaluation import execution
 from tba.stages import body, graph
@@ -116,7 +116,7 @@ def test_every_setting_declares_the_cache_keys_it_enters_or_why_none():
 # the base configs a setting's key tag is checked on: the extractor it belongs to selected
 BASES = {"extractor.som": ("features=som",), "extractor.spatial": ("features=spatial",),
          "extractor.dnn.hf": ("features.optimizer=hf",)}
-STAGE_OF_TAG = {s: s for s in graph.UPSTREAM if s != "features"}  # a tag names its stage; extractor.* the features
+STAGE_OF_TAG = {s: s for s in stages.STAGES if s != "features"}  # a tag names its stage; extractor.* the features
 
 
 def _changed(value):

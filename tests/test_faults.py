@@ -149,9 +149,9 @@ def test_an_autoencoder_without_hidden_layers_is_refused_naming_the_key(make_cfg
 
 
 def _open_a_run_and_die(cfg) -> None:
-    from tba.stages import runner
+    from tba.stages import entry
 
-    with runner.begin(cfg, stage.STAGE, pipeline.key("babble", cfg), "dataset.npz"):
+    with entry.opened(cfg, stage.STAGE, pipeline.key("babble", cfg), "dataset.npz"):
         os.kill(os.getpid(), signal.SIGKILL)
 
 

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from tba import pipeline
+from tba import pipeline, stages, validate
+from tba.stages.stage import Stage, Uncached
 from tba.stages import graph
 from tests.conftest import compose_config
 
@@ -67,34 +68,42 @@ def test_one_key_asked_outside_a_run_derives_each_upstream_config_and_key_once_a
     assert once == dict(graph.computed) and once["babble"] > 1  # the same work: each tool's babbling once
 
 
-@pytest.mark.parametrize("stage", sorted(graph.UPSTREAM))
-def test_every_stage_declares_what_the_runner_needs_and_reads_only_the_upstream_the_graph_gives_it(stage):
-    from tba.config import STAGES
-
-    assert set(STAGES) <= set(graph.UPSTREAM)  # every stage a user can name runs through the graph
-    m = pipeline.module(stage)
-    if hasattr(m, "run"):  # uncached (report): the runner only validates and calls it
+@pytest.mark.parametrize("stage", list(stages.STAGES))
+def test_every_stage_declares_itself_and_reads_only_the_upstream_the_stage_list_gives_it(stage):
+    assert set(stages.NAMED) <= set(stages.STAGES)  # every stage a user can name runs through the graph
+    m = pipeline.spec(stage)
+    assert m.name == stage
+    if isinstance(m, Uncached):  # uncached (report): the runner only validates and calls it
         return
-    assert [a for a in ("STAGE", "VERSION", "MAIN", "inputs", "compute", "load", "summary") if not hasattr(m, a)] == []
-    assert m.STAGE == stage
+    assert isinstance(m, Stage)
     ins = pipeline.declared(stage, compose_config("scale=tiny", "stage=evaluate"))
-    assert {s for s, _ in ins.values()} <= set(graph.UPSTREAM[stage])
+    assert {s for s, _ in ins.values()} <= set(stages.STAGES[stage])
 
 
-def test_a_stage_reading_an_upstream_the_graph_does_not_give_it_is_refused_by_name(monkeypatch):
-    monkeypatch.setitem(graph.UPSTREAM, "body", ("babble",))
+def test_a_stage_reading_an_upstream_the_stage_list_does_not_give_it_is_refused_by_name(monkeypatch):
+    monkeypatch.setitem(stages.STAGES, "body", ("babble",))
     with pytest.raises(RuntimeError, match="stage body reads \\['features'\\]"):
         pipeline.declared("body", compose_config("scale=tiny", "stage=body"))
 
 
+def test_the_runner_asks_a_stage_for_nothing_it_does_not_declare():
+    # the contract is the Stage dataclass: no optional hook is found by looking at a module
+    tree = ast.parse(Path(pipeline.__file__).read_text())
+    assert not [n for n in ast.walk(tree) if isinstance(n, ast.Call) and getattr(n.func, "id", "") == "hasattr"]
+
+
+def test_the_stages_that_plan_are_those_built_on_generate():
+    assert [s for s in stages.STAGES if validate.plans(s)] == ["generate", "evaluate"]
+    assert stages.closure("ladder") == ("babble", "features", "body", "tools", "rungs", "ladder")
+
+
 def test_no_stage_module_imports_another_stage():
-    stages = Path(graph.__file__).parent
-    for f in stages.glob("*.py"):
+    for f in Path(graph.__file__).parent.glob("*.py"):
         tree = ast.parse(f.read_text())
         names = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module} | \
                 {f"{n.module}.{a.name}" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module
                  for a in n.names}
-        assert not {f"tba.stages.{s}" for s in graph.UPSTREAM} & names, f.name
+        assert not {f"tba.stages.{s}" for s in stages.STAGES} & names, f.name
 
 
 def test_only_the_first_call_of_an_invocation_is_its_outermost():

@@ -3,6 +3,7 @@ files once, so running side by side neither drops nor repeats an experiment."""
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import os
 import signal
@@ -142,7 +143,7 @@ def test_a_stage_computes_on_the_configs_threads_whatever_the_process_started_wi
 
     for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         monkeypatch.setenv(var, "2")  # as the process started; restored after the test
-    monkeypatch.setattr(features, "compute", compute)
+    monkeypatch.setattr(features, "SPEC", dataclasses.replace(features.SPEC, compute=compute))
     before = torch.get_num_threads()
     torch.set_num_threads(2)
     try:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from tba import figures
+from tba import figures, stages
 from tba.report import runs as rr
 
 TITLE = "How much babbling the body needs"
@@ -25,7 +25,7 @@ INTRO = ("The body learnt from each amount of bare-hand babbling, everything els
          "the nearest training motion at 2 and 4 px, and the minutes the body and evaluate stages computed (wall; CPU "
          "seconds per stage in the csv).")
 EXPERIMENT = "babble_amount"
-STAGES = ("babble", "features", "body", "tools", "generate", "evaluate")
+STAGES = stages.closure("evaluate")  # the stages an evaluate run computes, each timed
 # (metric of the primary run, column): the planners beside the baselines at the two radii
 SUCCESS = [(f"eval.{m}success.all.r{r}", f"{name} r{r}") for m, name in
            (("paper.", "paper planner"), ("", "motion planner"), ("nearest.", "nearest"), ("shoot.", "shoot"))

@@ -19,7 +19,8 @@ from tba.config import keyed, select
 from tba.sim import babble as sim_babble
 from tba.sim import dataset, show, visibility
 from tba.sim import pool as sim_pool
-from tba.stages import runner
+from tba.stages.entry import Entry
+from tba.stages.stage import Stage
 
 STAGE = "babble"
 VERSION = dataset.VERSION
@@ -45,7 +46,7 @@ def inputs(cfg) -> dict:
     return {}
 
 
-def compute(cfg, st: runner.Stage, ins) -> None:
+def compute(cfg, st: Entry, ins) -> None:
     # a stage babbling several tools shares one pool among them (sim_pool.sharing)
     data = sim_babble.simulate(cfg, pool=sim_pool.shared_pool(),
                                progress=progress.counter(f"babble {cfg.tool.name}"))
@@ -74,7 +75,7 @@ def compute(cfg, st: runner.Stage, ins) -> None:
     dataset.save(st.main, data, meta)  # last: the entry is complete once dataset.npz exists
 
 
-def load(cfg, st: runner.Stage, ins) -> BabbleResult:
+def load(cfg, st: Entry, ins) -> BabbleResult:
     arrays, meta = dataset.load(st.main)
     return BabbleResult(st.main, arrays, meta, st.key, st.hit, st.run_id)
 
@@ -83,11 +84,11 @@ def tool(cfg) -> str:
     return cfg.tool.name
 
 
-def log(cfg, st: runner.Stage, r: BabbleResult) -> None:
+def log(cfg, st: Entry, r: BabbleResult) -> None:
     tracking.set_tag(st.run, "tba.dataset", str(st.main))
 
 
-def summary(cfg, r: BabbleResult, st: runner.Stage) -> tuple[str, dict]:
+def summary(cfg, r: BabbleResult, st: Entry) -> tuple[str, dict]:
     m, tool = st.metrics, cfg.tool.name
     rrd = st.outputs / "recordings" / f"babble_{tool}.rrd"
     return (f"babble {tool}: {int(m['babble.sequences'])} sequences, {int(m['babble.frames'])} frames made at "
@@ -95,3 +96,7 @@ def summary(cfg, r: BabbleResult, st: runner.Stage) -> tuple[str, dict]:
             f"moved >= 1 px {100 * m['babble.moved_fraction']:.0f} %",
             {"data set": st.main, "recording": f"{rrd}  (view: rerun {rrd})",
              "figure": st.outputs / "figures" / f"contact_sheet_{tool}.png"})
+
+
+SPEC = Stage(STAGE, VERSION, MAIN, inputs=inputs, compute=compute, load=load, summary=summary,
+             headline=HEADLINE, log=log, tool=tool)

@@ -17,7 +17,9 @@ from tba.model import body_training, cells, checkpoint
 from tba.model import show as model_show
 from tba.model.mtrnn import Sizes
 from tba.stages import data as datasets
-from tba.stages import graph, runner
+from tba.stages import graph
+from tba.stages.entry import Entry
+from tba.stages.stage import Stage
 
 STAGE = "body"
 VERSION = 2
@@ -69,7 +71,7 @@ def _bare(cfg, ins):
     return ins["features"].data["bare"] if cfg.mtrnn.body_motions == BodyMotions.shared else ins["bare"]
 
 
-def compute(cfg, st: runner.Stage, ins) -> None:
+def compute(cfg, st: Entry, ins) -> None:
     feat = ins["features"]
     reader, _ = readout.for_extractor(cfg, feat.extractor, feat.arrays)
     b = body_training.fit_body(cfg, feat.extractor, _bare(cfg, ins).arrays, selection(cfg), reader)
@@ -79,7 +81,7 @@ def compute(cfg, st: runner.Stage, ins) -> None:
                     {"cache_key": st.key, "curve": b.curve})
 
 
-def load(cfg, st: runner.Stage, ins) -> body_training.BodyResult:
+def load(cfg, st: Entry, ins) -> body_training.BodyResult:
     model = cells.build(Sizes.from_config(cfg))
     arrays, meta = checkpoint.load(st.main, model)
     return body_training.BodyResult(model, arrays["cs0"], arrays["train"], arrays["heldout"], st.main, st.key,
@@ -94,12 +96,12 @@ def run_name(cfg) -> str:
     return STAGE
 
 
-def log(cfg, st: runner.Stage, r: body_training.BodyResult) -> None:
+def log(cfg, st: Entry, r: body_training.BodyResult) -> None:
     tracking.log_curve(st.run, r.curve, "body.curve", ("loss",))
     tracking.log_torch_model(st.run, r.model, "body")  # mlflow.pytorch.load_model("runs:/RUN_ID/body")
 
 
-def summary(cfg, r: body_training.BodyResult, st: runner.Stage) -> tuple[str, dict]:
+def summary(cfg, r: body_training.BodyResult, st: Entry) -> tuple[str, dict]:
     mt, rrd, s = st.metrics, st.outputs / "recordings" / "body.rrd", r.model.sizes
     cell = f"MTRNN {s.n} nodes" if s.cell == "mtrnn" else f"{s.cell.upper()} {s.fast} units"
     return (f"body: {cell} + {s.pb} PB on {len(r.train)} bare-hand sequences\n"
@@ -113,3 +115,7 @@ def summary(cfg, r: body_training.BodyResult, st: runner.Stage) -> tuple[str, di
             f"{mt['body.fidelity.cs0_mean.feature_mse']:.5f},\n"
             f"    mean sequence {mt['body.fidelity.baseline.mean_sequence_mse']:.5f})",
             {"checkpoint": st.main, "recording": f"{rrd}  (view: rerun {rrd})"})
+
+
+SPEC = Stage(STAGE, VERSION, MAIN, inputs=inputs, compute=compute, load=load,
+             summary=summary, headline=HEADLINE, payload=payload, log=log, tool=tool, run_name=run_name)

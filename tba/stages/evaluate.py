@@ -24,7 +24,8 @@ from tba.evaluation import ladder
 from tba.evaluation import methods as methods_
 from tba.evaluation import scoring
 from tba.evaluation.record import record
-from tba.stages import runner
+from tba.stages.entry import Entry
+from tba.stages.stage import Stage
 
 STAGE = "evaluate"
 VERSION = 2
@@ -44,7 +45,7 @@ HEADLINE = ("eval.success.all.{R}", "eval.*.success.all.{R}", "eval.success.all.
 class Evaluated:
     metrics: dict
     generated: object  # the generate stage's Generated
-    stage: runner.Stage  # its cache entry (dir, outputs) and its MLflow run (run)
+    stage: Entry  # its cache entry (dir, outputs) and its MLflow run (run)
 
     def __getattr__(self, name: str):
         if name == "stage":  # not yet set (a copy being made): no recursion
@@ -56,7 +57,7 @@ def inputs(cfg) -> dict:
     return {"generate": ("generate", cfg), "ladder": ("ladder", cfg)}
 
 
-def compute(cfg, st: runner.Stage, ins) -> None:
+def compute(cfg, st: Entry, ins) -> None:
     gen = ins["generate"]
     metrics, table, curves, outcomes = evaluation.evaluate(cfg, gen, methods_.selected(cfg), st.output)
     metrics.update(ladder.headline(ins["ladder"].metrics))  # the chain's link (b), rung by rung
@@ -68,17 +69,17 @@ def compute(cfg, st: runner.Stage, ins) -> None:
     artifacts.write_text(st.main, "done\n")
 
 
-def load(cfg, st: runner.Stage, ins) -> Evaluated:
+def load(cfg, st: Entry, ins) -> Evaluated:
     return Evaluated(st.metrics, ins["generate"], st)
 
 
-def log(cfg, st: runner.Stage, r: Evaluated) -> None:
+def log(cfg, st: Entry, r: Evaluated) -> None:
     tracking.set_tag(st.run, "tba.goal_set", scoring.goal_set(cfg))
     for m in methods_.selected(cfg):  # what each method uses, beside its results
         tracking.set_tag(st.run, f"tba.method.{m.name}", m.flags())
 
 
-def summary(cfg, r: Evaluated, st: runner.Stage) -> tuple[str, dict]:
+def summary(cfg, r: Evaluated, st: Entry) -> tuple[str, dict]:
     m = st.metrics
     return (f"evaluate: {int(m['eval.goals.all'])} goals ({scoring.goal_set(cfg)}), {cfg.features.kind.value} "
             f"features; % of goals within 2 / 4 px of the goal's object position, 1 px = {m['eval.cm_per_px']:.2f} cm\n"
@@ -87,3 +88,7 @@ def summary(cfg, r: Evaluated, st: runner.Stage) -> tuple[str, dict]:
             {"table": st.outputs / "tables" / "success.md", "goals": st.outputs / "tables" / "goals.csv",
              "figure": st.outputs / "figures" / "fig17_success_vs_radius.png",
              "recording": st.outputs / "recordings" / "evaluate.rrd"})
+
+
+SPEC = Stage(STAGE, VERSION, MAIN, inputs=inputs, compute=compute, load=load,
+             summary=summary, headline=HEADLINE, log=log)

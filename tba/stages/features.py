@@ -25,7 +25,8 @@ from tba.features import show, train
 from tba.sim import pool as sim_pool
 from tba.sim import signal
 from tba.sim.dataset import partition
-from tba.stages import runner
+from tba.stages.entry import Entry
+from tba.stages.stage import Stage
 from tba.stages.data import tool_cfg
 
 STAGE = "features"
@@ -62,7 +63,7 @@ def _label(f) -> str:
     return f"{f.kind.value}" + (f" / {f.optimizer.value}" if f.kind == Kind.dnn else "")
 
 
-def compute(cfg, st: runner.Stage, ins) -> None:
+def compute(cfg, st: Entry, ins) -> None:
     trained, unseen = train.tools(cfg)
     with sim_pool.sharing(cfg.babble):  # the tools not yet babbled share one worker pool
         data = {t: ins[t] for t in trained + unseen}
@@ -82,7 +83,7 @@ def compute(cfg, st: runner.Stage, ins) -> None:
     artifacts.write_text(st.main, json.dumps({"extractor": entry.name, "tools": trained + unseen}))
 
 
-def load(cfg, st: runner.Stage, ins) -> train.FeaturesResult:
+def load(cfg, st: Entry, ins) -> train.FeaturesResult:
     entry = cache.entry(cfg.paths.cache, EXTRACTOR, st.result_key)
     if not (entry / "extractor.npz").exists():
         raise ArtifactError(f"the features entry {st.dir} was made by the extractor {entry}, which is gone: "
@@ -96,7 +97,7 @@ def run_name(cfg) -> str:
     return f"features-{cfg.features.kind.value}"
 
 
-def log(cfg, st: runner.Stage, r: train.FeaturesResult) -> None:
+def log(cfg, st: Entry, r: train.FeaturesResult) -> None:
     tracking.set_tag(st.run, "tba.extractor_key", r.cache_key)
     # tba.features.extractor.load(mlflow.artifacts.download_artifacts("runs:/RUN_ID/model/extractor.npz"))
     tracking.log_artifact(st.run, r.path, "model")
@@ -104,7 +105,7 @@ def log(cfg, st: runner.Stage, r: train.FeaturesResult) -> None:
                                                            "damping", "cg_iterations", "cg_stop", "accepted"))
 
 
-def summary(cfg, r: train.FeaturesResult, st: runner.Stage) -> tuple[str, dict]:
+def summary(cfg, r: train.FeaturesResult, st: Entry) -> tuple[str, dict]:
     m, rrd = st.metrics, st.outputs / "recordings" / "features.rrd"
     return (f"features {_label(cfg.features)}: {r.extractor.n_features} features from "
             f"{', '.join(train.tools(cfg)[0])} images; held-out recon mse {m['features.recon_mse.heldout']:.5f} "
@@ -112,3 +113,7 @@ def summary(cfg, r: train.FeaturesResult, st: runner.Stage) -> tuple[str, dict]:
             f"{m.get('features.recon_mse.unseen', float('nan')):.5f}; object position probe "
             f"{m['features.object_pos_error_px']:.2f} px",
             {"extractor": r.path, "recording": f"{rrd}  (view: rerun {rrd})"})
+
+
+SPEC = Stage(STAGE, VERSION, MAIN, inputs=inputs, compute=compute, load=load,
+             summary=summary, headline=HEADLINE, key=key, entry_key=entry_key, log=log, run_name=run_name)

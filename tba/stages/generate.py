@@ -16,7 +16,8 @@ from tba.evaluation import known, proposals
 from tba.evaluation import methods as methods_
 from tba.sim import execute, goals
 from tba.stages import data as datasets
-from tba.stages import runner
+from tba.stages.entry import Entry
+from tba.stages.stage import Stage
 
 STAGE = "generate"
 VERSION = 2
@@ -40,7 +41,7 @@ def code(cfg) -> list[str]:
     return [methods_.source_module(m) for m in methods_.selected(cfg)]
 
 
-def compute(cfg, st: runner.Stage, ins) -> None:
+def compute(cfg, st: Entry, ins) -> None:
     methods, tr = methods_.selected(cfg), ins["tools"]
     babble = lambda c: ins.result("babble", c).arrays  # noqa: E731
     with execute.pool_on_demand(cfg) as pool_for:
@@ -53,14 +54,14 @@ def compute(cfg, st: runner.Stage, ins) -> None:
     artifacts.save_arrays(st.main, arrays, meta)
 
 
-def load(cfg, st: runner.Stage, ins) -> proposals.Generated:
+def load(cfg, st: Entry, ins) -> proposals.Generated:
     arrays, meta = load_arrays(st.main, what="generated motions")
     gcfgs = {t: goals.goal_config(tc, int(meta["per_pose"][t])) for t, tc in tool_cfgs(cfg).items()}
     return proposals.Generated(arrays, list(meta["methods"]), st.main, st.key, st.hit, st.run_id, st.metrics,
                                ins["tools"], gcfgs)
 
 
-def summary(cfg, r: proposals.Generated, st: runner.Stage) -> tuple[str, dict]:
+def summary(cfg, r: proposals.Generated, st: Entry) -> tuple[str, dict]:
     m = st.metrics
     lines = [f"  {t:<5} {int(m[f'generate.goals.{t}'])} goals, planning loss {m[f'generate.plan_loss.{t}']:.5f}"
              + (f" (nearest training motion {m[f'generate.nearest_loss.{t}']:.5f})"
@@ -68,3 +69,7 @@ def summary(cfg, r: proposals.Generated, st: runner.Stage) -> tuple[str, dict]:
     return (f"generate: motions for {len(r.arrays['tool'])} goal images; planner "
             f"{m['generate.plan.seconds_per_goal']:.3f} s and {int(m['generate.plan.rollout_steps_per_goal'])} "
             f"rollout-steps per goal\n" + "\n".join(lines), {"motions": st.main})
+
+
+SPEC = Stage(STAGE, VERSION, MAIN, inputs=inputs, compute=compute, load=load,
+             summary=summary, headline=HEADLINE, code=code)

@@ -3,7 +3,7 @@ key and derived config computed once per invocation.
 
 A stage's key hashes its own config fields, its code (its module's import closure,
 tba/cache.py) and the keys of the upstream results it declares (tba/pipeline.py `key`;
-UPSTREAM below says which stages each may declare). An invocation is one outermost
+tba.stages.STAGES says which stages it may declare). An invocation is one outermost
 `pipeline.run` (`@graph.invocation`): within it configs are not changed (stages derive new
 ones, through `memo` too), so a config object identifies its content, and the memo holds
 every config it saw, so no object id is reused while it lives.
@@ -15,20 +15,6 @@ import contextvars
 import functools
 from collections import Counter
 from typing import Callable, Optional
-
-# stage -> the stages whose results (and so cache keys) it consumes
-UPSTREAM = {
-    "babble": (),
-    "features": ("babble",),
-    "body": ("features", "babble"),
-    "tools": ("body", "babble"),
-    "rungs": ("babble",),  # the forward-model ladder's image-free rungs, shared by every body
-    "ladder": ("rungs", "tools", "babble"),
-    "generate": ("tools", "babble"),
-    "goal_image": ("tools", "babble"),  # `stage=generate goal_image=PATH`: one goal image of the user's
-    "evaluate": ("generate", "ladder"),
-    "report": (),  # reads MLflow, not the cache
-}
 
 _MEMO: contextvars.ContextVar[Optional[dict]] = contextvars.ContextVar("tba_graph_memo", default=None)
 _DEPTH: contextvars.ContextVar[int] = contextvars.ContextVar("tba_invocation_depth", default=0)

@@ -21,7 +21,8 @@ from tba.evaluation import known, ladder
 from tba.features import readout
 from tba.report.text import md_table
 from tba.stages import data as datasets
-from tba.stages import runner
+from tba.stages.entry import Entry
+from tba.stages.stage import Stage
 
 STAGE = "ladder"
 VERSION = 1
@@ -41,7 +42,7 @@ def inputs(cfg) -> dict:
             **{f"held:{t}": ("babble", datasets.heldout_cfg(cfg, t)) for t in cfg.ladder.tools}}
 
 
-def compute(cfg, st: runner.Stage, ins) -> None:
+def compute(cfg, st: Entry, ins) -> None:
     tr, rungs = ins["tools"], ins["rungs"]
     # a tool the tools stage never saw gets its PB recognised on its babbling, as evaluate's do
     new_tool = lambda t: ins.result("babble", datasets.tool_cfg(cfg, t, "ladder.tools")).arrays  # noqa: E731
@@ -60,11 +61,11 @@ def compute(cfg, st: runner.Stage, ins) -> None:
     artifacts.write_text(st.main, t.to_csv(index=False))
 
 
-def load(cfg, st: runner.Stage, ins) -> Ladder:
+def load(cfg, st: Entry, ins) -> Ladder:
     return Ladder(st.load_metrics() if not st.metrics else st.metrics, pd.read_csv(st.main))
 
 
-def summary(cfg, r: Ladder, st: runner.Stage) -> tuple[str, dict]:
+def summary(cfg, r: Ladder, st: Entry) -> tuple[str, dict]:
     m = r.metrics
     line = lambda rung: (f"  {rung:<9} moved {m[f'ladder.{rung}.moved_px.all']:5.2f} px "  # noqa: E731
                          f"({m[f'ladder.{rung}.moved_x_stays.all']:.2f}x stays, worst tool "
@@ -73,3 +74,7 @@ def summary(cfg, r: Ladder, st: runner.Stage) -> tuple[str, dict]:
             f"and {int(m['ladder.motions.still.all'])} that left it still (eval.goal_seed's babbling)\n"
             + "\n".join(line(rung) for rung in ladder.RUNGS), {"ladder": st.outputs / "tables" / "ladder.md",
                                                                 "motions": st.main})
+
+
+SPEC = Stage(STAGE, VERSION, MAIN, inputs=inputs, compute=compute,
+             load=load, summary=summary, headline=HEADLINE)

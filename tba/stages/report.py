@@ -22,6 +22,7 @@ from tba import tracking
 from tba.report import build
 from tba.report import runs as rr
 from tba.report.sections import Downloads
+from tba.stages.stage import Uncached
 
 STAGE = "report"
 def _swap_in(tmp: Path, dest: Path) -> None:
@@ -65,3 +66,6 @@ def run(cfg, quiet: bool = False) -> dict:
             print(f"  missing: {m}")
         print(f"  MLflow     {tracking.describe(sr)}")
     return result
+
+
+SPEC = Uncached(STAGE, run)

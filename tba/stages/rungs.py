@@ -21,7 +21,8 @@ from tba.config import keyed, select
 from tba.evaluation.rungs import IMAGE_FREE_RUNGS
 from tba.sim.dataset import partition
 from tba.stages import data as datasets
-from tba.stages import runner
+from tba.stages.entry import Entry
+from tba.stages.stage import Stage
 
 STAGE = "rungs"
 VERSION = 1
@@ -47,7 +48,7 @@ def payload(cfg) -> dict:
     return select(cfg, keyed(STAGE) + keyed("body"))
 
 
-def compute(cfg, st: runner.Stage, ins) -> None:
+def compute(cfg, st: Entry, ins) -> None:
     arrays, meta = {}, {"cache_key": st.key, "tools": list(cfg.ladder.tools), "rungs": list(IMAGE_FREE_RUNGS)}
     bar = progress.bar(len(cfg.ladder.tools) * len(IMAGE_FREE_RUNGS), "rungs", unit="rung")
     seconds = dict.fromkeys(IMAGE_FREE_RUNGS, 0.0)
@@ -65,12 +66,16 @@ def compute(cfg, st: runner.Stage, ins) -> None:
     artifacts.save_arrays(st.main, arrays, meta)
 
 
-def load(cfg, st: runner.Stage, ins) -> Rungs:
+def load(cfg, st: Entry, ins) -> Rungs:
     arrays, meta = artifacts.load_arrays(st.main, what="ladder rungs")
     return Rungs({t: {r: arrays[f"{r}.{t}"] for r in meta["rungs"]} for t in meta["tools"]},
                  {t: arrays[f"train.{t}"] for t in meta["tools"]}, st.main)
 
 
-def summary(cfg, r: Rungs, st: runner.Stage) -> tuple[str, dict]:
+def summary(cfg, r: Rungs, st: Entry) -> tuple[str, dict]:
     return (f"rungs: {', '.join(IMAGE_FREE_RUNGS)} on the held-out motions of {', '.join(r.predicted)}",
             {"predictions": st.main})
+
+
+SPEC = Stage(STAGE, VERSION, MAIN, inputs=inputs, compute=compute, load=load,
+             summary=summary, headline=HEADLINE, payload=payload)

@@ -24,7 +24,8 @@ from tba.config import ToolsPb, keyed
 from tba.model import cells, pb_phases, pb_space, tools_fit
 from tba.model.mtrnn import MTRNN
 from tba.stages import data as datasets
-from tba.stages import runner
+from tba.stages.entry import Entry
+from tba.stages.stage import Stage
 
 STAGE = "tools"
 VERSION = 2
@@ -72,7 +73,7 @@ def _data(cfg, ins) -> dict:
     return {t: feat[t] if t in feat else ins[t] for t in sum(tool_names(cfg), [])}
 
 
-def compute(cfg, st: runner.Stage, ins) -> None:
+def compute(cfg, st: Entry, ins) -> None:
     body = ins["body"]
     metrics, arrays = tools_fit.fit_and_show(cfg, body, _data(cfg, ins), st.output, st.run.run_id)
     st.save_metrics(metrics)
@@ -81,7 +82,7 @@ def compute(cfg, st: runner.Stage, ins) -> None:
     artifacts.save_arrays(st.main, arrays, meta)
 
 
-def load(cfg, st: runner.Stage, ins) -> ToolsResult:
+def load(cfg, st: Entry, ins) -> ToolsResult:
     body = ins["body"]
     arrays, meta = load_arrays(st.main, what="tools result")
     tools_fit.check_stored(st.main, meta, cfg, body.model)
@@ -94,14 +95,14 @@ def load(cfg, st: runner.Stage, ins) -> ToolsResult:
                        [{"step": s, "loss": v} for s, v in zip(arrays["curve_step"], arrays["curve_loss"])])
 
 
-def log(cfg, st: runner.Stage, r: ToolsResult) -> None:
+def log(cfg, st: Entry, r: ToolsResult) -> None:
     tracking.log_curve(st.run, r.curve, "pb.curve", ("loss",))
     # the body PB bends (its V, and its weights where the tools phase tuned them): beside the PB
     # values of tables/pb.csv, mlflow.pytorch.load_model("runs:/RUN_ID/body") gives the model they drive
     tracking.log_torch_model(st.run, r.model, "body")
 
 
-def summary(cfg, r: ToolsResult, st: runner.Stage) -> tuple[str, dict]:
+def summary(cfg, r: ToolsResult, st: Entry) -> tuple[str, dict]:
     m, (trained, unseen) = st.metrics, tool_names(cfg)
     return (f"tools: PB of {', '.join(trained)} trained, {', '.join(unseen) or 'none'} recognised; PB silhouette by "
             f"tool {m.get('pb.silhouette', float('nan')):.3f} (trained sequences "
@@ -112,3 +113,7 @@ def summary(cfg, r: ToolsResult, st: runner.Stage) -> tuple[str, dict]:
             + ", ".join(f"{g} {m[f'pb.fidelity.{g}.final_px']:.2f} px ({m[f'pb.fidelity.{g}.baseline.start_px']:.2f})"
                         for g in ("heldout", "unseen") if f"pb.fidelity.{g}.final_px" in m),
             {"PB values": st.main, "figure": st.outputs / "figures" / "pb_pca.png"})
+
+
+SPEC = Stage(STAGE, VERSION, MAIN, inputs=inputs, compute=compute, load=load,
+             summary=summary, headline=HEADLINE, log=log)

@@ -1,18 +1,10 @@
-"""The skeleton every stage shares: its cache entry, its MLflow run, what it logs, and the
-lines it prints.
+"""A stage's cache entry and its MLflow run: what a stage's compute and load are handed as `st`.
 
-A stage reads:
-
-    with runner.begin(cfg, STAGE, key, "result.npz", parent=parent) as st:
-        if not st.hit:
-            ... compute, write figures etc. under st.outputs, then
-            st.save_metrics(metrics); write st.main last
-        st.publish()                 # metrics and outputs -> MLflow, from the entry
-    runner.summary(st, "headline", {"label": path, ...})
-
-Everything a stage shows is stored in its cache entry (`outputs/<artifact folder>/<file>`,
-`metrics.json`), so a cache hit logs the same metrics, figures and recordings to its new
-run without recomputing anything.
+tba/pipeline.py opens one per stage run (`opened`: the entry locked, the run FAILED if the
+stage raises) and publishes it; a stage's compute writes into it (`st.output(folder, name)`,
+`st.save_metrics`, `st.main` last). Everything a stage shows is stored in the entry
+(`outputs/<artifact folder>/<file>`, `metrics.json`), so a cache hit logs the same metrics,
+figures and recordings to its new run without recomputing anything.
 """
 
 from __future__ import annotations
@@ -28,7 +20,7 @@ from tba.artifacts import ArtifactError
 
 
 @dataclass
-class Stage:
+class Entry:
     name: str
     key: str
     dir: Path  # the cache entry
@@ -85,8 +77,8 @@ class Stage:
 
 
 @contextmanager
-def begin(cfg, name: str, key: str, main: str, tool: Optional[str] = None, run_name: Optional[str] = None,
-          parent: Optional[str] = None) -> Iterator[Stage]:
+def opened(cfg, name: str, key: str, main: str, tool: Optional[str] = None, run_name: Optional[str] = None,
+          parent: Optional[str] = None) -> Iterator[Entry]:
     """Find the entry of (stage, key), lock it, and open the stage's MLflow run (FAILED if it
     raises). Under the lock no other writer is alive, so leftover temporaries are stale."""
     entry = cache.entry(cfg.paths.cache, name, key)
@@ -98,10 +90,10 @@ def begin(cfg, name: str, key: str, main: str, tool: Optional[str] = None, run_n
                 # a line when work starts, so a log shows which stage is busy (its progress follows)
                 print(f"{name}: computing{f' ({tool})' if tool else ''}, not in the cache ({name}/{key})", flush=True)
             tracking.set_tag(sr, "tba.cache_hit", str(hit).lower())
-            yield Stage(name, key, entry, entry / main, hit, sr)
+            yield Entry(name, key, entry, entry / main, hit, sr)
 
 
-def summary(st: Stage, headline: str, items: dict[str, object]) -> str:
+def summary(st: Entry, headline: str, items: dict[str, object]) -> str:
     """The lines a stage prints when it ends: what it made and where everything went."""
     lines = [f"{headline}{' (cache hit)' if st.hit else ''}"]
     lines += [f"  {label:<10} {value}" for label, value in items.items()]
