@@ -410,7 +410,7 @@ def log_torch_model(sr: StageRun, model, name: str) -> None:
         # pickled, not traced (MLflow's pt2 traces forward on an example; a body steps through time)
         mlflow.pytorch.save_model(model, Path(tmp) / name, pip_requirements=[f"torch=={torch.__version__}"],
                                   serialization_format="pickle")
-        _retry(sr.client.log_artifacts, sr.run_id, str(Path(tmp) / name), name)
+        log_artifacts(sr, Path(tmp) / name, name)
 
 
 def log_metrics(sr: StageRun, metrics: dict[str, float], step: int = 0) -> None:
@@ -438,6 +438,11 @@ def set_tag(sr: StageRun, key: str, value: str) -> None:
 
 def log_artifact(sr: StageRun, path: str | Path, artifact_path: Optional[str] = None) -> None:
     _retry(sr.client.log_artifact, sr.run_id, str(path), artifact_path)
+
+
+def log_artifacts(sr: StageRun, folder: str | Path, artifact_path: Optional[str] = None) -> None:
+    """Every file under `folder`, in its layout, at the run's `artifact_path`: one call."""
+    _retry(sr.client.log_artifacts, sr.run_id, str(folder), artifact_path)
 
 
 def describe(sr: StageRun) -> str:

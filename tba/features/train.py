@@ -131,9 +131,10 @@ def train_spatial(fc, train_x: torch.Tensor, heldout_x: torch.Tensor, image_shap
     gen = torch.Generator().manual_seed(fc.seed)
     s = fc.spatial  # features.n_features = 2 * s.keypoints: checked by tba.validate.check_features
     a = spatial.arch(s.keypoints, list(s.channels), s.sigma_px, image_shape)
-    torch.manual_seed(fc.seed)  # the network's initial weights
     dev = device()
-    net = spatial.build(a).to(dev).train()
+    with torch.random.fork_rng(devices=[]):  # the initial weights from the seed, torch's global generator left as it was
+        torch.manual_seed(fc.seed)
+        net = spatial.build(a).to(dev).train()
     train_x = train_x.to(dev)
     probe_x = _eval_rows(heldout_x, 2000, gen).to(dev)
     opt = torch.optim.Adam(net.parameters(), lr=s.lr)
@@ -212,7 +213,6 @@ def extractor(cfg, train_x: torch.Tensor, held_x: torch.Tensor) -> tuple[fx.Extr
         raise ConfigError(f"a {f.som.rows}x{f.som.cols} SOM needs at least {f.som.rows * f.som.cols} training "
                           f"images, the training sequences hold {len(train_x)}: babble more "
                           f"(babble.sequences_per_pose) or shrink features.som.rows/cols")
-    torch.manual_seed(f.seed)
     if f.kind == Kind.dnn:
         theta, lay, curve = train_dnn(f, train_x, held_x)
         return fx.fit("dnn", theta, lay, 0.0, shape, train_x, f.linear_code), curve

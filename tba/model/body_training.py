@@ -47,8 +47,7 @@ def train_body(m, sizes: Sizes, train_x: torch.Tensor, aside_x: Optional[torch.T
     error (Cs(0) recognised from their joints alone) is scored and the best-scoring weights are
     kept. With m.object_weight > 0 the object's position in every training frame, object_xy
     (B, T, 2) in frame widths, gives the linear map of the object loss (fit.object_map)."""
-    torch.manual_seed(m.seed)
-    model = cells.build(sizes, torch.Generator().manual_seed(m.seed))
+    model = cells.build(sizes, torch.Generator().manual_seed(m.seed))  # its own generator: torch's global one untouched
     s = model.sizes
     cs0 = torch.zeros(len(train_x), s.slow)
     zero = lambda n: torch.zeros(n, s.pb)  # noqa: E731

@@ -50,9 +50,7 @@ def run(cfg, quiet: bool = False) -> dict:
                                   "report.claims_tested": (c.holds != "n/a").sum(), "report.runs": len(sel.primary)})
         # the whole report, README, figures, claims, numbers and configs, as the run's artifacts
         # under report/, in the folder layout its README's links expect
-        for f in sorted(p for p in tmp.rglob("*") if p.is_file()):
-            rel = f.parent.relative_to(tmp)
-            tracking.log_artifact(sr, f, "/".join(("report", *rel.parts)))
+        tracking.log_artifacts(sr, tmp, "report")
         _swap_in(tmp, dest)
     result.update(selection=sel, path=dest)
     if not quiet:
