@@ -139,7 +139,7 @@ def check_mtrnn(cfg) -> None:
     if m.residual and m.displacement:
         raise ConfigError("mtrnn.residual and mtrnn.displacement both set what a feature unit predicts: choose one")
     if m.cell != "mtrnn" and m.cs0_encoder:
-        raise ConfigError(f"mtrnn.cs0_encoder encodes the slow context's start, and mtrnn.cell={m.cell.value} has no "
+        raise ConfigError(f"mtrnn.cs0_encoder encodes the slow context's start, and mtrnn.cell={getattr(m.cell, 'value', m.cell)} has no "
                           f"slow context: use mtrnn.cell=mtrnn or mtrnn.cs0_encoder=false")
     if m.zero_cs0 and m.cs0_encoder:
         raise ConfigError("mtrnn.zero_cs0 and mtrnn.cs0_encoder both set the slow context's start: choose one")

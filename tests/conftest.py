@@ -81,10 +81,11 @@ def tiny_pipeline(tmp_path_factory, tracking_uri):
     return cfg, pipeline.run("tools", cfg, quiet=True)
 
 
-def tiny_pipeline_config(cache: Path, tracking_uri: str):
+def tiny_pipeline_config(cache: Path, tracking_uri: str, *overrides: str):
     """The tiny pipeline's config (tests/golden.py stores its results from this one too)."""
     return compose_config("stage=tools", "scale=tiny", "babble.workers=1", f"paths.cache={cache}",
-                          f"tracking.uri={tracking_uri}", "mtrnn.recognize_tools=[L,C]", "features.eval_tools=[L,C]")
+                          f"tracking.uri={tracking_uri}", "mtrnn.recognize_tools=[L,C]", "features.eval_tools=[L,C]",
+                          *overrides)
 
 
 def pytest_collection_modifyitems(items):

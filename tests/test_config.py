@@ -110,6 +110,7 @@ BAD = [
     (["mtrnn.recognize_tools=[L,spoon]"], r"mtrnn\.recognize_tools names unknown tool 'spoon'; known tools: C, I, J"),
     (["mtrnn.pb_tools=[]"], r"mtrnn\.pb_tools is empty"),
     (["mtrnn.zero_cs0=true", "mtrnn.cs0_encoder=true"], r"mtrnn\.zero_cs0 and mtrnn\.cs0_encoder both"),
+    (["mtrnn=gru", "mtrnn.cs0_encoder=true"], r"mtrnn\.cs0_encoder encodes the slow context's start, and mtrnn\.cell=gru has no"),
     (["mtrnn.residual=true", "mtrnn.displacement=true"], r"mtrnn\.residual and mtrnn\.displacement both"),
     (["features.hf.backtrack=1.0"], r"features\.hf\.backtrack must be > 1"),
     (["stage=plan_everything"], r"stage='plan_everything' is not a stage; choose one of babble, features"),

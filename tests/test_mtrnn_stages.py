@@ -11,12 +11,14 @@ import torch
 
 from tba import artifacts, cache, pipeline, tracking
 from tba.artifacts import ArtifactError
+from tba.config import ToolsBody
 from tba.features import train as features_train
 from tba.model import cells, decomposition, pb_phases, teacher
 from tba.model import pb as pb_analysis
 from tba.recording import entity_rows
 from tba.sim import dataset, physics
 from tba.stages import body as body_stage
+from tests.conftest import tiny_pipeline_config
 
 
 def _children(client, run_id: str) -> list:
@@ -86,8 +88,11 @@ def test_tools_stage_runs_everything_upstream_and_logs_the_pb_space(tiny_pipelin
     assert len(mine) == 5  # each tool babbled (or read) once for the whole pipeline
 
 
-def test_the_tools_phase_leaves_every_body_weight_bit_identical(tiny_pipeline, monkeypatch):
-    cfg, _ = tiny_pipeline
+@pytest.mark.parametrize("recipe", ["default", "gru_with_tools"])
+def test_the_tools_phase_leaves_the_body_stages_weights_as_they_were_and_tunes_them_only_when_asked(
+        tiny_pipeline, monkeypatch, recipe):
+    base, _ = tiny_pipeline
+    cfg = tiny_pipeline_config(base.paths.cache, base.tracking.uri, f"mtrnn={recipe}")
     body = pipeline.run("body", cfg, quiet=True)
     stored = body.path.read_bytes()
     calls = []
@@ -96,9 +101,10 @@ def test_the_tools_phase_leaves_every_body_weight_bit_identical(tiny_pipeline, m
     real_fit = fit.fit
 
     def spy(model, teacher, cs0, pb, train, *args, **kwargs):  # the real training, with weight snapshots
-        before = {k: getattr(model, k).detach().clone() for k in ("W", "b", "V")}
+        names = (*cells.body_weights(model), "V")
+        before = {k: model.get_parameter(k).detach().clone() for k in names}
         out = real_fit(model, teacher, cs0, pb, train, *args, **kwargs)
-        calls.append({k: torch.equal(v, getattr(model, k)) for k, v in before.items()})
+        calls.append({k: torch.equal(v, model.get_parameter(k)) for k, v in before.items()})
         return out
 
     monkeypatch.setattr(fit, "fit", spy)
@@ -106,9 +112,13 @@ def test_the_tools_phase_leaves_every_body_weight_bit_identical(tiny_pipeline, m
     c.mtrnn.pb_epochs = 61  # a new tools entry: PB training runs again (body is a cache hit)
     pipeline.run("tools", c, quiet=True)
     assert len(calls) >= 3  # PB training, recognition, prefix recognition
-    assert all(call["W"] and call["b"] for call in calls)
+    body_kept = [all(v for k, v in call.items() if k != "V") for call in calls]
+    if cfg.mtrnn.tools_body == ToolsBody.tuned:  # the first phase tunes the body beside PB; recognition keeps it
+        assert not body_kept[0] and all(body_kept[1:])
+    else:
+        assert all(body_kept)
     assert any(not call["V"] for call in calls)  # ... while the PB weights did learn
-    assert body.path.read_bytes() == stored
+    assert body.path.read_bytes() == stored  # the body stage's own entry is never touched
 
 
 def test_a_cache_hit_redoes_no_work_and_babbles_nothing(tiny_pipeline, monkeypatch):
@@ -146,7 +156,8 @@ def split_cache(tmp_path_factory) -> str:
 @pytest.mark.parametrize("select,body_motions,body_select,recipe", [
     ("all", "shared", "all", "default"), ("contact", "shared", "all", "default"), ("contact", "own", "contact", "default"),
     ("all", "own", "all", "with_tools"),  # with_tools: the body's weights learn from the trained tools too
-    ("all", "own", "all", "lstm")])  # a gated body: the same split whatever the cell
+    ("all", "own", "all", "lstm"),  # a gated body: the same split whatever the cell
+    ("contact", "own", "contact", "gru_with_tools")])  # gated and tuned on the trained tools
 def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg, split_cache, select, body_motions,
                                                                         body_select, recipe):
     cfg = make_cfg("stage=tools", f"mtrnn={recipe}", f"paths.cache={split_cache}", f"babble.select={select}",
@@ -178,7 +189,7 @@ def test_no_sequence_is_held_out_in_one_stage_and_trained_on_in_another(make_cfg
     assert not (tools.role[tools.tool == "L"] == "train").any()
     left = dict(pipeline.load("body", cfg).model.named_parameters())  # the body as the body stage left it
     tuned = any(not torch.equal(getattr(tools.model, k), left[k]) for k in cells.body_weights(tools.model))
-    assert tuned == (recipe == "with_tools")
+    assert tuned == (cfg.mtrnn.tools_body == ToolsBody.tuned)
     # the body learns within its own selection (mtrnn.body_select), whatever PB is fitted on
     kept = set(dataset.selected(body.data.arrays, body_stage.selection(cfg)))
     learnt = set(body.train) | set(body.heldout)

@@ -43,9 +43,10 @@ RADII = (2, 4)
 
 
 def recipe(run: pd.Series) -> str:
-    """The body recipe of a job: its mtrnn choice, then the mtrnn.* overrides it ran with."""
+    """The body recipe of a job: its mtrnn choice, then the mtrnn.* and plan.* overrides it ran
+    with (the planner searches the body: plan.space=motion is another recipe's row)."""
     choices = json.loads(run.get("tags.tba.choices") or "{}")
-    extra = [o for o in str(run.get("tags.tba.overrides") or "").split() if o.startswith("mtrnn.")]
+    extra = [o for o in str(run.get("tags.tba.overrides") or "").split() if o.startswith(("mtrnn.", "plan."))]
     return " ".join([choices.get("mtrnn", "default"), *extra])
 
 
