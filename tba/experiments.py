@@ -45,9 +45,12 @@ SECTIONS = (
             "Share of goals whose object ends within R px of the goal's position, the planner beside its baselines "
             "(no motion, random shooting with the learned model at 1x and 10x the planner's rollouts, the nearest "
             "training motion, a simulator oracle, the goal's own motion replayed), DNN and SOM features side by side. "
+            "Beyond the paper, `fig17_best` is the same task with the recipe the forward-model study found best: "
+            "spatial keypoints, a GRU body with PB inputs tuned on the trained tools, and a planner that searches "
+            "motions through it (docs/method.md, \"The best recipe\"). "
             "The figure draws the planners against no motion, the nearest motion and the oracle, with the paper's "
             "reported ranges at R = 2 and 4 px; the tables hold every method.",
-            (Experiment("fig17", ("dnn", "som")),)),
+            (Experiment("fig17", ("dnn", "som")), Experiment("fig17_best", ("spatial",)))),
     Section("Figs 18-22: example motions, and from an untrained start",
             "Goal, predicted and executed frames for each tool (Figs 18-21, from fig17's DNN run), and goals whose "
             "object starts 4 cm outside every start the training babbling used (Fig. 22).",

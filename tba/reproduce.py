@@ -32,7 +32,7 @@ from pathlib import Path
 from tba.sweep import clock
 
 SWEEPS_DIR = Path(__file__).resolve().parent.parent / "sweeps"
-SWEEPS = ("dnn_vs_som", "paper_dnn")
+SWEEPS = ("dnn_vs_som", "best", "paper_dnn")
 TBA = [sys.executable, "-m", "tba.cli"]  # this interpreter's tba, whatever PATH holds
 # A job is (sweep, overrides narrowing it); tests/test_reproduce.py checks that FIRST and QUEUE
 # run every job of SWEEPS once. FIRST is the DNN extractor, which every later job of its seed
@@ -52,6 +52,8 @@ TBA = [sys.executable, "-m", "tba.cli"]  # this interpreter's tba, whatever PATH
 FIRST = (("dnn_vs_som", ("experiment=fig10_12", "features=dnn")),)
 QUEUE = (
     ("dnn_vs_som", ("experiment=fig17", "features=dnn")),
+    # the best recipe's Fig. 17 (its own extractor: it starts beside FIRST)
+    ("best", ("experiment=fig17_best", "features=spatial")),
     ("dnn_vs_som", ("experiment=fig17", "features=som")),
     ("dnn_vs_som", ("experiment=fig10_12", "features=som")),
     ("paper_dnn", ("experiment=fig18_22",)),

@@ -138,6 +138,8 @@ EXPERIMENTS = {  # experiment -> what it must set
     "fig14": {"stage": "tools", "babble.select": "contact"},
     "fig15_16": {"stage": "tools", "babble.select": "contact"},
     "fig17": {"stage": "evaluate"},
+    "fig17_best": {"stage": "evaluate", "features.kind": "spatial", "mtrnn.cell": "gru", "mtrnn.tools_body": "tuned",
+                   "plan.space": "motion"},
     "fig18_22": {"stage": "evaluate", "eval.object_offset": [0.0, 0.18]},
     "fig23": {"stage": "evaluate"},
     "babble_amount": {"stage": "evaluate"},

@@ -70,8 +70,12 @@ def test_every_experiment_runs_at_tiny_scale_for_every_seed_and_extractor(store,
 
 def test_reproduce_prints_a_line_as_each_job_starts_and_ends_and_one_per_seed(store):
     stdout = store[2]
-    # per seed: dnn_vs_som's 4 jobs and paper_dnn's 5, the first alone and then one experiment a job
-    assert stdout.count("[sweep] job ") == 2 * 9 * len(SEEDS)
+    # per seed: dnn_vs_som's 4 jobs, best's 1 and paper_dnn's 5, the first alone and then one
+    # experiment a job; a line as each starts and one as it ends
+    from tba import reproduce
+
+    assert len(reproduce.FIRST) + len(reproduce.QUEUE) == 10
+    assert stdout.count("[sweep] job ") == 2 * 10 * len(SEEDS)
     assert re.search(r"\[sweep\] job 1/1 completed in \d+m\d\ds: .*experiment=fig17.*features=som", stdout)
     assert all(re.search(rf"\[reproduce\] seed {s} done in \d+m\d\ds", stdout) for s in SEEDS)
 

@@ -77,8 +77,9 @@ def test_every_seeds_jobs_share_one_queue_each_reading_the_dnn_after_its_own_see
     assert len(jobs) == (len(reproduce.FIRST) + len(reproduce.QUEUE)) * 3
     assert all(not j.after for j in jobs[:n_first])
     for j in jobs[n_first:]:
-        som = "features=som" in j.cmd  # reads the babbling only: it starts beside its seed's DNN job
-        assert (not j.after) if som else {jobs[a].seed for a in j.after} == {j.seed}, j.cmd
+        # another extractor's job (SOM, spatial) reads the babbling only: it starts beside its seed's DNN job
+        own = any(f"features={f}" in j.cmd for f in ("som", "spatial"))
+        assert (not j.after) if own else {jobs[a].seed for a in j.after} == {j.seed}, j.cmd
         assert f"seed={j.seed}" in j.cmd
     assert sum("features=som" in j.cmd for j in jobs) == 2 * 3  # fig10_12's and fig17's SOM jobs
     # the queue runs job-major: the longest experiment of every seed before the next experiment
@@ -86,11 +87,12 @@ def test_every_seeds_jobs_share_one_queue_each_reading_the_dnn_after_its_own_see
     assert len({tuple(j.cmd) for j in jobs}) == len(jobs)
 
 
-def test_on_two_workers_a_seeds_longest_som_job_runs_beside_its_dnn_job():
+def test_on_two_workers_a_seeds_longest_jobs_without_the_dnn_run_beside_its_dnn_job():
     jobs = reproduce.schedule([0], ["scale=tiny"])
     ready = [j for j in jobs if not j.after]  # what two free workers take at the start, in order
     assert "features=dnn" in ready[0].cmd and "experiment=fig10_12" in ready[0].cmd
-    assert "features=som" in ready[1].cmd and "experiment=fig17" in ready[1].cmd
+    assert "features=spatial" in ready[1].cmd and "experiment=fig17_best" in ready[1].cmd
+    assert "features=som" in ready[2].cmd and "experiment=fig17" in ready[2].cmd
 
 
 def _writer(log, name: str, seconds: float) -> list[str]:

@@ -76,7 +76,7 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
                  if (r := sel.run("fig15_16", "dnn", s)) is not None}
         draw("fig15_16", "fig16_pb_centroids.png", rf.pb_centroids, every)
         draw("fig15_16", "fig15_16_pb_variance.png", rf.pb_variance, nums, cl.PAPER_PB_VARIANCE)
-    curve17 = rf.curves(sel.primary, "fig17")
+    curve17 = pd.concat([rf.curves(sel.primary, e) for e in ("fig17", "fig17_best")], ignore_index=True)
     if not curve17.empty:
         draw("fig17", "fig17_success_vs_radius.png", rf.success_vs_radius, curve17,
              f"Fig. 17: success against radius, mean over seeds {sel.seeds} "

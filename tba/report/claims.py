@@ -44,6 +44,8 @@ CLAIMED_PAIRS = (("bare", "I"), ("bare", "T"), ("I", "T"), ("L", "I"), ("L", "T"
 # (eval.methods, the planner first), then the other built-in ones (tba/evaluation/methods/)
 METHODS = tuple(dict.fromkeys([*EvalConfig().methods, *(m.name for m in builtin_methods())]))
 REPLAN_GAIN = 0.15  # issue 19: re-planning at least 15 points above the paper's plan, paired p < 0.05
+BEST_GAIN = 0.08  # issue 46: the best recipe's planner at least 8 points above the nearest training motion
+FIDELITY_RATIO = 0.5  # issue 46: the best recipe's body places a goal's object at <= 0.5x "it stays"
 CHAIN = ("features", "fidelity", "consistency")  # the links of the chain, in pixels (tba/evaluation/chain.py)
 
 # the body's feature errors on the trained tools' training sequences, before and after PB:
@@ -124,7 +126,7 @@ def numbers(sel, artifact: Artifact) -> pd.DataFrame:
                 _metric(rows, e, "same_motion_ratio.trained", run, "pb.same_motion_ratio.trained")
                 for q in RESIDUAL_SHARES:  # what PB is asked to explain (tba/model/decomposition.py)
                     _metric(rows, e, q, run, f"pb.{q}")
-        elif e in ("fig17", "fig18_22"):
+        elif e in ("fig17", "fig17_best", "fig18_22"):
             for m in METHODS:
                 for r in (SMALL_R, LARGE_R):
                     _metric(rows, e, f"{m}.success.all.{r}", run, f"{metric_prefix(m)}.success.all.{r}")
@@ -344,6 +346,27 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
                     f"DNN - SOM {fmt(gap, pct=True)} on the same goals, p per seed {_per_seed(p)}",
                     "the DNN's planner ahead", f"cluster sign-flip test on the same goals, p < {ALPHA}; in every seed",
                     _all(pd.concat([-gap, p - ALPHA]), lambda x: x < 0)))
+    # beyond the paper: Fig. 17's task with the best recipe (spatial keypoints, the tuned GRU body,
+    # the motion planner), against the paper's levels and the nearest training motion
+    b = lambda q: _values(nums, "fig17_best", q, "spatial")  # noqa: E731
+    for r, paper, low in ((SMALL_R, "about 20-35 %", 0.20), (LARGE_R, "over 50 %", 0.5)):
+        plan, near = b(f"plan.success.all.{r}"), b(f"nearest.success.all.{r}")
+        gap, p = b(f"compare.nearest.all.{r}.diff"), b(f"compare.nearest.all.{r}.p_holm")  # diff: plan - nearest
+        c.append(_claim("fig17_best", f"the best recipe reaches the paper's success within R = {r[1:]} px", paper,
+                        f"planner {fmt(plan, pct=True)}", f"success >= {100 * low:.0f} %", "in every seed",
+                        _all(plan, lambda s: s >= low)))
+        c.append(_claim("fig17_best", f"the best recipe's planner beats the nearest training motion within R = {r[1:]} px",
+                        "not in the paper", f"planner {fmt(plan, pct=True)} vs nearest {fmt(near, pct=True)}: "
+                        f"{fmt(gap, pct=True, rng=SIGNED)}; Holm-adjusted p per seed {_per_seed(p)}",
+                        f"a gain of at least {100 * BEST_GAIN:.0f} points",
+                        f"cluster sign-flip test on the same goals, Holm over the run's comparisons, p < {ALPHA}; "
+                        "in every seed", bool((gap >= BEST_GAIN).all() and (p.reindex(gap.index) < ALPHA).all())
+                        if len(gap) else None))
+    fid, start = b("chain.fidelity_px.all"), b("chain.fidelity_baseline_px.all")
+    c.append(_claim("fig17_best", "the best recipe's body predicts where a goal's motion leaves the object",
+                    "not measured in the paper", f"link (b) {fmt(fid)} px against the object staying {fmt(start)} px",
+                    f"at most {FIDELITY_RATIO}x the object-stays baseline", "in every seed",
+                    _all(fid - FIDELITY_RATIO * start.reindex(fid.index), lambda x: x <= 0)))
     # Figs 18-22: example motions; from an untrained start
     for r in (SMALL_R, LARGE_R):
         plan, none = v("fig18_22", f"plan.success.all.{r}"), v("fig18_22", f"none.success.all.{r}")

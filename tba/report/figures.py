@@ -139,10 +139,17 @@ def curves(primary: pd.DataFrame, experiment: str) -> pd.DataFrame:
             if m and pd.notna(value):
                 method = m.group(2) or "plan"
                 rows.append({"features": run.features, "seed": int(run.seed), "method": method, "tool": m.group(3),
-                             "radius": float(m.group(4)), "success": float(value)})
+                             "radius": float(m.group(4)), "success": float(value), "body": body(run)})
     keys = ["features", "seed", "method", "tool", "radius"]
     # sorted: MLflow's metric columns come in no fixed order, and the CSV should not churn
-    return pd.DataFrame(rows, columns=[*keys, "success"]).sort_values(keys, ignore_index=True)
+    return pd.DataFrame(rows, columns=[*keys, "success", "body"]).sort_values(keys, ignore_index=True)
+
+
+def body(run: pd.Series) -> str:
+    """What a run planned with: its body's cell and what the planner searched (plan.space)."""
+    cell, space = run.get("params.mtrnn.cell"), run.get("params.plan.space")
+    cell = "MTRNN" if pd.isna(cell) else str(cell).upper()  # runs before mtrnn.cell existed: the MTRNN
+    return f"{cell} body, {'Cs(0) and PB' if pd.isna(space) or space == 'cs0' else space} searched"
 
 
 PLANNERS = ("plan", "outcome_gp", "replan")  # Fig. 17's lines: the planners ...
@@ -176,7 +183,7 @@ def success_vs_radius(path: Path, curve: pd.DataFrame, title: str) -> Path:
         if "plan" in shown:
             sns.lineplot(data=c[c.method == "plan"], x="radius", y="success", errorbar=errorbar(UNIT),
                          color=palette["plan"], ax=ax, legend=False)
-        ax.set_title(f"{feat.upper()} features: all goals", fontsize=9)
+        ax.set_title(f"{feat.upper()} features, {' / '.join(sorted(set(c.body)))}:\nall goals", fontsize=9)
         ax.set_xlabel("radius R (px)")
         ax.set_ylabel("success: final error <= R")
         ax.set_ylim(0, 1)
