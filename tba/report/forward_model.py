@@ -136,13 +136,13 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
     fig, axes = plt.subplots(1, 2, figsize=(11, 2.2 + 0.4 * len(s)), sharey=True, layout="constrained")
     colors = sns.color_palette()
     a = axes[0]
-    a.scatter(s.link_b_px, y, color=colors[0], label="MTRNN + PB, the goal's own motion (link b)", zorder=3)
+    a.scatter(s.link_b_px, y, color=colors[0], label="the recipe's body, the goal's own motion (link b)", zorder=3)
     a.scatter(s.stays_px, y, facecolor="none", edgecolor="k", label='"the object stays where it started"', zorder=3)
     a.scatter(s.gp_predicted_px, y, marker="x", color=colors[3], label="GP, its own planned motion", zorder=3)
     a.set(xlabel="median final object error on the goals (px)", title="forward model: where does the object end?")
     a.set_xlim(left=0)
     a = axes[1]
-    for (method, name), color, dy in zip((("plan", "paper's planner"), ("nearest", "nearest training motion"),
+    for (method, name), color, dy in zip((("plan", "the recipe's planner (plan)"), ("nearest", "nearest training motion"),
                                           ("outcome_gp", "GP planner")), colors, (-0.15, 0.0, 0.15)):
         for r, marker, fill in ((2, "o", color), (4, "s", "none")):  # each method a little apart: ties stay visible
             a.scatter(100 * s[f"{method} r{r}"], y + dy, marker=marker, facecolor=fill, edgecolor=color,
