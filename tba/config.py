@@ -368,8 +368,8 @@ class FeaturesConfig:
     hidden: list[int] = setting(range=AT_LEAST_1, factory=lambda: [1000, 500, 250], key="extractor.dnn")
     # DNN: a linear code layer, as in Martens (2010) (false: logistic)
     linear_code: bool = setting(True, key="extractor.dnn")
-    # DNN only. Adam by default: at paper scale HF reaches 2.2x Adam's held-out error in the
-    # same time (docs/method.md, "Features"); hf is the paper's method, one override away
+    # DNN only. Adam by default (docs/benchmarks.md, "Why the defaults"); hf is the paper's
+    # method, one override away
     optimizer: Optimizer = setting(Optimizer.adam, key="extractor.dnn")
     init: Init = setting(Init.sparse, key="extractor.dnn")  # DNN only
     # also stop after this many seconds (machine-dependent); 0 = no limit
@@ -535,17 +535,15 @@ class PlanConfig:
     """The goal-image planner (tba/model/plan.py), every weight fixed."""
 
     # cs0: the paper's planner, as `plan`; motion: CEM over the babbling family's via-poses
-    # through the forward model, with the paper's planner beside it as method `paper`. cs0 is
-    # the default because it won on goals of another seed (2000003; bare, T, L, 50 each; within
-    # 2 / 4 px): cs0 21 % / 47 %, motion 11 % / 40 %
+    # through the forward model, with the paper's planner beside it as method `paper`. Why cs0
+    # is the default (and motion the best recipe's, experiment=fig17_best): docs/benchmarks.md,
+    # "Why the defaults"
     space: PlanSpace = PlanSpace.cs0
     candidates: int = setting(64, AT_LEAST_1)  # motion: candidate motions per CEM iteration, per goal
     cem_iterations: int = setting(4, AT_LEAST_1)  # motion: CEM iterations (the first is random shooting)
     elite: int = setting(8, AT_LEAST_1)  # motion: the best candidates the next iteration's Gaussian is fitted to
 
-    # cs0 planner: Adam steps per goal, few on purpose. Tuned on goals of another seed (2000003): more
-    # steps fit the model's prediction ever better and the executed outcome worse (300: success
-    # within 4 px 0.35 for T, L, bare together, 25: 0.42), the model being the weak link
+    # cs0 planner: Adam steps per goal, few on purpose (tuned: docs/benchmarks.md, "Why the defaults")
     iterations: int = setting(25, NON_NEGATIVE)
     lr: float = setting(0.05, POSITIVE)  # Adam learning rate on Cs(0) and PB (assumed)
     restarts: int = setting(4, AT_LEAST_1)  # starting points per goal, the best kept (assumed; GLean-style)
@@ -553,9 +551,8 @@ class PlanConfig:
     # the last this many predicted frames must match the goal (1: the final one)
     loss_steps: int = setting(1, AT_LEAST_1)
     # weight of the prior that keeps Cs(0) and PB near the values training produced (a squared
-    # z-score per dimension, tba/model/plan.py); 0: free search (the paper). Tuned on goals of
-    # another seed (2000003; bare, T, L, 50 each), the paper's planner within 2 / 4 px: 0 14 % /
-    # 45 %, 0.1 21 % / 47 %, 1 18 % / 39 %
+    # z-score per dimension, tba/model/plan.py); 0: free search (the paper); tuned:
+    # docs/benchmarks.md, "Why the defaults"
     prior: float = setting(0.1, NON_NEGATIVE)
     batch: int = setting(100, AT_LEAST_1)  # goals planned at once (one batch of batch x restarts rollouts)
     # method `replan`: after every replan_every samples of the motion are executed, the camera
