@@ -399,17 +399,24 @@ def log_inputs(sr: StageRun, inputs: list[tuple[str, str, str, Path]]) -> None:
 def log_torch_model(sr: StageRun, model, name: str) -> None:
     """`model` (a torch module of tba's) as an MLflow PyTorch model at the run's artifact path
     `name`: `mlflow.pytorch.load_model("runs:/RUN_ID/NAME")` gives it back (with tba installed,
-    whose classes it is pickled as)."""
+    whose classes it is pickled as: load only models of a store you trust, as any pickle)."""
     import tempfile
 
     import mlflow.pytorch
     import torch
 
+    pytorch_log = logging.getLogger("mlflow.pytorch")
+    level = pytorch_log.level
     with tempfile.TemporaryDirectory() as tmp:
         # requirements named: inferring them would load the model in a subprocess (seconds)
-        # pickled, not traced (MLflow's pt2 traces forward on an example; a body steps through time)
-        mlflow.pytorch.save_model(model, Path(tmp) / name, pip_requirements=[f"torch=={torch.__version__}"],
-                                  serialization_format="pickle")
+        # pickled, not traced (MLflow's pt2 traces forward on an example; a body steps through time);
+        # MLflow's warning that a pickle runs code when loaded is said here, once, not on every body
+        pytorch_log.setLevel(logging.ERROR)
+        try:
+            mlflow.pytorch.save_model(model, Path(tmp) / name, pip_requirements=[f"torch=={torch.__version__}"],
+                                      serialization_format="pickle")
+        finally:
+            pytorch_log.setLevel(level)
         log_artifacts(sr, Path(tmp) / name, name)
 
 

@@ -220,3 +220,25 @@ def test_a_store_locked_past_the_retries_is_named_as_locked(tmp_path):
     finally:
         holder.execute("rollback")
         holder.close()
+
+
+def test_a_logged_body_model_loads_back_without_mlflows_pickle_warning(make_cfg, caplog):
+    import logging
+
+    import torch
+
+    from tba.model import cells
+    from tba.model.mtrnn import Sizes
+
+    cfg = make_cfg()
+    model = cells.build(Sizes.from_config(cfg), torch.Generator().manual_seed(0))
+    with caplog.at_level(logging.WARNING), tracking.stage_run(cfg, "body", "k") as sr:
+        tracking.log_torch_model(sr, model, "body")
+    assert not [r for r in caplog.records if r.name.startswith("mlflow.pytorch")]
+    assert logging.getLogger("mlflow.pytorch").level == logging.NOTSET  # as it was before
+    mlflow.set_tracking_uri(cfg.tracking.uri)
+    try:
+        back = mlflow.pytorch.load_model(f"runs:/{sr.run_id}/body")
+    finally:
+        mlflow.set_tracking_uri(None)
+    assert all(torch.equal(a, b) for a, b in zip(model.state_dict().values(), back.state_dict().values()))
