@@ -16,7 +16,7 @@ import mlflow
 import pandas as pd
 import pytest
 
-from tba import server, slurm_local
+from tba import reproduce, server, slurm_local
 
 pytestmark = pytest.mark.slurm
 
@@ -139,8 +139,9 @@ def test_the_tiny_reproduction_through_slurm_builds_the_report_a_local_run_of_th
         stdin=subprocess.DEVNULL, timeout=1500)
     assert slurm.returncode == 0, slurm.stdout[-3000:] + slurm.stderr[-3000:]
     assert "through SLURM" in slurm.stdout
-    jobs = finished_jobs(cluster, before, 9)  # one SLURM job per experiment and extractor
-    assert len(jobs) == 9 and set(jobs.values()) == {"COMPLETED"}, jobs
+    n = len(reproduce.FIRST) + len(reproduce.QUEUE)  # one SLURM job per experiment and extractor
+    jobs = finished_jobs(cluster, before, n)
+    assert len(jobs) == n and set(jobs.values()) == {"COMPLETED"}, jobs
     local_env = {**os.environ, "MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'local.db'}",
                  "TBA_CACHE_DIR": str(tmp_path / "local_cache")}
     local = subprocess.run([*common, "--name", "local", "--workers", "2", *tiny,
