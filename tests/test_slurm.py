@@ -141,7 +141,8 @@ def test_the_tiny_reproduction_through_slurm_builds_the_report_a_local_run_of_th
     assert "through SLURM" in slurm.stdout
     n = len(reproduce.FIRST) + len(reproduce.QUEUE)  # one SLURM job per experiment and extractor
     jobs = finished_jobs(cluster, before, n)
-    assert len(jobs) == n and set(jobs.values()) == {"COMPLETED"}, jobs
+    # at least n: an earlier test's job whose completion record came late may be among them
+    assert len(jobs) >= n and set(jobs.values()) == {"COMPLETED"}, jobs
     local_env = {**os.environ, "MLFLOW_TRACKING_URI": f"sqlite:///{tmp_path / 'local.db'}",
                  "TBA_CACHE_DIR": str(tmp_path / "local_cache")}
     local = subprocess.run([*common, "--name", "local", "--workers", "2", *tiny,
