@@ -19,6 +19,7 @@ import functools
 import hashlib
 import importlib.util
 import json
+import sys
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterable, Iterator, Optional, Sequence
@@ -35,7 +36,10 @@ def _file(module: str, package: Path) -> Optional[Path]:
         for f in (base.with_suffix(".py"), base / "__init__.py"):
             if f.is_file():
                 return f
-        return None
+        if module not in sys.modules:  # not a module at all (a name `from tba.x import name` imports)
+            return None
+        # a module a package's __path__ finds outside the tree (a method module of one's own
+        # placed beside the built-in ones): hashed from where it is
     spec = importlib.util.find_spec(module)
     return Path(spec.origin) if spec is not None and spec.origin not in (None, "built-in", "frozen") else None
 

@@ -555,11 +555,8 @@ class PlanConfig:
     # docs/benchmarks.md, "Why the defaults"
     prior: float = setting(0.1, NON_NEGATIVE)
     batch: int = setting(100, AT_LEAST_1)  # goals planned at once (one batch of batch x restarts rollouts)
-    # method `replan`: after every replan_every samples of the motion are executed, the camera
-    # frames and joints seen so far re-fit Cs(0) and PB (replan_iterations Adam steps) and the
-    # rest of the motion is planned again; replan_every >= babble.samples - 1: one plan, no re-planning
-    replan_every: int = setting(5, AT_LEAST_1)  # samples executed between two looks (assumed)
-    replan_iterations: int = setting(25, NON_NEGATIVE)  # Adam steps per look (the planner's own count, assumed)
+    # ... and the settings of the methods built on this planner, declared in their modules
+    # (replan_every, replan_iterations: tba/evaluation/methods/replan.py), merged in by `schema`
 
 
 @dataclass
@@ -595,30 +592,16 @@ class EvalConfig:
     radii: list[float] = setting(range=POSITIVE, factory=lambda: [0.5 * k for k in range(1, 17)], key="evaluate")
     # the table's and the paired tests'
     headline_radii: list[float] = setting(range=POSITIVE, factory=lambda: [2.0, 4.0], key="evaluate")
-    # the methods each goal is attempted with (tba/evaluation/methods/, one module each; or
-    # package.module:ATTRIBUTE for one of your own): plan (plan.space's planner, compared with
-    # every other), paper and motion (the two planners by name), shoot / shoot<N>x (random
-    # shooting at N times the planner's rollout-steps), nearest, none, replay, oracle, outcome_gp
-    # (planning through a GP outcome model, beyond the paper), outcome, outcome_px
-    methods: list[str] = setting(factory=lambda: ["plan", "none", "shoot", "shoot10x", "nearest", "oracle",
-                                                        "replay", "outcome_gp"], key="generate")
+    # the methods each goal is attempted with: a module of tba/evaluation/methods/ by name (plan:
+    # plan.space's planner, compared with every other; an unknown name is refused listing the
+    # known ones) or package.module:ATTRIBUTE, one of your own. The default, set by `schema`, is
+    # the names their modules declare (Method.defaults); each method's own settings
+    # (eval.oracle_candidates, eval.gp_candidates, ...) are declared in its module and merged
+    # into this group by `schema`
+    methods: list[str] = setting(factory=list, key="generate")
     # methods besides plan compared, paired, with every other method of the run
     # (eval.compare_<method>.<other>.<tool>.r<R>.*), e.g. [outcome_gp]
     compare_also: list[str] = setting(factory=list, key="evaluate")
-    # simulator oracle: babbling-style motions tried in the simulator per goal
-    oracle_candidates: int = setting(16, NON_NEGATIVE, key="generate")
-    # ... on this many goals of each tool (the first ones)
-    oracle_goals_per_tool: int = setting(5, NON_NEGATIVE, key="generate")
-    # methods outcome, outcome_px: babbling-style motions per goal (assumed)
-    outcome_candidates: int = setting(256, AT_LEAST_1, key="generate")
-    # ... and the trees of their outcome model (tba/model/outcome.py; assumed)
-    outcome_trees: int = setting(300, AT_LEAST_1, key="generate")
-    # methods outcome_gp, outcome_gp_pb: babbling-style motions per goal scored through the GP
-    # outcome model (tba/model/outcome_gp.py; assumed: the density probe's count)
-    gp_candidates: int = setting(512, AT_LEAST_1, key="generate")
-    # ... and the weight of the GP's posterior variance in a candidate's score: 1, the expected
-    # squared miss under the posterior (chosen a priori; seed 1's goals: 0.3-3 alike, 0 far worse)
-    gp_std_weight: float = setting(1.0, NON_NEGATIVE, key="generate")
     # goals per tool in the filmstrips, the trajectory figure and the recording
     example_goals: int = setting(3, NON_NEGATIVE, key="evaluate")
 
@@ -693,8 +676,50 @@ GOAL_SEED_BASE = 1_000_003
 OmegaConf.register_new_resolver("tba_goal_seed", lambda seed: GOAL_SEED_BASE + int(seed), replace=True)
 
 
+def _default_methods(*more: str) -> list[str]:
+    """${tba_default_methods:a,b}: eval.methods' default list with methods a and b after it
+    (Fig. 17 runs every default method and re-planning)."""
+    from tba.evaluation import methods
+
+    first = methods.defaults()
+    return [*first, *(m for m in more if m not in first)]
+
+
+OmegaConf.register_new_resolver("tba_default_methods", _default_methods, replace=True)
+
+
+@functools.lru_cache(maxsize=None)
+def schema() -> type:
+    """Config with what the planning methods declare in their modules (tba/evaluation/methods/):
+    each one's own settings merged into its config group, and eval.methods' default list. Built
+    on first use, not at import: the methods load torch, which a babbling worker never needs."""
+    from tba.evaluation import methods
+
+    groups = {"eval": EvalConfig, "plan": PlanConfig}
+    own: dict[str, list[type]] = {g: [] for g in groups}
+    for m in methods.builtin():
+        for group, cls in m.settings.items():
+            if group not in groups:
+                raise ConfigError(f"method {m.name!r} declares settings for group {group!r}; a method's settings "
+                                  f"go in one of {sorted(groups)}")
+            if cls in own[group]:  # one module's settings shared by a family (outcome, outcome_px)
+                continue
+            taken = {f.name for c in (groups[group], *own[group]) for f in dataclasses.fields(c)}
+            clash = taken & {f.name for f in dataclasses.fields(cls)}
+            if clash:
+                raise ConfigError(f"method {m.name!r} declares {group}.{sorted(clash)}, which another setting has")
+            own[group].append(cls)
+    defaults = methods.defaults()
+    plan = dataclasses.make_dataclass("PlanConfig", [], bases=(*reversed(own["plan"]), PlanConfig))
+    eval_ = dataclasses.make_dataclass("EvalConfig", [("methods", list[str], setting(
+        factory=lambda: list(defaults), key="generate"))], bases=(*reversed(own["eval"]), EvalConfig))
+    return dataclasses.make_dataclass("Config", [
+        ("plan", plan, setting(factory=plan, key="generate")),
+        ("eval", eval_, field(default_factory=eval_))], bases=(Config,))
+
+
 def register_configs() -> None:
-    ConfigStore.instance().store(name="tba_schema", node=Config)
+    ConfigStore.instance().store(name="tba_schema", node=schema())
 
 
 def to_container(cfg: DictConfig) -> dict:
@@ -729,7 +754,7 @@ def declarations() -> dict[str, dict]:
             if dataclasses.is_dataclass(d["type"]):
                 walk(d["type"], f"{prefix}{f.name}.", d)
 
-    walk(Config, "", {"key": (), "why": None})
+    walk(schema(), "", {"key": (), "why": None})
     return out
 
 

@@ -11,7 +11,8 @@ from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
 from tba import experiments, pipeline
-from tba.config import CONF_DIR, Config, ConfigError, EvalConfig, range_of
+from tba.config import CONF_DIR, ConfigError, range_of, schema
+from tba.evaluation import methods as methods_
 from tba.validate import numeric_leaves, validate
 
 # groups whose option files describe one choice each; scale (and experiment) files override,
@@ -28,29 +29,35 @@ def _leaves(d, prefix=""):
 
 
 def test_every_default_is_declared_once(make_cfg):
-    schema = OmegaConf.structured(Config)
+    tree = OmegaConf.structured(schema())
     for group in DESCRIBING:
         for path in sorted((Path(CONF_DIR) / group).glob("*.yaml")):
             values = OmegaConf.to_container(OmegaConf.load(path)) or {}
             for key, _ in _leaves(values):
                 parent, _, leaf = f"{group}.{key}".rpartition(".")
-                node = OmegaConf.select(schema, parent)
+                node = OmegaConf.select(tree, parent)
                 assert leaf in node.keys(), f"{path}: {key} is not in the schema"
                 assert OmegaConf.is_missing(node, leaf), \
                     f"{path.name}: {key} also has a default in the schema (tba/config.py)"
 
 
 def test_every_schema_field_is_documented_where_it_is_declared():
-    source = (Path(CONF_DIR).parent / "tba" / "config.py").read_text().splitlines()
-    for cls in (c for c in vars(__import__("tba.config", fromlist=["x"])).values()
-                if dataclasses.is_dataclass(c) and isinstance(c, type)):
+    import inspect
+
+    import tba.config
+
+    schema_classes = [c for c in vars(tba.config).values() if dataclasses.is_dataclass(c) and isinstance(c, type)]
+    method_settings = [c for m in methods_.builtin() for c in m.settings.values()]  # declared in the methods' modules
+    assert method_settings, "the methods declare settings of their own (eval.gp_candidates, plan.replan_every, ...)"
+    for cls in dict.fromkeys([*schema_classes, *method_settings]):
+        source = Path(inspect.getsourcefile(cls)).read_text().splitlines()
         for f in dataclasses.fields(cls):
             line = next(i for i, text in enumerate(source) if text.strip().startswith(f"{f.name}:")
                         and any(t.startswith((f"class {cls.__name__}:", f"class {cls.__name__}("))
                                 for t in source[:i]))
             documented = "#" in source[line] or source[line - 1].strip().startswith("#")
             nested = dataclasses.is_dataclass(f.type) or "Config" in str(f.type)
-            assert documented or nested, f"{cls.__name__}.{f.name} has no comment"
+            assert documented or nested, f"{cls.__module__}.{cls.__name__}.{f.name} has no comment"
 
 
 def test_every_number_in_the_config_has_an_allowed_range(make_cfg):
@@ -127,9 +134,9 @@ def test_a_bad_value_is_refused_before_any_work_naming_its_key(make_cfg, overrid
 
 
 def test_the_schema_keeps_no_default_that_a_scene_file_sets():
-    schema = OmegaConf.structured(Config)
-    assert OmegaConf.is_missing(schema.scene.camera, "fovy") and OmegaConf.is_missing(schema.scene.object, "gray")
-    assert OmegaConf.is_missing(schema.tool, "segments")
+    tree = OmegaConf.structured(schema())
+    assert OmegaConf.is_missing(tree.scene.camera, "fovy") and OmegaConf.is_missing(tree.scene.object, "gray")
+    assert OmegaConf.is_missing(tree.tool, "segments")
 
 
 EXPERIMENTS = {  # experiment -> what it must set
@@ -165,7 +172,7 @@ def test_every_experiment_composes_validates_and_sets_its_condition(make_cfg, na
 
 def test_fig17_runs_every_default_method_and_re_planning(make_cfg):
     methods = list(make_cfg("experiment=fig17").eval.methods)
-    assert methods == [*EvalConfig().methods, "replan"]  # a new default method is not left out of the report
+    assert methods == [*methods_.defaults(), "replan"]  # a new default method is not left out of the report
 
 
 def test_fig23_is_fig17s_evaluation_so_it_reuses_it_from_the_cache(make_cfg):

@@ -3,6 +3,7 @@ generate, evaluate through the real stages, scored in the simulator."""
 
 from __future__ import annotations
 
+import sys
 from collections import Counter
 from pathlib import Path
 
@@ -10,6 +11,7 @@ import mlflow
 import numpy as np
 import pandas as pd
 import pytest
+from hydra.errors import ConfigCompositionException
 
 from tba import pipeline, tracking
 from tba.config import ConfigError, keyed, select
@@ -30,6 +32,7 @@ from tba.sim import execute, goals, visibility
 from tba.stages import generate as generate_stage
 from tba.stages.data import tool_cfg
 from tests import golden
+from tests.conftest import compose_config, tiny_pipeline_config
 
 TOOLS = ["bare", "T", "L", "J"]  # trained, trained, recognised by the tools stage, recognised here
 
@@ -567,7 +570,7 @@ def test_a_second_extractor_scored_on_the_same_goals_simulates_no_oracle_none_or
 
 def compose_som_features(cfg):
     """cfg's features group switched to the SOM at tiny scale, as `features=som scale=tiny` composes it."""
-    from tests.conftest import compose_config
+    from tests.conftest import compose_config, tiny_pipeline_config
 
     return compose_config("scale=tiny", "features=som", *(f"features.{k}={v}" for k, v in
                                                           (("tools", "[" + ",".join(cfg.features.tools) + "]"),
@@ -630,3 +633,73 @@ def test_every_run_logs_at_most_100_mlflow_metrics_the_headlines_and_every_metri
                 "eval.goals.all"]
     assert set(headline) <= set(logged)
     assert {"eval.success.T.r2", "eval.success.all.r0.5", "eval.success.all.r2.lo"} <= set(table) - set(logged)
+
+
+HELD = '''"""Method `held`: the arm held at its start pose plus eval.held_shift rad on every joint
+(a test's method, placed beside the built-in ones)."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tba.config import ANY, setting
+from tba.evaluation.methods import Method, Role
+
+
+@dataclass
+class Settings:
+    held_shift: float = setting(0.0, ANY, key="generate")  # rad added to the start pose
+
+
+def propose(ctx, g, name):
+    B = len(g.start_joints)
+    q = g.start_joints + ctx.cfg.eval.held_shift
+    return {"samples": np.repeat(q[:, None], ctx.cfg.babble.samples, 1), "loss": np.full(B, np.nan),
+            "steps": np.zeros(B, np.int64), "seconds": np.zeros(B)}
+
+
+METHOD = Method("held", propose, uses_model=False, role=Role.baseline, label="holding still",
+                defaults=("held",), settings={"eval": Settings})
+'''
+
+
+@pytest.fixture
+def method_module(tmp_path, monkeypatch):
+    """tests' method `held` as one more module of tba/evaluation/methods/ (the package's path
+    extended to tmp_path), the schema rebuilt with it and rebuilt again without it after."""
+    from tba import config
+
+    (tmp_path / "held.py").write_text(HELD)
+    monkeypatch.setattr(methods_, "__path__", [*methods_.__path__, str(tmp_path)])
+    for f in (config.schema, config.declarations):
+        f.cache_clear()
+    config.register_configs()
+    yield
+    monkeypatch.undo()
+    sys.modules.pop("tba.evaluation.methods.held", None)
+    for f in (config.schema, config.declarations):
+        f.cache_clear()
+    config.register_configs()
+
+
+def test_a_method_added_as_one_module_is_in_the_config_the_goals_table_and_fig17(evaluated, method_module, tmp_path):
+    from tba.report import figures as report_figures
+    from tba.report import runs
+
+    cfg, _ = evaluated
+    plain = compose_config("scale=tiny")
+    assert "held" in plain.eval.methods and plain.eval.held_shift == 0.0  # its default membership, its setting
+    assert "held" in compose_config("experiment=fig17").eval.methods
+    with pytest.raises(ConfigCompositionException):  # a misspelt setting of its is an error, as any other
+        compose_config("eval.held_shfit=0.1")
+    c = tiny_pipeline_config(cfg.paths.cache, cfg.tracking.uri, "eval.tools=[T]", "eval.goals_per_tool=3",
+                             "eval.methods=[plan,none,held]", "eval.held_shift=0.0", "experiment_name=fig17")
+    c.stage = "evaluate"
+    st = pipeline.run("evaluate", c, quiet=True)
+    table = _table(c, st)
+    held, none = (table[table.method == m].sort_values("goal").error_px.to_numpy() for m in ("held", "none"))
+    assert len(held) == 3 and np.allclose(held, none)  # scored in the simulator: held still is doing nothing
+    primary = runs.search(mlflow.MlflowClient(c.tracking.uri), c.tracking.experiment)
+    curve = report_figures.curves(primary[primary.run_id == st.run.run_id], "fig17")
+    assert report_figures.lines(set(curve.method)) == ["plan", "none", "held"]  # a dashed baseline line
+    assert report_figures.success_vs_radius(tmp_path / "fig17.png", curve, "Fig. 17").stat().st_size > 0

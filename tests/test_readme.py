@@ -20,7 +20,7 @@ def test_the_readme_quotes_the_committed_reports_numbers_as_they_are_now():
     # and the block's rates are numbers.csv's means over seeds (the planner's at 4 px, say)
     nums = pd.read_csv(REPORT / "numbers.csv")
     plan = nums[(nums.figure == "fig17") & (nums.quantity == "plan.success.all.r4") & (nums.features == "dnn")]
-    row = next(line for line in quoted.splitlines() if line.startswith("| the paper's planner"))
+    row = next(line for line in quoted.splitlines() if line.startswith("| the planner (plan)"))
     assert re.split(r"\s*\|\s*", row)[3] == f"{100 * plan.value.mean():.0f} %"
 
 

@@ -5,6 +5,6 @@ experiment_name: fig17
 stage: evaluate
 eval:
   tools: [bare, I, T, L, J, Y, C]
-  # every default method (tba/config.py EvalConfig.methods; tests/test_config.py checks that
-  # none is missing) and re-planning from what the camera sees, the report's `replan` rows
-  methods: [plan, none, shoot, shoot10x, nearest, oracle, replay, outcome_gp, replan]
+  # every default method (those tba/evaluation/methods/ declares: Method.defaults) and
+  # re-planning from what the camera sees, the report's `replan` rows
+  methods: ${tba_default_methods:replan}

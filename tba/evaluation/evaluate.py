@@ -27,8 +27,9 @@ def evaluate(cfg, gen, methods: list, output) -> tuple[dict, pd.DataFrame, pd.Da
         errors = eval_figures.planner_errors(table, gen.arrays)
         shown = eval_figures.examples(errors, gen.arrays["tool"], cfg.eval.headline_radii[-1], cfg.eval.example_goals)
         films = dict(zip(shown, execution.frames(gen, shown, ["plan"], pool_for)["plan"])) if shown else {}
-        if "replan" in gen.methods:  # goals the first plan missed and re-planning reached, as filmstrips
-            recovery(output("figures", "replan_recovery.png"), cfg, gen, table, pool_for)
+        for m in methods:
+            if m.figures is not None:  # a method's own figures (tba/evaluation/methods/: Method.figures)
+                m.figures(cfg, gen, table, pool_for, output)
     metrics, curves = scoring.success_metrics(cfg, table)
     metrics.update(scoring.paired_metrics(cfg, table))
     metrics.update(scoring.cost_metrics(table))
@@ -53,18 +54,3 @@ def evaluate(cfg, gen, methods: list, output) -> tuple[dict, pd.DataFrame, pd.Da
     metrics.update(eval_figures.draw(output, cfg, gen, curves, outcomes, errors, films))
     return metrics, table, curves, outcomes
 
-
-def recovery(path, cfg, gen, table, pool_for) -> None:
-    """Filmstrips of the goals the first plan missed and re-planning reached."""
-    r = cfg.eval.headline_radii[0]
-    rows = eval_figures.recovered(table, gen.arrays, r, cfg.eval.example_goals)
-    if not rows:
-        return
-    seen = execution.frames(gen, rows, ["plan", "replan"], pool_for)
-    err = table.set_index(["method", "tool", "goal"]).error_px
-    a = gen.arrays
-    labels = [f"{a['tool'][i]} goal {a['goal'][i]} ({err['plan', a['tool'][i], a['goal'][i]]:.1f} -> "
-              f"{err['replan', a['tool'][i], a['goal'][i]]:.1f} px)" for i in rows]
-    eval_figures.recovery(path, a["goal_image"][rows], seen["plan"], seen["replan"], labels, cfg.babble.sample_period_s,
-                          f"the first plan missed by more than {r:g} px, re-planning every {cfg.plan.replan_every} "
-                          f"samples reached the goal")

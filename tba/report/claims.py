@@ -20,10 +20,9 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
-from tba.config import EvalConfig
 from tba.evaluation.figures import NOT_A_COPY_RAD  # Fig. 23's threshold, drawn there
 from tba.evaluation.ladder import LADDER_SCORES, RUNGS  # the forward-model ladder (evaluate's eval.ladder.*)
-from tba.evaluation.methods import builtin as builtin_methods
+from tba.evaluation import methods as methods_
 from tba.evaluation.scoring import metric_prefix  # how evaluate names a method's metrics
 from tba.model import pb as pb_analysis
 from tba.report import goals
@@ -42,7 +41,7 @@ SMALL_R, LARGE_R = "r2", "r4"  # the paper's two radii are lost; the design quot
 CLAIMED_PAIRS = (("bare", "I"), ("bare", "T"), ("I", "T"), ("L", "I"), ("L", "T"), ("C", "L"), ("J", "L"))
 # every method a run may hold, in the order tables and legends show them: the default run's
 # (eval.methods, the planner first), then the other built-in ones (tba/evaluation/methods/)
-METHODS = tuple(dict.fromkeys([*EvalConfig().methods, *(m.name for m in builtin_methods())]))
+METHODS = tuple(dict.fromkeys([*methods_.defaults(), *(m.name for m in methods_.builtin())]))
 REPLAN_GAIN = 0.15  # issue 19: re-planning at least 15 points above the paper's plan, paired p < 0.05
 BEST_GAIN = 0.08  # issue 46: the best recipe's planner at least 8 points above the nearest training motion
 FIDELITY_RATIO = 0.5  # issue 46: the best recipe's body places a goal's object at <= 0.5x "it stays"

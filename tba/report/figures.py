@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from tba import figures
+from tba.evaluation import methods
 from tba.figures import seaborn_theme
 from tba.report.claims import METHODS, TOOLS
 from tba.report.intervals import NONNEG, UNIT, errorbar
@@ -152,10 +153,16 @@ def body(run: pd.Series) -> str:
     return f"{cell} body, {'Cs(0) and PB' if pd.isna(space) or space == 'cs0' else space} searched"
 
 
-PLANNERS = ("plan", "outcome_gp", "replan")  # Fig. 17's lines: the planners ...
-BASELINES = ("none", "nearest", "oracle")  # ... against doing nothing, the nearest training motion, the oracle
 # the paper's reported success (section 5.4): about 20-35 % within its small radius, over 50 % within its large one
 PAPER_BANDS = {2.0: (0.20, 0.35), 4.0: (0.50, 1.0)}
+
+
+def lines(names: set[str]) -> list[str]:
+    """Fig. 17's lines among the methods `names`: the planners, then the baselines (the roles
+    their modules declare, tba/evaluation/methods/), each in the report's order."""
+    order = [*METHODS, *sorted(names - set(METHODS))]
+    roles = {n: getattr(methods.described(n), "role", None) for n in names}
+    return [n for role in (methods.Role.planner, methods.Role.baseline) for n in order if roles.get(n) == role]
 
 
 def success_vs_radius(path: Path, curve: pd.DataFrame, title: str) -> Path:
@@ -165,9 +172,10 @@ def success_vs_radius(path: Path, curve: pd.DataFrame, title: str) -> Path:
     methods are in the tables."""
     sns, plt = seaborn_theme(), figures.pyplot()
     feats = sorted(curve.features.unique())
-    shown = [m for m in (*PLANNERS, *BASELINES) if m in set(curve.method)]
-    palette = dict(zip((*PLANNERS, *BASELINES), sns.color_palette("tab10", 6)))
-    dashes = {m: (1, 0) if m in PLANNERS else (3, 2) for m in shown}
+    shown = lines(set(curve.method))
+    every = lines(set(METHODS) | set(shown))  # one colour per method in every report, whichever it ran
+    palette = dict(zip(every, sns.color_palette("tab10" if len(every) <= 10 else "husl", len(every))))
+    dashes = {m: (1, 0) if methods.described(m).role == methods.Role.planner else (3, 2) for m in shown}
     fig, axes = plt.subplots(1, len(feats), figsize=(4.4 * len(feats) + 1.8, 3.8), squeeze=False)
     for j, feat in enumerate(feats):
         ax = axes[0, j]

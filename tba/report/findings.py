@@ -8,8 +8,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from tba.evaluation import ladder
+from tba.evaluation import ladder, methods
 from tba.report import claims as cl
+from tba.report import figures
 from tba.report.text import md_table
 
 # the chain's links (tba/evaluation/chain.py): what each measures, and its trivial answer
@@ -18,8 +19,6 @@ LINKS = {"features": ("the goal image's object, read off its features", "its usu
                       "it stays where it started"),
          "consistency": ("the plan's predicted final position against where its execution left the object",
                          "it stays where it started")}
-BASELINES = {"none": "no motion", "nearest": "the nearest training motion", "oracle": "the oracle"}
-BEYOND = {"outcome_gp": "`outcome_gp`", "replan": "re-planning"}
 LINKS_OUT = {"the method, every parameter and the data flow": "../../docs/method.md",
              "how much babbling the body needs": "../babble_amount/README.md",
              "which forward-model recipe places the object": "../forward_model/README.md"}
@@ -48,13 +47,14 @@ def task_table(nums: pd.DataFrame) -> str:
     """The planner's success within 2 and 4 px (Fig. 17, DNN, mean over seeds) beside the
     methods beyond the paper and the baselines, and the paper's."""
     r2, r4 = cl.SMALL_R, cl.LARGE_R
-    rows = [{"method": "the paper's planner (plan)", "R = 2 px": _pct(mean(nums, "fig17", f"plan.success.all.{r2}")),
-             "R = 4 px": _pct(mean(nums, "fig17", f"plan.success.all.{r4}")), "paper": "about 20-35 % / over 50 %"}]
-    for m, name in {**BEYOND, **BASELINES}.items():
+    rows = []
+    for m in figures.lines(set(cl.METHODS)):  # the planners, then the baselines, as Fig. 17 draws them
         a, b = mean(nums, "fig17", f"{m}.success.all.{r2}"), mean(nums, "fig17", f"{m}.success.all.{r4}")
         if np.isfinite(b):
-            rows.append({"method": name + (" (beyond the paper)" if m in BEYOND else " (baseline)"),
-                         "R = 2 px": _pct(a), "R = 4 px": _pct(b), "paper": "-"})
+            about = methods.described(m)
+            rows.append({"method": (about.label or m) + (" (baseline)" if about.role == methods.Role.baseline else ""),
+                         "R = 2 px": _pct(a), "R = 4 px": _pct(b),
+                         "paper": "about 20-35 % / over 50 %" if m == "plan" else "-"})
     return md_table(pd.DataFrame(rows))
 
 

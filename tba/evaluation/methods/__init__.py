@@ -8,8 +8,12 @@ shares its executions across extractors, bodies and planner settings), the simul
 the goal episode's own recorded motion.
 
 `eval.methods` names them: the built-in ones are the modules of this package (each defines
-METHOD); any other is `package.module:ATTRIBUTE`, a Method of your own. A new baseline is one
-file here.
+METHOD); any other is `package.module:ATTRIBUTE`, a Method of your own. A new method is one
+file here, and its METHOD declares all the rest reads: its own settings (dataclasses the schema
+adds to their config group, tba/config.py `schema`), whether a plain run attempts it
+(`defaults`: eval.methods' default list, and Fig. 17's), its role in the report (a planner or a
+baseline: Fig. 17's lines and the summary's task table; else the tables alone) and any figures
+of its own the evaluate stage draws.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ import importlib
 import pkgutil
 import re
 from dataclasses import dataclass
+from enum import Enum
 from typing import Callable, Optional
 
 import numpy as np
@@ -27,10 +32,29 @@ import torch
 from tba.config import ConfigError
 
 
+class Role(str, Enum):
+    """How the report shows a method's results."""
+
+    planner = "planner"  # a line of Fig. 17 (solid) and a row of the summary's task table
+    baseline = "baseline"  # a dashed line of Fig. 17 and a row of the task table
+    table = "table"  # the tables only
+
+
 @dataclass(frozen=True)
 class Method:
     name: str
     propose: Callable[["Context", "Goals", str], dict]
+    role: Role = Role.table
+    label: str = ""  # what the report calls it ("the nearest training motion"); "": its name
+    # the names it is attempted under by a run that does not set eval.methods (and by Fig. 17's):
+    # (), none; (name,); or several of a family (shoot, shoot10x)
+    defaults: tuple[str, ...] = ()
+    # its own settings: {config group: a dataclass of setting(...) fields}, merged into that
+    # group by the schema (tba/config.py `schema`), so `eval.<field>=...` sets them
+    settings: dict = dataclasses.field(default_factory=dict)
+    # figures of its own, drawn by the evaluate stage after every method ran:
+    # figures(cfg, gen, table, pool_for, output) (tba/evaluation/evaluate.py)
+    figures: Optional[Callable] = None
     uses_model: bool = True  # the learned body model (and so the extractor, the body and the planner settings)
     uses_simulator: bool = False  # tries motions in the simulator itself before it proposes one
     uses_goal_motion: bool = False  # reads the goal episode's own recorded motion
@@ -86,6 +110,23 @@ def builtin() -> list[Method]:
     """The METHOD of every module of this package."""
     mods = (importlib.import_module(f"{__name__}.{m.name}") for m in pkgutil.iter_modules(__path__))
     return [m.METHOD for m in mods if hasattr(m, "METHOD")]
+
+
+def defaults() -> list[str]:
+    """eval.methods' default: the names the built-in methods declare in `defaults`; the planner
+    first, then the other planners, the baselines and the rest (the report's order too)."""
+    order = list(Role)
+    named = [(n, m.role) for m in builtin() for n in m.defaults]
+    return [n for n, _ in sorted(named, key=lambda nr: (nr[0] != "plan", order.index(nr[1])))]
+
+
+def described(name: str) -> Optional[Method]:
+    """The built-in method a run's name stands for (its role and label), None for one of a
+    user's own modules, which the report shows in its tables only."""
+    try:
+        return resolve(name) if ":" not in name else None
+    except ConfigError:
+        return None
 
 
 def resolve(name: str) -> Method:

@@ -11,7 +11,7 @@ import torch
 
 from tba.evaluation import known as kn_
 from tba.evaluation import motions
-from tba.evaluation.methods import Context, Goals, Method, device
+from tba.evaluation.methods import Context, Goals, Method, Role, device
 from tba.model import plan as planner
 from tba.model import teacher
 
@@ -56,4 +56,4 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
     return plan_motions(ctx.cfg, ctx.model, ctx.known, g.tool, g.x0, g.goal_f, g.start_joints, g.seeds)
 
 
-METHOD = Method("motion", propose)
+METHOD = Method("motion", propose, role=Role.planner, label="the motion planner (`motion`, beyond the paper)")

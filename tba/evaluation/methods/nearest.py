@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from tba.evaluation import known as kn_
-from tba.evaluation.methods import Context, Goals, Method, timed
+from tba.evaluation.methods import Context, Goals, Method, Role, timed
 
 
 def propose(ctx: Context, g: Goals, name: str) -> dict:
@@ -20,4 +20,4 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
     return timed(pick, len(g.x0))
 
 
-METHOD = Method("nearest", propose)
+METHOD = Method("nearest", propose, role=Role.baseline, label="the nearest training motion", defaults=("nearest",))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tba.evaluation.methods import Context, Goals, Method
+from tba.evaluation.methods import Context, Goals, Method, Role
 
 
 def propose(ctx: Context, g: Goals, name: str) -> dict:
@@ -13,4 +13,4 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
             "steps": np.zeros(B, np.int64), "seconds": np.zeros(B)}
 
 
-METHOD = Method("none", propose, uses_model=False)
+METHOD = Method("none", propose, uses_model=False, role=Role.baseline, label="no motion", defaults=("none",))

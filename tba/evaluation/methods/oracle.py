@@ -9,17 +9,26 @@ from __future__ import annotations
 
 import hashlib
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
 from tba import artifacts, cache
-from tba.config import select
+from tba.config import NON_NEGATIVE, select, setting
 from tba.evaluation import motions
-from tba.evaluation.methods import Context, Goals, Method
+from tba.evaluation.methods import Context, Goals, Method, Role
 from tba.sim import execute
 
 STAGE = "oracle"
 VERSION = 2
+
+
+@dataclass
+class Settings:
+    """eval.*: method oracle."""
+
+    oracle_candidates: int = setting(16, NON_NEGATIVE, key="generate")  # babbling-style motions tried per goal
+    oracle_goals_per_tool: int = setting(5, NON_NEGATIVE, key="generate")  # ... on this many goals of each tool
 
 
 def key(cfg, g: Goals, sub: np.ndarray) -> str:
@@ -65,4 +74,5 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
             "sim_episodes": np.where(np.isfinite(seconds), e.oracle_candidates, 0)}
 
 
-METHOD = Method("oracle", propose, uses_model=False, uses_simulator=True)
+METHOD = Method("oracle", propose, uses_model=False, uses_simulator=True, role=Role.baseline, label="the oracle",
+                defaults=("oracle",), settings={"eval": Settings})

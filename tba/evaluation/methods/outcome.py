@@ -13,15 +13,26 @@ its cost is its seconds."""
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
+from tba.config import AT_LEAST_1, setting
 from tba.evaluation import known as kn_
 from tba.evaluation import motions
 from tba.evaluation.methods import Context, Goals, Method
 from tba.features import readout as readout_
 from tba.model import outcome
 from tba.model import teacher
+
+
+@dataclass
+class Settings:
+    """eval.*: methods outcome and outcome_px."""
+
+    outcome_candidates: int = setting(256, AT_LEAST_1, key="generate")  # babbling-style motions per goal (assumed)
+    # ... and the trees of their outcome model (tba/model/outcome.py; assumed)
+    outcome_trees: int = setting(300, AT_LEAST_1, key="generate")
 
 
 def propose(ctx: Context, g: Goals, name: str, by_px: bool = False) -> dict:
@@ -55,4 +66,5 @@ def propose_px(ctx: Context, g: Goals, name: str) -> dict:
     return propose(ctx, g, name, by_px=True)
 
 
-METHOD = Method("outcome", propose)
+METHOD = Method("outcome", propose, label="shooting through a random-forest outcome model",
+                settings={"eval": Settings})

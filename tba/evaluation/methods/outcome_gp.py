@@ -23,16 +23,30 @@ no MTRNN rollout-step: its cost is its seconds.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
+from tba.config import AT_LEAST_1, NON_NEGATIVE, setting
 from tba.evaluation import motions
-from tba.evaluation.methods import Context, Goals, Method
+from tba.evaluation.methods import Context, Goals, Method, Role
 from tba.features import readout as readout_
 from tba.model import outcome_gp
 
 POSE_TOLERANCE = 1e-2  # rad: a goal starts from a babbled pose (as the nearest training motion's)
 
+
+
+@dataclass
+class Settings:
+    """eval.*: methods outcome_gp and outcome_gp_pb."""
+
+    # babbling-style motions per goal scored through the GP outcome model (assumed: the density
+    # probe's count)
+    gp_candidates: int = setting(512, AT_LEAST_1, key="generate")
+    # ... and the weight of the GP's posterior variance in a candidate's score: 1, the expected
+    # squared miss under the posterior (chosen a priori; seed 1's goals: 0.3-3 alike, 0 far worse)
+    gp_std_weight: float = setting(1.0, NON_NEGATIVE, key="generate")
 
 def _motions(ctx: Context, tool: str, shared: bool) -> tuple[dict, bool]:
     """(the babbled motions the GP learns from, whether PB is an input)."""
@@ -83,4 +97,6 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
             "predicted_px": predicted}
 
 
-METHOD = Method("outcome_gp", propose, uses_labels=True, pattern=r"outcome_gp(?:_pb)?")
+METHOD = Method("outcome_gp", propose, uses_labels=True, pattern=r"outcome_gp(?:_pb)?", role=Role.planner,
+                label="the GP outcome model (`outcome_gp`, beyond the paper)", defaults=("outcome_gp",),
+                settings={"eval": Settings})

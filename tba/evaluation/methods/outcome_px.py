@@ -5,4 +5,5 @@ methods/outcome.py)."""
 from tba.evaluation.methods import Method
 from tba.evaluation.methods import outcome
 
-METHOD = Method("outcome_px", outcome.propose_px, uses_labels=True)
+METHOD = Method("outcome_px", outcome.propose_px, uses_labels=True, label="shooting through the outcome model, by pixel",
+                settings={"eval": outcome.Settings})

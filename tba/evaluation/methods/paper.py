@@ -12,7 +12,7 @@ import numpy as np
 import torch
 
 from tba.evaluation import known as kn_
-from tba.evaluation.methods import Context, Goals, Method, device
+from tba.evaluation.methods import Context, Goals, Method, Role, device
 from tba.model import plan as planner
 from tba.model import teacher
 
@@ -59,4 +59,4 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
     return plan_goals(ctx.cfg, ctx.model, ctx.known, g.tool, g.x0, g.goal_f, g.start_joints)
 
 
-METHOD = Method("paper", propose)
+METHOD = Method("paper", propose, role=Role.planner, label="the paper's planner (`paper`)")

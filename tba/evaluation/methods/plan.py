@@ -4,7 +4,7 @@ cs0, the paper's (method `paper`), or motion, CEM over motions (method `motion`)
 from __future__ import annotations
 
 from tba.config import PlanSpace
-from tba.evaluation.methods import Context, Goals, Method, motion, paper
+from tba.evaluation.methods import Context, Goals, Method, Role, motion, paper
 
 
 def rollout_steps(cfg) -> int:
@@ -17,4 +17,4 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
     return (paper if ctx.cfg.plan.space == PlanSpace.cs0 else motion).propose(ctx, g, name)
 
 
-METHOD = Method("plan", propose)
+METHOD = Method("plan", propose, role=Role.planner, label="the planner (plan)", defaults=("plan",))

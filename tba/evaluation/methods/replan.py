@@ -8,15 +8,29 @@ is taken from the new rollout. With replan_every >= T - 1 it is the paper's plan
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import torch
 
+from tba.config import AT_LEAST_1, NON_NEGATIVE, setting
+from tba.evaluation import execution
+from tba.evaluation import figures as eval_figures
 from tba.evaluation import known as kn_
-from tba.evaluation.methods import Context, Goals, Method, device, paper
+from tba.evaluation.methods import Context, Goals, Method, Role, device, paper
 from tba.model import plan as planner
 from tba.model import teacher
 from tba.sim import execute
+
+
+@dataclass
+class Settings:
+    """plan.*: after every replan_every samples of the motion are executed, the camera frames
+    and joints seen so far re-fit Cs(0) and PB (replan_iterations Adam steps) and the rest of
+    the motion is planned again; replan_every >= babble.samples - 1: one plan, no re-planning."""
+
+    replan_every: int = setting(5, AT_LEAST_1)  # samples executed between two looks (assumed)
+    replan_iterations: int = setting(25, NON_NEGATIVE)  # Adam steps per look (the planner's own count, assumed)
 
 
 def observe(ctx: Context, g: Goals, samples: np.ndarray, s: int) -> np.ndarray:
@@ -56,4 +70,21 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
             "sim_episodes": episodes, "cs0": cs0, "pb": pb}
 
 
-METHOD = Method("replan", propose, uses_simulator=True)
+def recovery(cfg, gen, table, pool_for, output) -> None:
+    """Filmstrips of the goals the first plan missed and re-planning reached (figures/replan_recovery.png)."""
+    r = cfg.eval.headline_radii[0]
+    rows = eval_figures.recovered(table, gen.arrays, r, cfg.eval.example_goals)
+    if not rows:
+        return
+    seen = execution.frames(gen, rows, ["plan", "replan"], pool_for)
+    err = table.set_index(["method", "tool", "goal"]).error_px
+    a = gen.arrays
+    labels = [f"{a['tool'][i]} goal {a['goal'][i]} ({err['plan', a['tool'][i], a['goal'][i]]:.1f} -> "
+              f"{err['replan', a['tool'][i], a['goal'][i]]:.1f} px)" for i in rows]
+    eval_figures.recovery(output("figures", "replan_recovery.png"), a["goal_image"][rows], seen["plan"], seen["replan"],
+                          labels, cfg.babble.sample_period_s, f"the first plan missed by more than {r:g} px, "
+                          f"re-planning every {cfg.plan.replan_every} samples reached the goal")
+
+
+METHOD = Method("replan", propose, uses_simulator=True, role=Role.planner, label="re-planning (beyond the paper)",
+                settings={"plan": Settings}, figures=recovery)

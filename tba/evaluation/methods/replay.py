@@ -13,4 +13,5 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
             "seconds": np.zeros(B)}
 
 
-METHOD = Method("replay", propose, uses_model=False, uses_goal_motion=True)
+METHOD = Method("replay", propose, uses_model=False, uses_goal_motion=True, label="the goal's own motion replayed",
+                defaults=("replay",))

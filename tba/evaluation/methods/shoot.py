@@ -57,4 +57,4 @@ def propose(ctx: Context, g: Goals, name: str) -> dict:
     return {"samples": s, "loss": loss, "steps": np.full(len(s), n * (T - 1)), "seconds": sec}
 
 
-METHOD = Method("shoot", propose, pattern=PATTERN)
+METHOD = Method("shoot", propose, pattern=PATTERN, label="random shooting", defaults=("shoot", "shoot10x"))
