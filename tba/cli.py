@@ -17,7 +17,8 @@ from omegaconf import DictConfig
 
 import tba  # noqa: F401  (GL settings before anything loads mujoco)
 from tba.artifacts import ArtifactError
-from tba.config import CONF_DIR, ConfigError, register_configs
+from tba.config import CONF_DIR, ConfigError
+from tba.schema import register_configs
 from tba.tracking import StoreError
 
 

@@ -18,7 +18,8 @@ from collections.abc import Mapping
 from typing import Optional
 
 from tba import cache, tracking
-from tba.config import keyed, select
+from tba.config import select
+from tba.schema import keyed
 from tba import stages
 from tba.stages import graph
 from tba.stages.entry import Entry, opened, summary

@@ -17,7 +17,8 @@ from typing import Iterator
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from tba import stages
-from tba.config import ConfigError, Kind, range_of, to_container
+from tba.config import ConfigError, Kind, to_container
+from tba.schema import range_of
 
 
 def numeric_leaves(cfg: DictConfig, prefix: str = "") -> Iterator[tuple[str, object]]:

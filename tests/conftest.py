@@ -22,7 +22,7 @@ from hydra import compose, initialize_config_dir
 import tba  # noqa: F401  (GL settings first)
 from tba import pipeline
 from tba.cli import CONF_DIR
-from tba.config import register_configs
+from tba.schema import register_configs
 
 register_configs()
 

@@ -14,7 +14,8 @@ import pytest
 from omegaconf import OmegaConf
 
 from tba import cache, pipeline, stages
-from tba.config import declarations, keyed, select
+from tba.config import select
+from tba.schema import declarations, keyed
 from tba.evaluation import execution
 from tba.stages import body, graph
 from tests.conftest import compose_config, planted_edit

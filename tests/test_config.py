@@ -11,7 +11,8 @@ from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
 from tba import experiments, pipeline
-from tba.config import CONF_DIR, ConfigError, range_of, schema
+from tba.config import CONF_DIR, ConfigError
+from tba.schema import range_of, schema
 from tba.evaluation import methods as methods_
 from tba.validate import numeric_leaves, validate
 

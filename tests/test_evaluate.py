@@ -14,7 +14,8 @@ import pytest
 from hydra.errors import ConfigCompositionException
 
 from tba import pipeline, tracking
-from tba.config import ConfigError, keyed, select
+from tba.config import ConfigError, select
+from tba.schema import keyed
 from tba.evaluation import (
     execution,
     goal_image,
@@ -30,7 +31,7 @@ from tba.recording import entity_rows
 from tba.sim import babble as sim_babble
 from tba.sim import execute, goals, visibility
 from tba.stages import generate as generate_stage
-from tba.stages.data import tool_cfg
+from tba.stages.data import tool_cfg, world
 from tests import golden
 from tests.conftest import compose_config, tiny_pipeline_config
 
@@ -546,7 +547,7 @@ def test_replan_that_never_looks_again_is_the_papers_plan(evaluated):
     c.plan.replan_every = c.babble.samples  # no sample at which to look again
     tr = gen.tools
     g, _, _, _ = proposals.goal_batch(generate_stage.tool_cfgs(c)["T"], TOOLS.index("T"), tr.body.features.extractor,
-                                    lambda c: pipeline.run("babble", c, quiet=True).arrays)
+                                    lambda c: pipeline.run("babble", c, quiet=True).arrays, world)
     kn = _known(c, tr)
     ctx = methods_.Context(c, tr.model, kn, 0, lambda jobs: None, tr.body.features.extractor)
     got = methods_.resolve("replan").propose(ctx, g, "replan")
@@ -667,19 +668,19 @@ METHOD = Method("held", propose, uses_model=False, role=Role.baseline, label="ho
 def method_module(tmp_path, monkeypatch):
     """tests' method `held` as one more module of tba/evaluation/methods/ (the package's path
     extended to tmp_path), the schema rebuilt with it and rebuilt again without it after."""
-    from tba import config
+    from tba import schema
 
     (tmp_path / "held.py").write_text(HELD)
     monkeypatch.setattr(methods_, "__path__", [*methods_.__path__, str(tmp_path)])
-    for f in (config.schema, config.declarations):
+    for f in (schema.schema, schema.declarations):
         f.cache_clear()
-    config.register_configs()
+    schema.register_configs()
     yield
     monkeypatch.undo()
     sys.modules.pop("tba.evaluation.methods.held", None)
-    for f in (config.schema, config.declarations):
+    for f in (schema.schema, schema.declarations):
         f.cache_clear()
-    config.register_configs()
+    schema.register_configs()
 
 
 def test_a_method_added_as_one_module_is_in_the_config_the_goals_table_and_fig17(evaluated, method_module, tmp_path):

@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 import tba  # noqa: F401
-from tba.config import register_configs
+from tba.schema import register_configs
 from tba.sim import babble, physics
 from tba.sim.pool import make_pool, worker_count
 from tba.sim.scene import build_scene, compile_scene

@@ -36,7 +36,7 @@ def main() -> None:
     from hydra import compose, initialize_config_dir
 
     from tba.cli import CONF_DIR
-    from tba.config import register_configs
+    from tba.schema import register_configs
     from tba.evaluation import motions, proposals
     from tba.evaluation.methods import paper, shoot
     from tba.sim import execute, goals

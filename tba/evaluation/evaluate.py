@@ -8,20 +8,19 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from tba.config import keyed, select
 from tba.evaluation import attribution, chain, execution, scoring
 from tba.evaluation import figures as eval_figures
 from tba.features import readout
 from tba.sim import execute, visibility
 
 
-def evaluate(cfg, gen, methods: list, output) -> tuple[dict, pd.DataFrame, pd.DataFrame, dict]:
+def evaluate(cfg, gen, methods: list, worlds: dict, output) -> tuple[dict, pd.DataFrame, pd.DataFrame, dict]:
     """(eval.* metrics, the per-goal table, the success curves, the executed outcomes) of the
-    generated motions gen (the generate stage's result); figures are written through
-    output(folder, name) -> path."""
+    generated motions gen (the generate stage's result), each tool's goals run in worlds[tool]
+    (tba/stages/data.py `world`: it keys outcomes shared across extractors and bodies);
+    figures are written through output(folder, name) -> path."""
     scale = visibility.cm_per_px(cfg)
     with execute.pool_on_demand(cfg) as pool_for:
-        worlds = {t: select(gc, keyed("babble")) for t, gc in gen.goal_cfgs.items()}  # babble's key payload
         final, outcomes, simulated = execution.execute_methods(cfg, gen, methods, pool_for, worlds)
         table = scoring.goal_table(cfg, gen, final, scale)
         errors = eval_figures.planner_errors(table, gen.arrays)

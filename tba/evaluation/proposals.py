@@ -12,7 +12,6 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from tba.config import keyed, select
 from tba.evaluation import known
 from tba.evaluation import methods as methods_
 from tba.evaluation import motions
@@ -45,10 +44,11 @@ def goal_config(cfg, arrays: dict):
     return goals.goal_config(cfg, len(arrays["joints"]) // (len(cfg.eval.initial_poses) or len(cfg.babble.initial_poses)))
 
 
-def goal_batch(tc, ti: int, ex, babble: Callable) -> tuple[methods_.Goals, dict, np.ndarray, dict]:
+def goal_batch(tc, ti: int, ex, babble: Callable, world: Callable) -> tuple[methods_.Goals, dict, np.ndarray, dict]:
     """One tool's goals (tool config tc, its place ti in eval.tools), their features from
-    extractor ex, their episodes babbled by babble(config) -> arrays: (what methods see, the
-    episodes' arrays, teacher sequences, left out)."""
+    extractor ex, their episodes babbled by babble(config) -> arrays, the world they run in
+    world(config) -> dict (tba/stages/data.py): (what methods see, the episodes' arrays, teacher
+    sequences, left out)."""
     arrays, idx, left_out = goals.goal_episodes(tc, babble)
     gc = goal_config(tc, arrays)
     x = teacher.make(ex, arrays, idx).numpy()  # (B, T, io)
@@ -56,12 +56,12 @@ def goal_batch(tc, ti: int, ex, babble: Callable) -> tuple[methods_.Goals, dict,
     g = methods_.Goals(tc.tool.name, ti, gc, x[:, 0], x[:, -1, :F], arrays["joints"][idx, 0],
                        sim_babble.plan(gc)[2][idx].astype(np.float32), arrays["object_px"][idx, -1], idx,
                        motions.candidate_seeds(tc.eval.goal_seed, ti, idx), arrays["joints"][idx],
-                       select(gc, keyed("babble")))  # the world the goals run in: babble's key payload
+                       world(gc))
     return g, arrays, x, left_out
 
 
 def propose_all(cfg, tool_cfgs: dict, tr, kn: known.Known, methods: list, pool_for,
-                babble: Callable) -> tuple[dict, dict, dict]:
+                babble: Callable, world: Callable) -> tuple[dict, dict, dict]:
     """Every method's motions for every tool's goals (tool_cfgs: tool -> its config), through
     the body and PB of the tools result tr and what the model knows, kn: (per-goal arrays,
     generate.* metrics, tool -> the babbling config of its goal episodes)."""
@@ -71,7 +71,7 @@ def propose_all(cfg, tool_cfgs: dict, tr, kn: known.Known, methods: list, pool_f
     rows: dict[str, list] = {}
     metrics, gcfgs = {}, {}
     for ti, (t, tc) in enumerate(tool_cfgs.items()):
-        g, arrays, x, left_out = goal_batch(tc, ti, ex, babble)
+        g, arrays, x, left_out = goal_batch(tc, ti, ex, babble, world)
         gcfgs[t], idx, B = g.gc, g.episode, len(g.episode)
         row = {"tool": np.array([t] * B), "goal": np.arange(B), "episode": idx, "pose": arrays["pose_index"][idx],
                "object_xy": g.object_xy, "start_px": arrays["object_px"][idx, 0], "goal_px": g.goal_px,

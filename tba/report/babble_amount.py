@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from tba import figures, stages
+from tba import figures
 from tba.report import runs as rr
 
 TITLE = "How much babbling the body needs"
@@ -25,7 +25,6 @@ INTRO = ("The body learnt from each amount of bare-hand babbling, everything els
          "the nearest training motion at 2 and 4 px, and the minutes the body and evaluate stages computed (wall; CPU "
          "seconds per stage in the csv).")
 EXPERIMENT = "babble_amount"
-STAGES = stages.closure("evaluate")  # the stages an evaluate run computes, each timed
 # (metric of the primary run, column): the planners beside the baselines at the two radii
 SUCCESS = [(f"eval.{m}success.all.r{r}", f"{name} r{r}") for m, name in
            (("paper.", "paper planner"), ("", "motion planner"), ("nearest.", "nearest"), ("shoot.", "shoot"))
@@ -40,8 +39,9 @@ CHAIN = [("eval.chain.fidelity_px.all", "goal_fidelity_px"), ("eval.chain.fideli
 def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
     """One row per finished babble_amount job of `scale`: sequences, fidelity (px), success,
     each stage's wall and CPU seconds, and the commit it ran (a sweep run across commits shows it)."""
-    rows = []
-    for p, job in rr.jobs(df, EXPERIMENT, scale):
+    rows, jobs = [], rr.jobs(df, EXPERIMENT, scale)
+    stages = rr.stages_of(pd.concat([job for _, job in jobs])) if jobs else []  # each one timed
+    for p, job in jobs:
         body = job[job["tags.tba.stage"] == "body"]
         if body.empty:
             continue
@@ -53,7 +53,7 @@ def table(df: pd.DataFrame, scale: str) -> pd.DataFrame:
                "feature_mse": b.get("metrics.body.fidelity.feature_mse", np.nan),
                "mean_sequence_mse": b.get("metrics.body.fidelity.baseline.mean_sequence_mse", np.nan)}
         row.update({col: p.get(f"metrics.{metric}", np.nan) for metric, col in SUCCESS + CHAIN})
-        for stage in STAGES:
+        for stage in stages:
             row[f"{stage}_s"], row[f"{stage}_cpu_s"] = rr.computed_seconds(df, job, stage)
         rows.append(row)
     return pd.DataFrame(rows).sort_values(["sequences", "seed"]).reset_index(drop=True) if rows else pd.DataFrame()
@@ -88,7 +88,7 @@ def figure(path: Path, t: pd.DataFrame) -> Path:
                        label=f"{name}, R = {r} px")
     a.set(ylabel="success over all goals (%)", title="planning from a goal image", ylim=(0, 100))
     a = axes[2]
-    for stage in STAGES:
+    for stage in (c.removesuffix("_cpu_s") for c in t.columns if c.endswith("_cpu_s")):  # table()'s stages
         if g[f"{stage}_s"].notna().any() and (g[f"{stage}_s"] > 0).any():
             a.plot(g.sequences, g[f"{stage}_s"] / 60, "o-", label=stage)
     a.set(ylabel="minutes computing (cold cache)", title="cost per stage", yscale="log")

@@ -175,6 +175,13 @@ def commit_label(run: pd.Series) -> str:
     return commit[:12] + ("-dirty" if commit.endswith("-dirty") else "")
 
 
+def stages_of(runs: pd.DataFrame) -> list[str]:
+    """The stages these runs ran, upstream first (in the order their runs ended: a stage's run
+    ends after those of the upstream stages it ran)."""
+    done = runs[runs["tags.tba.stage"].notna()].sort_values("end_time")
+    return list(dict.fromkeys(done["tags.tba.stage"]))
+
+
 def computed_seconds(df: pd.DataFrame, job: pd.DataFrame, stage: str) -> tuple[float, float]:
     """(wall, CPU) seconds the runs of `job` for `stage` computed, their nested runs' time taken
     off (a stage's run holds its upstream's when it ran them); NaN when every one was a cache hit."""

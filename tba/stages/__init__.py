@@ -3,8 +3,8 @@ tba.stages.stage.Stage that tba/pipeline.py runs.
 
 STAGES is the one list of them, in pipeline order, with the stages whose results (and so cache
 keys) each may consume: a stage's `inputs(cfg)` names some of these, and the runner refuses
-any other. It is data, not read off the modules, so that naming a stage's upstream imports
-none of them (a babble run need not import torch).
+any other. It is data, not read off the modules, so that the graph is known (validation reads
+it before any work) without importing every stage and the libraries each one pulls in.
 """
 
 STAGES = {

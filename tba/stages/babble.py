@@ -15,7 +15,8 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from tba import artifacts, progress, tracking
-from tba.config import keyed, select
+from tba.config import select
+from tba.schema import keyed
 from tba.sim import babble as sim_babble
 from tba.sim import dataset, show, visibility
 from tba.sim import pool as sim_pool

@@ -11,7 +11,8 @@ forward model on held-out motions, joints given, in feature error and pixels.
 from __future__ import annotations
 
 from tba import tracking
-from tba.config import BodyMotions, Motions, keyed, select
+from tba.config import BodyMotions, Motions, select
+from tba.schema import keyed
 from tba.features import readout
 from tba.model import body_training, cells, checkpoint
 from tba.model import show as model_show

@@ -1,8 +1,11 @@
 """The configs of one tool's babbling, derived from a stage's config once per invocation: its
-training babbling, and its held-out motions of the ladder (another seed's)."""
+training babbling, and its held-out motions of the ladder (another seed's); and the world a
+babbling config's episodes run in."""
 
 from __future__ import annotations
 
+from tba.config import select
+from tba.schema import keyed
 from tba.sim.tools import load_tool
 from tba.stages import graph
 
@@ -16,6 +19,12 @@ def tool_cfg(cfg, name: str, key: str = "tool"):
         return c
 
     return graph.memo("tool_cfg", cfg, make, name)  # shared within an invocation: copy it to change it
+
+
+def world(gc) -> dict:
+    """What the world a babbling config's episodes run in is: the babble stage's key payload of
+    it (scene, tool, physics), which keys outcomes shared across methods and goal sets."""
+    return select(gc, keyed("babble"))
 
 
 def heldout_cfg(cfg, tool: str):

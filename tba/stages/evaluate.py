@@ -24,6 +24,7 @@ from tba.evaluation import ladder
 from tba.evaluation import methods as methods_
 from tba.evaluation import scoring
 from tba.evaluation.record import record
+from tba.stages import data as datasets
 from tba.stages.entry import Entry
 from tba.stages.stage import Stage
 
@@ -59,7 +60,8 @@ def inputs(cfg) -> dict:
 
 def compute(cfg, st: Entry, ins) -> None:
     gen = ins["generate"]
-    metrics, table, curves, outcomes = evaluation.evaluate(cfg, gen, methods_.selected(cfg), st.output)
+    worlds = {t: datasets.world(gc) for t, gc in gen.goal_cfgs.items()}
+    metrics, table, curves, outcomes = evaluation.evaluate(cfg, gen, methods_.selected(cfg), worlds, st.output)
     metrics.update(ladder.headline(ins["ladder"].metrics))  # the chain's link (b), rung by rung
     artifacts.write_text(st.output("tables", "success.md"), scoring.summary_table(cfg, metrics, gen.methods))
     artifacts.write_text(st.output("tables", "goals.csv"), table.to_csv(index=False))

@@ -18,7 +18,8 @@ import json
 
 from tba import artifacts, cache, tracking
 from tba.artifacts import ArtifactError
-from tba.config import Kind, keyed, select
+from tba.config import Kind, select
+from tba.schema import keyed
 from tba.features import evaluate as fe
 from tba.features import extractor as fx
 from tba.features import show, train

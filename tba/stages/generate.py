@@ -47,7 +47,8 @@ def compute(cfg, st: Entry, ins) -> None:
     with execute.pool_on_demand(cfg) as pool_for:
         new_tool = lambda t: babble(datasets.tool_cfg(cfg, t, "eval.tools"))  # noqa: E731  (one tools never saw)
         kn = known.with_new_tools(cfg, tr, list(cfg.eval.tools), new_tool)
-        arrays, metrics, gcfgs = proposals.propose_all(cfg, tool_cfgs(cfg), tr, kn, methods, pool_for, babble)
+        arrays, metrics, gcfgs = proposals.propose_all(cfg, tool_cfgs(cfg), tr, kn, methods, pool_for, babble,
+                                                        datasets.world)
     st.save_metrics(metrics)
     meta = {"format": FORMAT, "version": VERSION, "cache_key": st.key, "methods": [m.name for m in methods],
             "per_pose": {t: int(gc.babble.sequences_per_pose) for t, gc in gcfgs.items()}}

@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from tba import artifacts, tracking
 from tba.artifacts import load_arrays
-from tba.config import keyed, select
+from tba.config import select
+from tba.schema import keyed
 from tba.evaluation import goal_image as goal_image_io
 from tba.evaluation import known
 from tba.evaluation.proposals import FORMAT, Generated

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from tba import artifacts, progress
-from tba.config import keyed, select
+from tba.config import select
+from tba.schema import keyed
 from tba.evaluation.rungs import IMAGE_FREE_RUNGS
 from tba.sim.dataset import partition
 from tba.stages import data as datasets

@@ -20,7 +20,8 @@ import torch
 
 from tba import artifacts, tracking
 from tba.artifacts import load_arrays
-from tba.config import ToolsPb, keyed
+from tba.config import ToolsPb
+from tba.schema import keyed
 from tba.model import cells, pb_phases, pb_space, tools_fit
 from tba.model.mtrnn import MTRNN
 from tba.stages import data as datasets
