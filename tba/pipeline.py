@@ -19,8 +19,8 @@ from typing import Optional
 
 from tba import cache, tracking
 from tba.config import select
-from tba.schema import keyed
 from tba import stages
+from tba.schema import keyed
 from tba.stages import graph
 from tba.stages.entry import Entry, opened, summary
 from tba.stages.stage import Stage, Uncached

@@ -571,8 +571,6 @@ def test_a_second_extractor_scored_on_the_same_goals_simulates_no_oracle_none_or
 
 def compose_som_features(cfg):
     """cfg's features group switched to the SOM at tiny scale, as `features=som scale=tiny` composes it."""
-    from tests.conftest import compose_config, tiny_pipeline_config
-
     return compose_config("scale=tiny", "features=som", *(f"features.{k}={v}" for k, v in
                                                           (("tools", "[" + ",".join(cfg.features.tools) + "]"),
                                                            ("eval_tools", "[" + ",".join(cfg.features.eval_tools) + "]")))

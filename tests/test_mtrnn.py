@@ -159,12 +159,12 @@ def _fit_body_then_pb(seqs):
     model = MTRNN(sizes(4, 12, 3, 2), torch.Generator().manual_seed(0))
     n = len(seqs)
     cs0 = torch.zeros(n // 2, 3)
-    fit.fit(model, seqs[: n // 2], cs0, torch.zeros(n // 2, 2), [*model.body_parameters(), cs0], 0.3, 300, 0.03)
+    fit.fit(model, seqs[: n // 2], cs0, torch.zeros(n // 2, 2), [*model.body_parameters(), cs0], 0.3, fit.Schedule(300, 0.03))
     body = model.W.detach().clone(), model.b.detach().clone()
     with torch.no_grad():
         model.V.normal_(0.0, 0.1, generator=torch.Generator().manual_seed(0))
     cs0, pbv = torch.zeros(n, 3), torch.zeros(n, 2)
-    fit.fit(model, seqs, cs0, pbv, [model.V, cs0, pbv], 0.3, 400, 0.03)
+    fit.fit(model, seqs, cs0, pbv, [model.V, cs0, pbv], 0.3, fit.Schedule(400, 0.03))
     return model, cs0.detach(), pbv.detach(), body
 
 
@@ -358,8 +358,8 @@ def test_noisy_teacher_forcing_corrupts_what_the_network_reads_and_scores_the_cl
     def one_update(**kw):
         seen = []  # (what the network read, what it predicted)
         hook = model.register_forward_hook(lambda _m, args, out: seen.append((args[0].detach(), out.detach())))
-        curve = fit.fit(model, teacher, cs0, pbv, model.body_parameters(), 0.0, epochs=1, lr=1e-3,
-                        report_every=1, **kw)
+        curve = fit.fit(model, teacher, cs0, pbv, model.body_parameters(), 0.0,
+                        fit.Schedule(epochs=1, lr=1e-3, report_every=1, **kw))
         hook.remove()
         return seen[0], curve[0]["loss"]
 
@@ -435,8 +435,8 @@ def test_the_object_loss_trains_the_object_the_features_imply_closer_than_the_fe
         s = Sizes(io=7, joints=2, fast=8, slow=3, pb=2, tau_io=1.0, tau_fast=1.0, tau_slow=70.0, residual=True)
         model = MTRNN(s, torch.Generator().manual_seed(1))
         cs0, pbv = torch.zeros(6, 3), torch.zeros(6, 2)
-        fit.fit(model, teacher, cs0, pbv, model.body_parameters(), 0.0, epochs=150, lr=1e-2,
-                object_map=A, object_weight=weight)
+        fit.fit(model, teacher, cs0, pbv, model.body_parameters(), 0.0,
+                fit.Schedule(epochs=150, lr=1e-2, object_map=A, object_weight=weight))
         with torch.no_grad():
             misses[weight] = fit.object_error(model(teacher, cs0, pbv, 0.0), teacher, A).item()
     assert misses[0.1] < 0.5 * misses[0.0], misses  # 0.007 against 0.022 px^2 when written

@@ -6,7 +6,6 @@ from (attribution, the chain in pixels) and Figs 17-23; the evaluate stage store
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from tba.evaluation import attribution, chain, execution, scoring
 from tba.evaluation import figures as eval_figures
@@ -14,11 +13,12 @@ from tba.features import readout
 from tba.sim import execute, visibility
 
 
-def evaluate(cfg, gen, methods: list, worlds: dict, output) -> tuple[dict, pd.DataFrame, pd.DataFrame, dict]:
-    """(eval.* metrics, the per-goal table, the success curves, the executed outcomes) of the
-    generated motions gen (the generate stage's result), each tool's goals run in worlds[tool]
-    (tba/stages/data.py `world`: it keys outcomes shared across extractors and bodies);
-    figures are written through output(folder, name) -> path."""
+def evaluate(cfg, gen, methods: list, worlds: dict, output) -> tuple[dict, dict[str, str], dict]:
+    """(eval.* metrics, the tables {file name: text}: success.md, the per-goal goals.csv and the
+    success curves' curves.csv, the executed outcomes) of the generated motions gen (the
+    generate stage's result), each tool's goals run in worlds[tool] (tba/stages/data.py
+    `world`: it keys outcomes shared across extractors and bodies); figures are written
+    through output(folder, name) -> path."""
     scale = visibility.cm_per_px(cfg)
     with execute.pool_on_demand(cfg) as pool_for:
         final, outcomes, simulated = execution.execute_methods(cfg, gen, methods, pool_for, worlds)
@@ -33,23 +33,26 @@ def evaluate(cfg, gen, methods: list, worlds: dict, output) -> tuple[dict, pd.Da
     metrics.update(scoring.paired_metrics(cfg, table))
     metrics.update(scoring.cost_metrics(table))
     metrics.update({f"eval.simulated.{m}": float(n) for m, n in simulated.items()})  # 0: outcomes reused
-    attr, per_goal = attribution.attribution(cfg, gen, outcomes["images"])
-    metrics.update(attr)
     metrics["eval.cm_per_px"] = scale
     metrics.update(scoring.left_out_metrics(gen.metrics, list(cfg.eval.tools)))
     metrics["eval.visible_margin_px"] = gen.metrics["generate.visible_margin_px"]
     outside = scoring.distance_to_trained_cm(cfg, gen.arrays["object_xy"])
     metrics["eval.start_outside_trained_cm.min"] = float(outside.min())
     metrics["eval.start_outside_trained_cm.median"] = float(np.median(outside))
+    success = scoring.summary_table(cfg, metrics, gen.methods)
+    attr, per_goal = attribution.attribution(cfg, gen, outcomes["images"])
+    metrics.update(attr)
+    mean_training = attribution.mean_training_features(gen.tools)
     feat = gen.tools.body.features
     reader, usual = readout.for_extractor(cfg, feat.extractor, feat.arrays)
     pos, own = chain.positions(reader, gen.tools.model, gen.arrays, cfg.mtrnn.recognition_epochs, cfg.mtrnn.pb_lr)
     per_goal.update(chain.columns(pos, usual, gen.arrays["start_px"], gen.arrays["goal_px"], final["plan"]))
-    per_goal.update(chain.feature_columns(own, gen.arrays["goal_teacher"], attribution.mean_training_features(gen.tools)))
+    per_goal.update(chain.feature_columns(own, gen.arrays["goal_teacher"], mean_training))
     for k, v in per_goal.items():  # the per-goal attribution and chain beside the planner's rows
         table.loc[table.method == "plan", k] = v
     metrics.update(chain.metrics(table[table.method == "plan"]))
     metrics.update(chain.predicted_metrics(table))
     metrics.update(eval_figures.draw(output, cfg, gen, curves, outcomes, errors, films))
-    return metrics, table, curves, outcomes
+    tables = {"success.md": success, "goals.csv": table.to_csv(index=False), "curves.csv": curves.to_csv(index=False)}
+    return metrics, tables, outcomes
 

@@ -45,7 +45,8 @@ def execute_methods(cfg, gen, methods: list, pool_for, worlds: dict) -> tuple[di
             if not len(todo):
                 continue
             starts, xy = a["goal_joints"][todo, 0], a["object_xy"][todo]
-            entry = None if m.uses_model else cache.entry(cfg.paths.cache, STAGE, key(worlds[t], starts, s[todo], xy))
+            shared = None if m.uses_model else key(worlds[t], starts, s[todo], xy)
+            entry = None if shared is None else cache.entry(cfg.paths.cache, STAGE, shared)
             if entry is not None and (entry / "final.npz").exists():
                 final[m.name][todo] = artifacts.load_arrays(entry / "final.npz", "executed outcomes")[0]["final_px"]
                 continue

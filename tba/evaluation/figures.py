@@ -159,6 +159,14 @@ def draw(output, cfg, gen, curves: pd.DataFrame, outcomes: dict, errors: np.ndar
     untrained = scoring.goal_set(cfg) != "trained"
     success_vs_radius(output("figures", "fig17_success_vs_radius.png"), curves, list(cfg.eval.tools),
                       f"success vs radius ({scoring.goal_set(cfg)}; planner solid with Wilson 95 % band)")
+    nearest = trained_nearest(a["plan.samples"], gen)  # (G, T, J)
+    dist = np.sqrt(((a["plan.samples"] - nearest) ** 2).mean((1, 2)))
+    own = np.sqrt(((a["goal_joints"] - trained_nearest(a["goal_joints"], gen)) ** 2).mean((1, 2)))
+    hit = errors <= r
+    examples = [{"label": f"{a['tool'][i]} goal {a['goal'][i]}", "planned": a["plan.samples"][i], "nearest": nearest[i]}
+                for i in np.flatnonzero(hit)[: 2 * cfg.eval.example_goals]]
+    trajectories(output("figures", "fig23_trajectories.png"), examples, dist[hit], own, NOT_A_COPY_RAD,
+                 [j.name for j in cfg.scene.arm.joints if j.moving], cfg.babble.sample_period_s)
     for t in cfg.eval.tools:
         rows = [i for i in films if a["tool"][i] == t]
         if not rows:
@@ -169,14 +177,6 @@ def draw(output, cfg, gen, curves: pd.DataFrame, outcomes: dict, errors: np.ndar
                   np.stack([films[i] for i in rows]), cfg.babble.sample_period_s,
                   f"tool {t}, seed {cfg.seed}: predicted against executed frames (hit: within {r:g} px of the goal)",
                   labels)
-    nearest = trained_nearest(a["plan.samples"], gen)  # (G, T, J)
-    dist = np.sqrt(((a["plan.samples"] - nearest) ** 2).mean((1, 2)))
-    own = np.sqrt(((a["goal_joints"] - trained_nearest(a["goal_joints"], gen)) ** 2).mean((1, 2)))
-    hit = errors <= r
-    examples = [{"label": f"{a['tool'][i]} goal {a['goal'][i]}", "planned": a["plan.samples"][i], "nearest": nearest[i]}
-                for i in np.flatnonzero(hit)[: 2 * cfg.eval.example_goals]]
-    trajectories(output("figures", "fig23_trajectories.png"), examples, dist[hit], own, NOT_A_COPY_RAD,
-                 [j.name for j in cfg.scene.arm.joints if j.moving], cfg.babble.sample_period_s)
     return {"eval.trajectory_distance_rad.median": float(np.median(dist)),
             "eval.trajectory_distance_rad.success.median": float(np.median(dist[hit])) if hit.any() else float("nan"),
             "eval.trajectory_distance_rad.goal_motion.median": float(np.median(own))}

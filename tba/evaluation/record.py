@@ -19,6 +19,7 @@ def record(path: Path, cfg, gen, outcomes: dict, run_id: str) -> Path:
     a, ex = gen.arrays, gen.tools.body.features.extractor
     F = ex.n_features
     names = [j.name for j in cfg.scene.arm.joints if j.moving]
+    predicted = {r: fx.decode(ex, a["plan.prediction"][r, :, :F]) for r in outcomes["kept"]}  # (T - 1, H, W) each
     rec = recording.open_recording(path, run_id, "evaluate")
     try:
         frame = 0
@@ -27,7 +28,6 @@ def record(path: Path, cfg, gen, outcomes: dict, run_id: str) -> Path:
             recording.log_geoms(rec, model, data, root=f"{t}/scene", static=True)
             for r in (r for r in sorted(outcomes["kept"]) if a["tool"][r] == t):
                 out = outcomes["kept"][r]
-                predicted = fx.decode(ex, a["plan.prediction"][r, :, :F])
                 T = out["images"].shape[0]
                 for k in range(T):
                     rec.set_time("frame", sequence=frame)
@@ -37,7 +37,7 @@ def record(path: Path, cfg, gen, outcomes: dict, run_id: str) -> Path:
                     rec.log(f"{t}/goal", rr.Image(a["goal_image"][r]))
                     rec.log(f"{t}/executed", rr.Image(out["images"][k]))
                     if k > 0:
-                        rec.log(f"{t}/predicted", rr.Image(figures.to_uint8(predicted[k - 1])))
+                        rec.log(f"{t}/predicted", rr.Image(figures.to_uint8(predicted[r][k - 1])))
                     for j, name in enumerate(names):
                         rec.log(f"{t}/joints/{name}/planned", rr.Scalars(float(a["plan.samples"][r, k, j])))
                         rec.log(f"{t}/joints/{name}/executed", rr.Scalars(float(out["joints"][k, j])))

@@ -9,8 +9,7 @@ the scores.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
@@ -20,23 +19,6 @@ from tba.config import ConfigError
 from tba.model import body_scores, cells, fit, recognition, teacher
 from tba.model.mtrnn import MTRNN, Sizes
 from tba.sim.dataset import partition, split_sequences
-
-
-@dataclass
-class BodyResult:
-    """The body stage's result: a fitted body as stored, with what it was made from."""
-    model: MTRNN
-    cs0: np.ndarray  # (len(train), slow) learnt Cs(0) of the training sequences
-    train: np.ndarray  # babbling indices of the body's data set trained on
-    heldout: np.ndarray  # ... held out (selected ones)
-    path: Path
-    cache_key: str
-    cache_hit: bool
-    run_id: Optional[str]
-    metrics: dict
-    features: object  # the features stage's FeaturesResult
-    data: object  # the BabbleResult of the bare-hand babbling it learnt from
-    curve: list = field(default_factory=list)
 
 
 def train_body(m, sizes: Sizes, train_x: torch.Tensor, aside_x: Optional[torch.Tensor] = None,
@@ -62,11 +44,11 @@ def train_body(m, sizes: Sizes, train_x: torch.Tensor, aside_x: Optional[torch.T
             raise ValueError("mtrnn.object_weight > 0 needs the object's position in every training frame")
         A = fit.object_map(train_x[..., :s.features].reshape(-1, s.features), object_xy.reshape(-1, 2))
     learnt = [] if s.ignores_cs0 else [cs0]  # a body that ignores Cs(0) has none to learn
+    schedule = fit.Schedule(m.body_epochs, m.lr, weights=fit.loss_weights(m, s), cs0_penalty=m.cs0_penalty,
+                            batch=m.body_batch, seed=m.seed, input_noise=m.input_noise, object_map=A,
+                            object_weight=m.object_weight, score_every=m.select_every)
     curve = fit.fit(model, train_x, cs0, zero(len(train_x)), [*model.body_parameters(), *learnt],
-                    fit.training_feedback(m, s), m.body_epochs, m.lr, label=label,
-                    weights=fit.loss_weights(m, s), cs0_penalty=m.cs0_penalty, score=score,
-                    score_every=m.select_every, batch=m.body_batch, seed=m.seed, input_noise=m.input_noise,
-                    object_map=A, object_weight=m.object_weight)
+                    fit.training_feedback(m, s), schedule, score=score, label=label)
     return model, cs0.detach(), curve
 
 

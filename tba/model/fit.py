@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import time
 from contextlib import closing, contextmanager
+from dataclasses import dataclass
 from typing import Callable, Iterator, Optional
 
 import torch
@@ -49,43 +50,58 @@ def only_training(model: MTRNN, train: list[torch.Tensor]) -> Iterator[None]:
                 t.requires_grad_(False)
 
 
+@dataclass(frozen=True)
+class Schedule:
+    """How fit() trains, beyond which tensors: the loss's terms and the optimiser's settings."""
+
+    epochs: int
+    lr: float  # Adam's rate ...
+    body_lr: Optional[float] = None  # ... and, where given, the rate of the body's weights (W, b) among the trained
+    steps: Optional[int] = None  # the first this many predictions count (None: all T - 1)
+    weights: Optional[torch.Tensor] = None  # (io,) each IO unit's weight in the loss (None: 1)
+    cs0_penalty: float = 0.0  # lambda of the prior lambda |Cs(0)|^2, when Cs(0) is trained
+    batch: int = 0  # 0 < batch < B: each epoch one update on this many sequences drawn at random
+    seed: int = 0  # ... drawn by a generator of this seed, as is the input noise
+    input_noise: float = 0.0  # std of the Gaussian noise on what the network reads (`noisy`)
+    object_map: Optional[torch.Tensor] = None  # (F, 2) A of the object loss (`object_error`) ...
+    object_weight: float = 0.0  # ... and its weight
+    score_every: int = 0  # with fit's `score`: epochs between two scores
+    report_every: int = 50  # epochs between two rows of the learning curve
+
+
 def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor, train: list[torch.Tensor],
-        feedback: float | torch.Tensor, epochs: int, lr: float, report: Optional[Callable[[dict], None]] = None,
-        report_every: int = 50, steps: Optional[int] = None, label: str = "BPTT",
-        cs0_index: Optional[torch.Tensor] = None, pb_index: Optional[torch.Tensor] = None,
-        weights: Optional[torch.Tensor] = None,
-        cs0_penalty: float = 0.0, score: Optional[Callable[[], float]] = None, score_every: int = 0,
-        batch: int = 0, seed: int = 0, body_lr: Optional[float] = None, input_noise: float = 0.0,
-        object_map: Optional[torch.Tensor] = None, object_weight: float = 0.0) -> list[dict]:
-    """Adam on the tensors in `train` (full batch), minimising the (unit-`weights`ed) prediction
-    error of the first `steps` predictions (default: all T - 1), plus `cs0_penalty` times the
-    mean squared Cs(0) potential when Cs(0) is trained (a prior that keeps Cs(0) from storing
-    each sequence's answer).
+        feedback: float | torch.Tensor, schedule: Schedule, *, cs0_index: Optional[torch.Tensor] = None,
+        pb_index: Optional[torch.Tensor] = None, score: Optional[Callable[[], float]] = None,
+        report: Optional[Callable[[dict], None]] = None, label: str = "BPTT") -> list[dict]:
+    """Adam on the tensors in `train`, minimising the (`weights`ed) prediction error of the
+    first `steps` predictions, plus `cs0_penalty` times the mean squared Cs(0) potential when
+    Cs(0) is trained (a prior that keeps Cs(0) from storing each sequence's answer), plus
+    `object_weight` times the squared error of the object's position the features imply; the
+    curve's loss stays the prediction error alone, comparable across recipes (settings: the
+    Schedule).
 
     teacher (B, T, io); pb (B, pb) and cs0 (B, slow), or with `cs0_index` (B,) cs0 (M, slow)
     shared by the rows that index the same entry (likewise pb (K, pb) with `pb_index`), are
     updated in place when listed.
     With `score` (lower is better, e.g. a validation error) every `score_every` epochs, the
     tensors end at their best-scoring values (model selection / early stopping). With
-    0 < `batch` < B each epoch is one update on `batch` sequences drawn at random (seeded by
-    `seed`), so an epoch costs the same however much data there is.
-    With `body_lr`, the body's weights among `train` (W, b) learn at that rate, the rest at `lr`.
-    With `input_noise`, each update reads its teacher plus Gaussian noise of that deviation and
-    is scored against the clean teacher (`noisy`).
-    With `object_map` A (F, 2) and `object_weight`, the loss adds that weight times the squared
-    error of the object's position the features imply (`object_error`); the curve's loss stays
-    the prediction error alone, comparable across recipes.
+    0 < `batch` < B an epoch costs the same however much data there is. With `input_noise`,
+    each update reads its teacher plus Gaussian noise and is scored against the clean teacher.
+    `report(row)` sees each row of the curve; `label` names the progress line.
     Returns the learning curve [{step, seconds, loss[, score]}].
     """
-    body = [t for t in train if any(t is p for p in model.body_parameters())] if body_lr else []
+    c = schedule
+    epochs, steps, weights, batch, input_noise = c.epochs, c.steps, c.weights, c.batch, c.input_noise
+    object_map, object_weight, cs0_penalty = c.object_map, c.object_weight, c.cs0_penalty
+    body = [t for t in train if any(t is p for p in model.body_parameters())] if c.body_lr else []
     rest = [t for t in train if not any(t is p for p in body)]
-    opt = torch.optim.Adam([{"params": rest}] + ([{"params": body, "lr": body_lr}] if body else []), lr=lr)
+    opt = torch.optim.Adam([{"params": rest}] + ([{"params": body, "lr": c.body_lr}] if body else []), lr=c.lr)
     curve, start = [], time.perf_counter()
     penalise = cs0_penalty > 0 and any(cs0 is t for t in train)
     best, best_score = None, float("inf")
     bar = progress.bar(epochs, label, unit="epoch")
     B = len(teacher)
-    draw = torch.Generator().manual_seed(seed)
+    draw = torch.Generator().manual_seed(c.seed)
     with only_training(model, train), closing(bar):
         for epoch in range(1, epochs + 1):
             opt.zero_grad(set_to_none=True)
@@ -106,12 +122,12 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
             opt.step()
             bar.update()
             row = None
-            if score is not None and score_every and (epoch % score_every == 0 or epoch == epochs):
+            if score is not None and c.score_every and (epoch % c.score_every == 0 or epoch == epochs):
                 value = float(score())
                 row = {"step": epoch, "seconds": time.perf_counter() - start, "loss": loss.item(), "score": value}
                 if value < best_score:
                     best_score, best = value, [t.detach().clone() for t in train]
-            if epoch % report_every == 0 or epoch == epochs:
+            if epoch % c.report_every == 0 or epoch == epochs:
                 row = row or {"step": epoch, "seconds": time.perf_counter() - start, "loss": loss.item()}
             if row is not None:
                 curve.append(row)

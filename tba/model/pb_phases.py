@@ -114,10 +114,11 @@ def fit(cfg, model: MTRNN, ex, data: dict, bare_data: dict) -> Fitted:
     curve = fitting.fit(model, x[tr], cs0_table, pb_train,
                         [model.V, pb_train] + ([] if fixed_cs0 else [cs0_table])
                         + (model.body_parameters() if tuned else []),
-                        fitting.training_feedback(m, model.sizes), m.pb_epochs, m.pb_lr, label="tools: PB",
-                        cs0_index=index, pb_index=pb_index, weights=fitting.loss_weights(m, model.sizes),
-                        body_lr=m.lr if tuned else None, object_weight=m.object_weight,
-                        object_map=object_map(m, model, x[tr], data, tool[tr], seq[tr]))
+                        fitting.training_feedback(m, model.sizes),
+                        fitting.Schedule(m.pb_epochs, m.pb_lr, body_lr=m.lr if tuned else None,
+                                         weights=fitting.loss_weights(m, model.sizes), object_weight=m.object_weight,
+                                         object_map=object_map(m, model, x[tr], data, tool[tr], seq[tr])),
+                        cs0_index=index, pb_index=pb_index, label="tools: PB")
     cs0 = torch.zeros(len(x), model.sizes.slow)
     pbv = torch.zeros(len(x), model.sizes.pb)
     cs0[tr] = (cs0_table if index is None else cs0_table[index]).detach()

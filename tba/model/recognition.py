@@ -43,8 +43,8 @@ def recognise(model: MTRNN, data: torch.Tensor, epochs: int, lr: float, feedback
         index, table = None, cs0.clone().to(data) if fixed_cs0 else data.new_zeros(len(data), s.slow)
     pb = pb.clone().to(data) if pb is not None else data.new_zeros(len(data), s.pb)
     train = ([] if fixed_cs0 else [table]) + ([] if fixed_pb else [pb])
-    curve = fit.fit(model, data, table, pb, train, feedback, epochs, lr, steps=prefix, label=label,
-                    cs0_index=index, weights=weights) if train else []
+    curve = fit.fit(model, data, table, pb, train, feedback, fit.Schedule(epochs, lr, steps=prefix, weights=weights),
+                    cs0_index=index, label=label) if train else []
     rows = table if index is None else table[index]
     return Recognised(rows.detach(), pb.detach(), curve)
 

@@ -10,13 +10,19 @@ forward model on held-out motions, joints given, in feature error and pixels.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+
 from tba import tracking
 from tba.config import BodyMotions, Motions, select
-from tba.schema import keyed
 from tba.features import readout
 from tba.model import body_training, cells, checkpoint
 from tba.model import show as model_show
-from tba.model.mtrnn import Sizes
+from tba.model.mtrnn import MTRNN, Sizes
+from tba.schema import keyed
 from tba.stages import data as datasets
 from tba.stages import graph
 from tba.stages.entry import Entry
@@ -28,6 +34,23 @@ MAIN = "body.npz"
 # the MLflow metrics of its run, by tool only in the run's metrics.csv (tracking.headline)
 HEADLINE = ("body.*",)
 KEY = keyed(STAGE)  # the settings declared key="body" in tba/config.py
+
+
+@dataclass
+class BodyResult:
+    """The body stage's result: a fitted body as stored, with what it was made from."""
+    model: MTRNN
+    cs0: np.ndarray  # (len(train), slow) learnt Cs(0) of the training sequences
+    train: np.ndarray  # babbling indices of the body's data set trained on
+    heldout: np.ndarray  # ... held out (selected ones)
+    path: Path
+    cache_key: str
+    cache_hit: bool
+    run_id: Optional[str]
+    metrics: dict
+    features: object  # the features stage's FeaturesResult
+    data: object  # the BabbleResult of the bare-hand babbling it learnt from
+    curve: list = field(default_factory=list)
 
 
 def data_cfg(cfg):
@@ -82,10 +105,10 @@ def compute(cfg, st: Entry, ins) -> None:
                     {"cache_key": st.key, "curve": b.curve})
 
 
-def load(cfg, st: Entry, ins) -> body_training.BodyResult:
+def load(cfg, st: Entry, ins) -> BodyResult:
     model = cells.build(Sizes.from_config(cfg))
     arrays, meta = checkpoint.load(st.main, model)
-    return body_training.BodyResult(model, arrays["cs0"], arrays["train"], arrays["heldout"], st.main, st.key,
+    return BodyResult(model, arrays["cs0"], arrays["train"], arrays["heldout"], st.main, st.key,
                                     st.hit, st.run_id, st.metrics, ins["features"], _bare(cfg, ins), meta["curve"])
 
 
@@ -97,12 +120,12 @@ def run_name(cfg) -> str:
     return STAGE
 
 
-def log(cfg, st: Entry, r: body_training.BodyResult) -> None:
+def log(cfg, st: Entry, r: BodyResult) -> None:
     tracking.log_curve(st.run, r.curve, "body.curve", ("loss",))
     tracking.log_torch_model(st.run, r.model, "body")  # mlflow.pytorch.load_model("runs:/RUN_ID/body")
 
 
-def summary(cfg, r: body_training.BodyResult, st: Entry) -> tuple[str, dict]:
+def summary(cfg, r: BodyResult, st: Entry) -> tuple[str, dict]:
     mt, rrd, s = st.metrics, st.outputs / "recordings" / "body.rrd", r.model.sizes
     cell = f"MTRNN {s.n} nodes" if s.cell == "mtrnn" else f"{s.cell.upper()} {s.fast} units"
     return (f"body: {cell} + {s.pb} PB on {len(r.train)} bare-hand sequences\n"

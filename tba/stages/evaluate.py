@@ -59,15 +59,14 @@ def inputs(cfg) -> dict:
 
 
 def compute(cfg, st: Entry, ins) -> None:
-    gen = ins["generate"]
+    gen, methods = ins["generate"], methods_.selected(cfg)
+    rungs = ladder.headline(ins["ladder"].metrics)  # the chain's link (b), rung by rung
     worlds = {t: datasets.world(gc) for t, gc in gen.goal_cfgs.items()}
-    metrics, table, curves, outcomes = evaluation.evaluate(cfg, gen, methods_.selected(cfg), worlds, st.output)
-    metrics.update(ladder.headline(ins["ladder"].metrics))  # the chain's link (b), rung by rung
-    artifacts.write_text(st.output("tables", "success.md"), scoring.summary_table(cfg, metrics, gen.methods))
-    artifacts.write_text(st.output("tables", "goals.csv"), table.to_csv(index=False))
-    artifacts.write_text(st.output("tables", "curves.csv"), curves.to_csv(index=False))
+    metrics, tables, outcomes = evaluation.evaluate(cfg, gen, methods, worlds, st.output)
     record(st.output("recordings", "evaluate.rrd"), cfg, gen, outcomes, st.run.run_id)
-    st.save_metrics(metrics)
+    for name, text in tables.items():
+        artifacts.write_text(st.output("tables", name), text)
+    st.save_metrics({**metrics, **rungs})
     artifacts.write_text(st.main, "done\n")
 
 

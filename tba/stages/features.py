@@ -19,10 +19,10 @@ import json
 from tba import artifacts, cache, tracking
 from tba.artifacts import ArtifactError
 from tba.config import Kind, select
-from tba.schema import keyed
 from tba.features import evaluate as fe
 from tba.features import extractor as fx
 from tba.features import show, train
+from tba.schema import keyed
 from tba.sim import pool as sim_pool
 from tba.sim import signal
 from tba.sim.dataset import partition

@@ -7,10 +7,10 @@ from __future__ import annotations
 from tba import artifacts, tracking
 from tba.artifacts import load_arrays
 from tba.config import select
-from tba.schema import keyed
 from tba.evaluation import goal_image as goal_image_io
 from tba.evaluation import known
 from tba.evaluation.proposals import FORMAT, Generated
+from tba.schema import keyed
 from tba.sim import goals
 from tba.stages import data as datasets
 from tba.stages.entry import Entry

@@ -18,8 +18,8 @@ import numpy as np
 
 from tba import artifacts, progress
 from tba.config import select
-from tba.schema import keyed
 from tba.evaluation.rungs import IMAGE_FREE_RUNGS
+from tba.schema import keyed
 from tba.sim.dataset import partition
 from tba.stages import data as datasets
 from tba.stages.entry import Entry

@@ -21,9 +21,9 @@ import torch
 from tba import artifacts, tracking
 from tba.artifacts import load_arrays
 from tba.config import ToolsPb
-from tba.schema import keyed
 from tba.model import cells, pb_phases, pb_space, tools_fit
 from tba.model.mtrnn import MTRNN
+from tba.schema import keyed
 from tba.stages import data as datasets
 from tba.stages.entry import Entry
 from tba.stages.stage import Stage
@@ -76,7 +76,9 @@ def _data(cfg, ins) -> dict:
 
 def compute(cfg, st: Entry, ins) -> None:
     body = ins["body"]
-    metrics, arrays = tools_fit.fit_and_show(cfg, body, _data(cfg, ins), st.output, st.run.run_id)
+    fitted = tools_fit.fit(cfg, body, _data(cfg, ins))
+    tools_fit.show(st.output, cfg, body.model, body.features.extractor, fitted, st.run.run_id)
+    metrics, arrays = fitted.metrics, fitted.arrays
     st.save_metrics(metrics)
     meta = {"format": FORMAT, "version": VERSION, "cache_key": st.key, **tools_fit.stored_meta(cfg, body.model)}
     artifacts.write_text(st.output("tables", "pb.csv"), pb_space.pb_table(arrays).to_csv(index=False))
