@@ -5,7 +5,10 @@ one place, save a planning method's own settings, which its module declares
 Hydra merges the YAML files of conf/ into these dataclasses, so a misspelt key or a value
 of the wrong type is an error naming the key. Each default is declared once: here, or (for
 fields left MISSING here) in the group option file that describes one choice, such as the
-scene (conf/scene/) or a tool (conf/tool/). Scale and experiment files only override.
+scene (conf/scene/) or a tool (conf/tool/). Scale and experiment files only override, and a
+plain `tba` run composes one: `scale=quick` (conf/config.yaml), which sets the data sizes and
+training budgets of a quick trial over the defaults here (`scale=paper`: the paper's, `tiny`:
+the tests'), so what a run uses is its composed config (`tba --cfg job`, or its MLflow params).
 Beside each default, `setting(default, RANGE, key=STAGES | why=REASON)` declares the values a
 number may take (tba/validate.py checks them before any work) and the stages whose cache keys
 hash it, or why none does; each stage's key reads its settings from here (tba/schema.py `keyed`).
@@ -552,7 +555,7 @@ class PlanConfig:
     prior: float = setting(0.1, NON_NEGATIVE)
     batch: int = setting(100, AT_LEAST_1)  # goals planned at once (one batch of batch x restarts rollouts)
     # ... and the settings of the methods built on this planner, declared in their modules
-    # (replan_every, replan_iterations: tba/evaluation/methods/replan.py), merged in by `schema`
+    # (replan_every, replan_iterations: tba/evaluation/methods/replan.py), merged in by tba/schema.py
 
 
 @dataclass
@@ -590,10 +593,10 @@ class EvalConfig:
     headline_radii: list[float] = setting(range=POSITIVE, factory=lambda: [2.0, 4.0], key="evaluate")
     # the methods each goal is attempted with: a module of tba/evaluation/methods/ by name (plan:
     # plan.space's planner, compared with every other; an unknown name is refused listing the
-    # known ones) or package.module:ATTRIBUTE, one of your own. The default, set by `schema`, is
+    # known ones) or package.module:ATTRIBUTE, one of your own. The default, set by tba/schema.py, is
     # the names their modules declare (Method.defaults); each method's own settings
     # (eval.oracle_candidates, eval.gp_candidates, ...) are declared in its module and merged
-    # into this group by `schema`
+    # into this group by tba/schema.py
     methods: list[str] = setting(factory=list, key="generate")
     # methods besides plan compared, paired, with every other method of the run
     # (eval.compare_<method>.<other>.<tool>.r<R>.*), e.g. [outcome_gp]

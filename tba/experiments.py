@@ -13,6 +13,9 @@ from dataclasses import dataclass
 class Experiment:
     name: str
     features: tuple[str, ...] = ("dnn",)  # the extractors the report needs its runs with (the SOM: the paper's baseline)
+    # an evaluation of the goal-image task: its runs hold success per method and radius, the
+    # paired comparisons and the chain, and the report tabulates them alike
+    task: bool = False
 
 
 @dataclass(frozen=True)
@@ -50,17 +53,23 @@ SECTIONS = (
             "motions through it (docs/method.md, \"The best recipe\"). "
             "The figure draws the planners against no motion, the nearest motion and the oracle, with the paper's "
             "reported ranges at R = 2 and 4 px; the tables hold every method.",
-            (Experiment("fig17", ("dnn", "som")), Experiment("fig17_best", ("spatial",)))),
+            (Experiment("fig17", ("dnn", "som"), task=True), Experiment("fig17_best", ("spatial",), task=True))),
     Section("Figs 18-22: example motions, and from an untrained start",
             "Goal, predicted and executed frames for each tool (Figs 18-21, from fig17's DNN run), and goals whose "
             "object starts 4 cm outside every start the training babbling used (Fig. 22).",
-            (Experiment("fig18_22"),)),
+            (Experiment("fig18_22", task=True),)),
     Section("Fig. 23: generated against training trajectories",
             "Generated joint trajectories beside their nearest training trajectories and the distribution of that "
             "distance.",
             (Experiment("fig23"),)),
 )
 PAPER: dict[str, Experiment] = {e.name: e for s in SECTIONS for e in s.experiments}
+TASKS = tuple(name for name, e in PAPER.items() if e.task)
+
+
+def section_of(name: str) -> Section:
+    """The report section that shows experiment `name`."""
+    return next(s for s in SECTIONS if any(e.name == name for e in s.experiments))
 # questions the paper leaves open, each a sweep of its own (sweeps/NAME.yaml) and a study
 # module tba/report/NAME.py that turns its runs into a table and a figure
 STUDIES = ("babble_amount", "forward_model")

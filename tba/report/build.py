@@ -12,6 +12,7 @@ from pathlib import Path
 import pandas as pd
 
 from tba import artifacts
+from tba.experiments import section_of
 from tba.report import claims as cl
 from tba.report import figures as rf
 from tba.report import findings
@@ -76,7 +77,7 @@ def build(cfg, sel: rr.Selection, out: Path, download: Downloads) -> dict:
                  if (r := sel.run("fig15_16", "dnn", s)) is not None}
         draw("fig15_16", "fig16_pb_centroids.png", rf.pb_centroids, every)
         draw("fig15_16", "fig15_16_pb_variance.png", rf.pb_variance, nums, cl.PAPER_PB_VARIANCE)
-    curve17 = pd.concat([rf.curves(sel.primary, e) for e in ("fig17", "fig17_best")], ignore_index=True)
+    curve17 = pd.concat([rf.curves(sel.primary, e.name) for e in section_of("fig17").experiments], ignore_index=True)
     if not curve17.empty:
         draw("fig17", "fig17_success_vs_radius.png", rf.success_vs_radius, curve17,
              f"Fig. 17: success against radius, mean over seeds {sel.seeds} "

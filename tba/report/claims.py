@@ -20,9 +20,10 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
+from tba.evaluation import methods as methods_
+from tba.experiments import TASKS
 from tba.evaluation.figures import NOT_A_COPY_RAD  # Fig. 23's threshold, drawn there
 from tba.evaluation.ladder import LADDER_SCORES, RUNGS  # the forward-model ladder (evaluate's eval.ladder.*)
-from tba.evaluation import methods as methods_
 from tba.evaluation.scoring import metric_prefix  # how evaluate names a method's metrics
 from tba.model import pb as pb_analysis
 from tba.report import goals
@@ -125,7 +126,7 @@ def numbers(sel, artifact: Artifact) -> pd.DataFrame:
                 _metric(rows, e, "same_motion_ratio.trained", run, "pb.same_motion_ratio.trained")
                 for q in RESIDUAL_SHARES:  # what PB is asked to explain (tba/model/decomposition.py)
                     _metric(rows, e, q, run, f"pb.{q}")
-        elif e in ("fig17", "fig17_best", "fig18_22"):
+        elif e in TASKS:
             for m in METHODS:
                 for r in (SMALL_R, LARGE_R):
                     _metric(rows, e, f"{m}.success.all.{r}", run, f"{metric_prefix(m)}.success.all.{r}")
@@ -180,6 +181,24 @@ def summary(nums: pd.DataFrame) -> pd.DataFrame:
 
 
 # --------------------------------------------------------------------------- the claims
+# the paper's reported success (section 5.4) at its two radii, and the least rate that matches it
+PAPER_LEVELS = ((SMALL_R, "about 20-35 %", 0.20), (LARGE_R, "over 50 %", 0.5))
+
+
+def _paper_levels(nums: pd.DataFrame, fig: str, feat: str, what: str, with_baselines: bool = False) -> list[dict]:
+    """The claims that `fig`'s planner reaches the paper's success at each of its radii (what:
+    the claim's words, {r} the radius), with the other methods' rates beside it if asked."""
+    out = []
+    for r, paper, low in PAPER_LEVELS:
+        plan = _values(nums, fig, f"plan.success.all.{r}", feat)
+        base = ", ".join(f"{m} {fmt(_values(nums, fig, f'{m}.success.all.{r}', feat), pct=True)}" for m in METHODS[1:]
+                         if len(_values(nums, fig, f"{m}.success.all.{r}", feat)))
+        out.append(_claim(fig, what.format(r=r[1:]), paper,
+                          f"planner {fmt(plan, pct=True)}" + (f" (baselines: {base})" if with_baselines else ""),
+                          f"success >= {100 * low:.0f} %", "in every seed", _all(plan, lambda s: s >= low)))
+    return out
+
+
 def _values(nums: pd.DataFrame, fig: str, q: str, feat: str = "dnn") -> pd.Series:
     """The quantity's value per seed, named for it (fmt finds its range by the name)."""
     g = nums[(nums.figure == fig) & (nums.quantity == q) & (nums.features == feat)]
@@ -305,13 +324,7 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
     c.append(_claim("fig15_16", "C is closer to L than J is", "Fig. 16",
                     f"C-L {fmt(d('C', 'L'))} vs J-L {fmt(d('J', 'L'))} ({p})", "C-L below J-L", PAIRED, holds))
     # Fig. 17: success against radius
-    for r, paper, low in ((SMALL_R, "about 20-35 %", 0.20), (LARGE_R, "over 50 %", 0.5)):
-        plan = v("fig17", f"plan.success.all.{r}")
-        base = ", ".join(f"{m} {fmt(v('fig17', f'{m}.success.all.{r}'), pct=True)}" for m in METHODS[1:]
-                         if len(v("fig17", f"{m}.success.all.{r}")))
-        c.append(_claim("fig17", f"success within R = {r[1:]} px", paper,
-                        f"planner {fmt(plan, pct=True)} (baselines: {base})",
-                        f"success >= {100 * low:.0f} %", "in every seed", _all(plan, lambda s: s >= low)))
+    c += _paper_levels(nums, "fig17", "dnn", "success within R = {r} px", with_baselines=True)
     for r in (SMALL_R, LARGE_R):  # beyond the paper: re-planning from what the camera sees (issue 19)
         gain, p = -v("fig17", f"compare.replan.all.{r}.diff"), v("fig17", f"compare.replan.all.{r}.p_holm")
         if len(gain):
@@ -348,12 +361,10 @@ def claims(nums: pd.DataFrame) -> pd.DataFrame:
     # beyond the paper: Fig. 17's task with the best recipe (spatial keypoints, the tuned GRU body,
     # the motion planner), against the paper's levels and the nearest training motion
     b = lambda q: _values(nums, "fig17_best", q, "spatial")  # noqa: E731
-    for r, paper, low in ((SMALL_R, "about 20-35 %", 0.20), (LARGE_R, "over 50 %", 0.5)):
+    c += _paper_levels(nums, "fig17_best", "spatial", "the best recipe reaches the paper's success within R = {r} px")
+    for r in (SMALL_R, LARGE_R):
         plan, near = b(f"plan.success.all.{r}"), b(f"nearest.success.all.{r}")
         gap, p = b(f"compare.nearest.all.{r}.diff"), b(f"compare.nearest.all.{r}.p_holm")  # diff: plan - nearest
-        c.append(_claim("fig17_best", f"the best recipe reaches the paper's success within R = {r[1:]} px", paper,
-                        f"planner {fmt(plan, pct=True)}", f"success >= {100 * low:.0f} %", "in every seed",
-                        _all(plan, lambda s: s >= low)))
         c.append(_claim("fig17_best", f"the best recipe's planner beats the nearest training motion within R = {r[1:]} px",
                         "not in the paper", f"planner {fmt(plan, pct=True)} vs nearest {fmt(near, pct=True)}: "
                         f"{fmt(gap, pct=True, rng=SIGNED)}; Holm-adjusted p per seed {_per_seed(p)}",

@@ -8,7 +8,7 @@ import datetime as dt
 
 import pandas as pd
 
-from tba.experiments import SECTIONS
+from tba.experiments import SECTIONS, TASKS
 from tba.report import own_tools, study
 from tba.report import runs as rr
 from tba.report.sections import paired_table, quantity_table, runs_table, times_section, variance_table, wilson_table
@@ -47,7 +47,7 @@ def readme(cfg, sel: rr.Selection, nums: pd.DataFrame, claims: pd.DataFrame, tim
         for e in exps:
             parts += [f"![{name}](figures/{name})\n" for name in drawn.get(e, [])]
         for e in exps:
-            if e in ("fig17", "fig17_best", "fig18_22"):
+            if e in TASKS:
                 parts += [f"**{e}**: success over all goals, mean over seeds (95 % interval)\n",
                           quantity_table(nums, e, pct=True, select=lambda q: ".success.all." in q),
                           "", f"**{e}**: per seed, 95 % interval over goals (a cluster bootstrap over the goals' motions, "

@@ -10,7 +10,7 @@ the goal episode's own recorded motion.
 `eval.methods` names them: the built-in ones are the modules of this package (each defines
 METHOD); any other is `package.module:ATTRIBUTE`, a Method of your own. A new method is one
 file here, and its METHOD declares all the rest reads: its own settings (dataclasses the schema
-adds to their config group, tba/config.py `schema`), whether a plain run attempts it
+adds to their config group, tba/schema.py), whether a plain run attempts it
 (`defaults`: eval.methods' default list, and Fig. 17's), its role in the report (a planner or a
 baseline: Fig. 17's lines and the summary's task table; else the tables alone) and any figures
 of its own the evaluate stage draws.
@@ -50,7 +50,7 @@ class Method:
     # (), none; (name,); or several of a family (shoot, shoot10x)
     defaults: tuple[str, ...] = ()
     # its own settings: {config group: a dataclass of setting(...) fields}, merged into that
-    # group by the schema (tba/config.py `schema`), so `eval.<field>=...` sets them
+    # group by the schema (tba/schema.py), so `eval.<field>=...` sets them
     settings: dict = dataclasses.field(default_factory=dict)
     # figures of its own, drawn by the evaluate stage after every method ran:
     # figures(cfg, gen, table, pool_for, output) (tba/evaluation/evaluate.py)
