@@ -20,7 +20,8 @@ from typing import Optional
 from hydra.core.config_store import ConfigStore
 from omegaconf import OmegaConf
 
-from tba.config import Config, ConfigError, EvalConfig, PlanConfig, Range, setting
+from tba import config as base
+from tba.config import ConfigError, Range, setting
 from tba.evaluation import methods
 
 
@@ -39,7 +40,7 @@ def schema() -> type:
     """Config with what the planning methods declare in their modules (tba/evaluation/methods/):
     each one's own settings merged into its config group, and eval.methods' default list. Built
     on first use, not at import: the methods load torch, which a babbling worker never needs."""
-    groups = {"eval": EvalConfig, "plan": PlanConfig}
+    groups = {"eval": base.EvalConfig, "plan": base.PlanConfig}
     own: dict[str, list[type]] = {g: [] for g in groups}
     for m in methods.builtin():
         for group, cls in m.settings.items():
@@ -54,12 +55,28 @@ def schema() -> type:
                 raise ConfigError(f"method {m.name!r} declares {group}.{sorted(clash)}, which another setting has")
             own[group].append(cls)
     defaults = methods.defaults()
-    plan = dataclasses.make_dataclass("PlanConfig", [], bases=(*reversed(own["plan"]), PlanConfig))
+    plan = dataclasses.make_dataclass("PlanConfig", [], bases=(*reversed(own["plan"]), base.PlanConfig))
     eval_ = dataclasses.make_dataclass("EvalConfig", [("methods", list[str], setting(
-        factory=lambda: list(defaults), key="generate"))], bases=(*reversed(own["eval"]), EvalConfig))
-    return dataclasses.make_dataclass("Config", [
+        factory=lambda: list(defaults), key="generate"))], bases=(*reversed(own["eval"]), base.EvalConfig))
+    whole = dataclasses.make_dataclass("Config", [
         ("plan", plan, setting(factory=plan, key="generate")),
-        ("eval", eval_, field(default_factory=eval_))], bases=(Config,))
+        ("eval", eval_, field(default_factory=eval_))], bases=(base.Config,))
+    for cls in (plan, eval_, whole):  # found again by name (`__getattr__`): a composed config pickles its types
+        cls.__module__ = __name__
+    return whole
+
+
+BUILT = ("Config", "EvalConfig", "PlanConfig")  # the classes schema() builds, by name
+
+
+def __getattr__(name: str):
+    """tba.schema.Config / EvalConfig / PlanConfig: the built schema's classes, which a pickled
+    config (a spawned process's, a launcher's job) names, found again in the process that loads it."""
+    if name not in BUILT:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    whole = schema()
+    nested = {f.name: f.type for f in dataclasses.fields(whole)}
+    return {"Config": whole, "EvalConfig": nested["eval"], "PlanConfig": nested["plan"]}[name]
 
 
 def register_configs() -> None:
