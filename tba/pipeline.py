@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Mapping
+from contextlib import nullcontext
 from typing import Optional
 
-from tba import cache, tracking
+from tba import cache, progress, tracking
 from tba.config import select
 from tba import stages
 from tba.schema import keyed
@@ -130,7 +131,8 @@ def run(stage: str, cfg, quiet: bool = False, parent: Optional[str] = None):
         ins = Inputs(cfg, declared(stage, cfg), st)
         if not st.hit:
             set_threads(cfg, torch=stage != "babble")  # babbling runs no torch (and need not import it)
-            m.compute(cfg, st, ins)
+            with training_shown(stage):
+                m.compute(cfg, st, ins)
         result = m.load(cfg, st, ins)  # first: a hit's entry is checked before anything is logged from it
         st.publish(headline_patterns(m, cfg), tool_names(cfg))
         used = [consumed(label, s, c) for label, (s, c) in [*declared(stage, cfg).items(), *ins.extra]]
@@ -139,6 +141,16 @@ def run(stage: str, cfg, quiet: bool = False, parent: Optional[str] = None):
     if not quiet:
         print(summary(st, *m.summary(cfg, result, st)))
     return result
+
+
+def training_shown(stage: str):
+    """Every fit the stage runs shows its progress lines (tba/model/fit.py `showing`); babbling
+    trains nothing, and need not import torch."""
+    if stage == "babble":
+        return nullcontext()
+    from tba.model import fit
+
+    return fit.showing(progress.epochs)
 
 
 def consumed(label: str, stage: str, cfg) -> tuple[str, str, str, object]:

@@ -69,6 +69,12 @@ def bar(total: int, desc: str, unit: str = "it"):
     return Lines(total, desc, unit)
 
 
+def epochs(label: str, total: int):
+    """A training's progress bar over `total` epochs: what the stage runner hands tba.model.fit
+    (`fit.showing`) for every fit a stage runs."""
+    return bar(total, label, unit="epoch")
+
+
 def counter(label: str, unit: str = "sequence"):
     """A progress callback report(done, total), e.g. babble.simulate's, drawing a tqdm bar (silent off a terminal)."""
     state = {}

@@ -16,7 +16,7 @@ from omegaconf import OmegaConf
 from tba import cache, pipeline, stages
 from tba.config import select
 from tba.schema import declarations, keyed
-from tba.evaluation import execution
+from tba.sim import execute
 from tba.stages import body, graph
 from tests.conftest import compose_config, planted_edit
 
@@ -30,7 +30,7 @@ def all_keys(cfg) -> dict[str, str]:
     return {"babble": pipeline.key("babble", bare), "extractor": pipeline.key("features", cfg),
             "features": pipeline.entry_key("features", cfg),
             **{s: pipeline.key(s, cfg) for s in ("body", "tools", "rungs", "ladder", "generate", "evaluate")},
-            "executed": execution.key(select(bare, keyed("babble")), arrays, arrays[None], arrays[:, :2])}
+            "executed": execute.outcome_key(select(bare, keyed("babble")), arrays, arrays[None], arrays[:, :2])}
 
 
 @pytest.fixture(scope="module")
@@ -76,7 +76,7 @@ def test_an_edit_to_code_a_stage_computes_with_moves_its_key_and_every_key_built
     assert moved >= set(ORDER[ORDER.index(first):]), f"{module}: moved only {sorted(moved)}"
     assert not moved & set(ORDER[:ORDER.index(first)]), f"{module}: moved upstream keys {sorted(moved)}"
     if module == "tba.sim.trajectory":
-        assert "executed" in moved  # tba.sim.physics imports it: execution's key once missed it
+        assert "executed" in moved  # tba.sim.physics imports it: the outcomes' key once missed it
 
 
 @pytest.mark.parametrize("module", ["tba.report.claims", "tba.bench.density", "tba.reproduce", "tba.sweep"])

@@ -54,3 +54,43 @@ def test_a_stage_writing_to_a_pipe_shows_its_lines_before_it_ends(tmp_path):
     first = next(t for t, line in arrived if line.startswith("babble: computing"))
     assert end - first > 1.0, arrived  # the stage's first line came while it still worked
     assert arrived[-1][0] - first > 1.0  # ... and its summary later, not all at the exit
+
+
+def test_a_fit_shows_its_progress_only_through_the_bar_its_runner_installs(capsys):
+    import torch
+
+    from tba import pipeline
+    from tba.model import fit
+    from tba.model.mtrnn import MTRNN, Sizes
+
+    sizes = Sizes(io=2, joints=1, fast=2, slow=1, pb=1, tau_io=1.0, tau_fast=1.0, tau_slow=5.0)
+    model, teacher = MTRNN(sizes, torch.Generator().manual_seed(0)), torch.rand(3, 4, 2)
+    cs0, pb = torch.zeros(3, 1, requires_grad=True), torch.zeros(3, 1)
+
+    def train() -> None:
+        fit.fit(model, teacher, cs0, pb, [cs0], 0.0, fit.Schedule(7, 0.01, report_every=5), label="recognition")
+
+    train()  # the model layer alone: no bar, no line
+    assert capsys.readouterr().out == ""
+    shown = []
+
+    class Bar:
+        def update(self, k: int = 1) -> None:
+            shown[-1][2] += k
+
+        def set_postfix(self, **values) -> None:
+            shown[-1][3].append(values["loss"])
+
+        def close(self) -> None:
+            shown[-1].append("closed")
+
+    def bar(label: str, epochs: int) -> Bar:
+        shown.append([label, epochs, 0, []])
+        return Bar()
+
+    with fit.showing(bar):
+        train()
+    assert shown == [["recognition", 7, 7, shown[0][3], "closed"]] and len(shown[0][3]) == 2  # epochs 5 and 7
+    with pipeline.training_shown("body"):  # what the runner installs for a stage that trains
+        assert fit._SHOWN.get() is progress.epochs
+    assert fit._SHOWN.get() is None

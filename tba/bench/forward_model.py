@@ -18,11 +18,12 @@ from __future__ import annotations
 import argparse
 import time
 
-from tba import pipeline
+from tba import pipeline, progress
 from tba.bench.planted_push import compose
 from tba.evaluation import known, ladder
 from tba.evaluation import rungs as image_free
 from tba.features import readout
+from tba.model import fit
 from tba.sim.dataset import partition
 from tba.stages import data as datasets
 
@@ -64,7 +65,8 @@ def main() -> None:
     args = ap.parse_args()
     cfg = compose([f"scale={args.scale}", f"seed={args.seed}", *args.overrides])
     rungs, tools = args.rung or ["reference"], args.tools.split(",")
-    m, seconds = climb(cfg, rungs, tools)
+    with fit.showing(progress.epochs):  # each rung's training, as a stage shows it
+        m, seconds = climb(cfg, rungs, tools)
     print(f"forward-model ladder, seed {args.seed}, scale {args.scale}, {' '.join(args.overrides) or 'defaults'}: "
           f"final object error (px, median) on held-out motions that moved it (x stays) / left it still")
     print(f"{'rung':<10}" + "".join(f"{t + ' (' + str(int(m[f'ladder.motions.moved.{t}'])) + '/' + str(int(m[f'ladder.motions.still.{t}'])) + ')':>22}" for t in tools) + f"{'seconds':>9}")

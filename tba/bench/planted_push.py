@@ -27,7 +27,8 @@ import time
 import numpy as np
 import torch
 
-from tba.model import body_training, recognition
+from tba import progress
+from tba.model import body_training, fit, recognition
 from tba.model.mtrnn import Sizes, forward_model
 
 FEATURES, JOINTS, PX = 8, 3, 32.0  # feature units, joints, pixels per world unit
@@ -112,7 +113,8 @@ def main() -> None:
     print(f"{'final px':>9s} {'stays px':>9s} {'ratio':>6s} {'train s':>8s}  recipe")
     for recipe in args.recipe or ["mtrnn=default", "mtrnn=paper", "mtrnn=eipl"]:
         cfg = compose([*recipe.split(), f"scale={args.scale}", f"seed={args.seed}", *args.overrides])
-        r = score(cfg.mtrnn, train, held)
+        with fit.showing(progress.epochs):  # the recipe's training, as a stage shows it
+            r = score(cfg.mtrnn, train, held)
         print(f"{r['final_px']:9.2f} {r['stays_px']:9.2f} {r['ratio']:6.2f} {r['seconds']:8.0f}  {recipe}")
 
 

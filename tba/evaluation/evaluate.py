@@ -23,23 +23,24 @@ def evaluate(cfg, gen, methods: list, worlds: dict, output) -> tuple[dict, dict[
     with execute.pool_on_demand(cfg) as pool_for:
         final, outcomes, simulated = execution.execute_methods(cfg, gen, methods, pool_for, worlds)
         table = scoring.goal_table(cfg, gen, final, scale)
+        metrics, curves = scoring.success_metrics(cfg, table)
+        metrics.update(scoring.paired_metrics(cfg, table))
+        metrics.update(scoring.cost_metrics(table))
+        metrics.update({f"eval.simulated.{m}": float(n) for m, n in simulated.items()})  # 0: outcomes reused
+        metrics["eval.cm_per_px"] = scale
+        metrics.update(scoring.left_out_metrics(gen.metrics, list(cfg.eval.tools)))
+        metrics["eval.visible_margin_px"] = gen.metrics["generate.visible_margin_px"]
+        outside = scoring.distance_to_trained_cm(cfg, gen.arrays["object_xy"])
+        metrics["eval.start_outside_trained_cm.min"] = float(outside.min())
+        metrics["eval.start_outside_trained_cm.median"] = float(np.median(outside))
+        success = scoring.summary_table(cfg, metrics, gen.methods)
+        # the simulator's last work, on the scored table: the example goals' frames, a method's figures
         errors = eval_figures.planner_errors(table, gen.arrays)
         shown = eval_figures.examples(errors, gen.arrays["tool"], cfg.eval.headline_radii[-1], cfg.eval.example_goals)
         films = dict(zip(shown, execution.frames(gen, shown, ["plan"], pool_for)["plan"])) if shown else {}
         for m in methods:
             if m.figures is not None:  # a method's own figures (tba/evaluation/methods/: Method.figures)
                 m.figures(cfg, gen, table, pool_for, output)
-    metrics, curves = scoring.success_metrics(cfg, table)
-    metrics.update(scoring.paired_metrics(cfg, table))
-    metrics.update(scoring.cost_metrics(table))
-    metrics.update({f"eval.simulated.{m}": float(n) for m, n in simulated.items()})  # 0: outcomes reused
-    metrics["eval.cm_per_px"] = scale
-    metrics.update(scoring.left_out_metrics(gen.metrics, list(cfg.eval.tools)))
-    metrics["eval.visible_margin_px"] = gen.metrics["generate.visible_margin_px"]
-    outside = scoring.distance_to_trained_cm(cfg, gen.arrays["object_xy"])
-    metrics["eval.start_outside_trained_cm.min"] = float(outside.min())
-    metrics["eval.start_outside_trained_cm.median"] = float(np.median(outside))
-    success = scoring.summary_table(cfg, metrics, gen.methods)
     attr, per_goal = attribution.attribution(cfg, gen, outcomes["images"])
     metrics.update(attr)
     mean_training = attribution.mean_training_features(gen.tools)

@@ -3,28 +3,16 @@ goal's tool, start pose and object start; the outcome is the object's true final
 projected into the image. Never a model's prediction.
 
 A method that uses no learned model (no motion, replay, the oracle) proposes the same motions
-for a goal set whatever the extractor, body or planner: its outcomes are stored once per goal
-set and motions (cache/executed/KEY/) and every later evaluation of that goal set reads them.
+for a goal set whatever the extractor, body or planner: its outcomes are remembered once per
+goal set and motions (tba/sim/execute.py `remembered`) and every later evaluation of that goal
+set reads them.
 """
 
 from __future__ import annotations
 
-import hashlib
-
 import numpy as np
 
-from tba import artifacts, cache
 from tba.sim import execute
-
-STAGE = "executed"
-VERSION = 1
-
-
-def key(world: dict, starts: np.ndarray, samples: np.ndarray, xy: np.ndarray) -> str:
-    """The outcome of these motions depends on them and on the world they run in alone."""
-    motions = hashlib.sha256(b"".join(np.ascontiguousarray(x, np.float32).tobytes()
-                                      for x in (starts, samples, xy))).hexdigest()[:20]
-    return cache.key(STAGE, VERSION, {"motions": motions, "world": world}, code=[__name__])
 
 
 def execute_methods(cfg, gen, methods: list, pool_for, worlds: dict) -> tuple[dict, dict, dict]:
@@ -45,22 +33,19 @@ def execute_methods(cfg, gen, methods: list, pool_for, worlds: dict) -> tuple[di
             if not len(todo):
                 continue
             starts, xy = a["goal_joints"][todo, 0], a["object_xy"][todo]
-            shared = None if m.uses_model else key(worlds[t], starts, s[todo], xy)
-            entry = None if shared is None else cache.entry(cfg.paths.cache, STAGE, shared)
-            if entry is not None and (entry / "final.npz").exists():
-                final[m.name][todo] = artifacts.load_arrays(entry / "final.npz", "executed outcomes")[0]["final_px"]
-                continue
             jobs = [execute.Job(starts[i], s[r], xy[i], m.name == "plan" and a["goal"][r] < e.example_goals)
                     for i, r in enumerate(todo)]
-            outs = execute.execute(gc, jobs, pool_for(G * len(methods)), label=f"evaluate {t}: {m.name}")
-            simulated[m.name] += len(jobs)
-            final[m.name][todo] = [o["final_px"] for o in outs]
+            label, pool = f"evaluate {t}: {m.name}", lambda: pool_for(G * len(methods))
+            if m.uses_model:
+                outs = execute.execute(gc, jobs, pool(), label=label)
+                final[m.name][todo] = [o["final_px"] for o in outs]
+                simulated[m.name] += len(jobs)
+            else:  # the same motions whatever the model: remembered per goal set
+                final[m.name][todo], now = execute.remembered(gc, worlds[t], jobs, cfg.paths.cache, pool, label)
+                simulated[m.name] += len(jobs) * now
             if m.name == "plan":
                 images.update({int(r): o["final_image"] for r, o in zip(todo, outs)})
                 kept.update({int(r): o for r, o in zip(todo, outs) if "images" in o})
-            if entry is not None:
-                with cache.lock(entry):
-                    artifacts.save_arrays(entry / "final.npz", {"final_px": final[m.name][todo]}, {"tool": t})
     return final, {"images": images, "kept": kept}, simulated
 
 

@@ -59,7 +59,7 @@ class BodyFit:
     train: np.ndarray  # indices of the babbling sequences trained on
     held: np.ndarray  # ... and held out (the one split)
     curve: list[dict]
-    metrics: dict  # body.*
+    metrics: dict  # its scores by name (the body stage logs them as body.NAME)
     held_x: torch.Tensor  # (H, T, io) the held-out teachers ...
     held_cs0: torch.Tensor  # ... and their Cs(0) fitted whole (what a recording shows)
 
@@ -89,9 +89,9 @@ def fit_body(cfg, ex, bare: dict, selection, reader) -> BodyFit:
                                    object_xy=teacher.object_position(bare, train))
     metrics, held_cs0 = body_scores.scores(cfg, model, train_x, held_x, cs0, fit.training_feedback(m, model.sizes),
                                            reader, bare["object_px"][held])
-    metrics.update({"body.train_seconds": curve[-1]["seconds"], "body.sequences.train": float(len(train)),
-                    "body.sequences.validation": float(len(aside)), "body.sequences.heldout": float(len(held))})
+    metrics.update({"train_seconds": curve[-1]["seconds"], "sequences.train": float(len(train)),
+                    "sequences.validation": float(len(aside)), "sequences.heldout": float(len(held))})
     best = min((r for r in curve if "score" in r), key=lambda r: r["score"], default=None)
     if best is not None:
-        metrics.update({"body.selected_epoch": float(best["step"]), "body.selection_score": best["score"]})
+        metrics.update({"selected_epoch": float(best["step"]), "selection_score": best["score"]})
     return BodyFit(model, cs0, train, held, curve, metrics, held_x, held_cs0)

@@ -19,7 +19,7 @@ def baselines(data: torch.Tensor, train: torch.Tensor, prefix: int) -> dict[str,
     future = data[:, prefix + 1:]  # (B, T - prefix - 1, io)
     hold = ((future - data[:, prefix:prefix + 1]) ** 2).mean().item()
     mean = ((future - train.mean(0, keepdim=True)[:, prefix + 1:]) ** 2).mean().item()
-    return {"body.baseline.hold_prefix_mse": hold, "body.baseline.mean_sequence_mse": mean}
+    return {"baseline.hold_prefix_mse": hold, "baseline.mean_sequence_mse": mean}
 
 
 def fidelity(cfg, model: MTRNN, x: torch.Tensor, train_x: torch.Tensor, cs0_train: torch.Tensor, reader,
@@ -55,7 +55,8 @@ def tool_fidelity(cfg, model: MTRNN, x: torch.Tensor, pb: torch.Tensor, groups: 
     from the joints alone; in pixels (the readout of the final predicted features against the
     true final object px (B, T, 2)), beside "the object stays where it started". Scored, as
     goals are, on the rows whose object moved at least eval.min_displacement_px: per group
-    (name -> (B,) mask) pb.fidelity.<name>.final_px, .baseline.start_px and .sequences."""
+    (name -> (B,) mask) fidelity.<name>.final_px, .baseline.start_px and .sequences (the tools
+    stage logs them under pb.)."""
     moved = np.linalg.norm(px[:, -1] - px[:, 0], axis=-1) >= cfg.eval.min_displacement_px  # (B,)
     keep = torch.from_numpy(moved)
     if not moved.any():
@@ -70,7 +71,7 @@ def tool_fidelity(cfg, model: MTRNN, x: torch.Tensor, pb: torch.Tensor, groups: 
     for name, sel in groups.items():
         sel = sel[moved]
         if sel.any():
-            out.update({f"pb.fidelity.{name}.final_px": float(np.median(err[sel])),
-                        f"pb.fidelity.{name}.baseline.start_px": float(np.median(stays[sel])),
-                        f"pb.fidelity.{name}.sequences": float(sel.sum())})
+            out.update({f"fidelity.{name}.final_px": float(np.median(err[sel])),
+                        f"fidelity.{name}.baseline.start_px": float(np.median(stays[sel])),
+                        f"fidelity.{name}.sequences": float(sel.sum())})
     return out

@@ -9,13 +9,41 @@ from __future__ import annotations
 
 import time
 from contextlib import closing, contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Callable, Iterator, Optional
 
 import torch
 
-from tba import progress
 from tba.model.mtrnn import MTRNN, Sizes, group_rates, prediction_loss
+
+
+# How a fit shows its progress: bar(label, epochs) -> an object with update(), set_postfix(**values)
+# and close() (tqdm's), installed around the training by whoever runs it (the stage runner
+# installs tba/progress.py's, tba/pipeline.py `run`); with none installed a fit shows nothing.
+# One rule for every fit however deep the call that reaches it, so no training function
+# carries the callback through its arguments.
+_SHOWN: ContextVar[Optional[Callable]] = ContextVar("tba_fit_progress", default=None)
+
+
+@contextmanager
+def showing(bar: Callable) -> Iterator[None]:
+    """Within it, every fit shows its progress through bar(label, epochs)."""
+    token = _SHOWN.set(bar)
+    try:
+        yield
+    finally:
+        _SHOWN.reset(token)
+
+
+class _Unseen:
+    """A bar that shows nothing (no `showing` around the fit)."""
+
+    def update(self, k: int = 1) -> None: ...
+
+    def set_postfix(self, **values) -> None: ...
+
+    def close(self) -> None: ...
 
 
 def training_feedback(m, s: Sizes) -> torch.Tensor:
@@ -87,7 +115,7 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
     tensors end at their best-scoring values (model selection / early stopping). With
     0 < `batch` < B an epoch costs the same however much data there is. With `input_noise`,
     each update reads its teacher plus Gaussian noise and is scored against the clean teacher.
-    `report(row)` sees each row of the curve; `label` names the progress line.
+    `report(row)` sees each row of the curve; `label` names its progress line (`showing`).
     Returns the learning curve [{step, seconds, loss[, score]}].
     """
     c = schedule
@@ -99,7 +127,8 @@ def fit(model: MTRNN, teacher: torch.Tensor, cs0: torch.Tensor, pb: torch.Tensor
     curve, start = [], time.perf_counter()
     penalise = cs0_penalty > 0 and any(cs0 is t for t in train)
     best, best_score = None, float("inf")
-    bar = progress.bar(epochs, label, unit="epoch")
+    shown = _SHOWN.get()
+    bar = shown(label, epochs) if shown is not None else _Unseen()
     B = len(teacher)
     draw = torch.Generator().manual_seed(c.seed)
     with only_training(model, train), closing(bar):

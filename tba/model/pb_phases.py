@@ -157,14 +157,14 @@ def scores(cfg, model: MTRNN, f: Fitted) -> dict[str, float]:
     x, cs0, pbv, tool, role, plan = f.x, f.cs0, f.pb, f.tool, f.role, f.plan
     tr, held = role == "train", role == "heldout"
     metrics = {}
-    metrics["pb.train_mse"] = fitting.mse(model, x[tr], cs0[tr], pbv[tr], 0.0)
+    metrics["train_mse"] = fitting.mse(model, x[tr], cs0[tr], pbv[tr], 0.0)
     for r_name in ("heldout", "unseen"):
         sel = torch.from_numpy(role == r_name)
         if sel.any():
-            metrics[f"pb.recognition_mse.{r_name}"] = fitting.mse(model, x[sel], cs0[sel], pbv[sel], 0.0)
+            metrics[f"recognition_mse.{r_name}"] = fitting.mse(model, x[sel], cs0[sel], pbv[sel], 0.0)
     if held.any():
         # honest: PB (and Cs(0)) from a prefix, the rest closed loop
-        metrics["pb.heldout_mse"], _ = recognition.prefix_scores(
+        metrics["heldout_mse"], _ = recognition.prefix_scores(
             model, x[held], m.recognition_epochs, m.pb_lr, fitting.training_feedback(m, model.sizes), m.prefix_steps,
             **pick(plan, held))
         metrics.update(ablation(cfg, model, x, plan, pbv, cs0, tool, role))
@@ -178,14 +178,14 @@ def ablation(cfg, model: MTRNN, x: torch.Tensor, plan: dict, pbv: torch.Tensor, 
     for each, PB fixed): PB that carries the tool makes these rise in that order."""
     m = cfg.mtrnn
     held = role == "heldout"
-    out = {"pb.heldout_mse.per_sequence_pb": fitting.mse(model, x[held], cs0[held], pbv[held], 1.0)}
+    out = {"heldout_mse.per_sequence_pb": fitting.mse(model, x[held], cs0[held], pbv[held], 1.0)}
     centroid = {t: pbv[(tool == t) & (role == "train")].mean(0) for t in dict.fromkeys(tool[held])}
     for name, fixed in (("per_tool_pb", torch.stack([centroid[t] for t in tool[held]])),
                         ("no_pb", torch.zeros(int(held.sum()), model.sizes.pb))):
         r = recognition.recognise(model, x[held], m.recognition_epochs, m.pb_lr, fitting.training_feedback(m, model.sizes),
                                   pb=fixed,
                                   label=f"tools: Cs(0) with {name}", **pick(plan, held))
-        out[f"pb.heldout_mse.{name}"] = fitting.mse(model, x[held], r.cs0, fixed, 1.0)
+        out[f"heldout_mse.{name}"] = fitting.mse(model, x[held], r.cs0, fixed, 1.0)
     return out
 
 
@@ -217,7 +217,7 @@ def feature_residuals(cfg, model: MTRNN, x: torch.Tensor, cs0: torch.Tensor, pb:
 
 
 def explained(cfg, body: MTRNN, model: MTRNN, f: Fitted) -> dict[str, float]:
-    """pb.residual.before.* and pb.residual.after.*: the split (tba/model/decomposition.py) of
+    """residual.before.* and residual.after.* (logged under pb.): the split (tba/model/decomposition.py) of
     the trained tools' training sequences' feature errors, before PB (the body as the body
     stage left it, PB at zero, Cs(0) recognised as phase 2 shares it) and after (the fitted
     PB and Cs(0), on the weights phase 2 left)."""
@@ -231,7 +231,7 @@ def explained(cfg, body: MTRNN, model: MTRNN, f: Fitted) -> dict[str, float]:
     out = {}
     for name, res in (("before", feature_residuals(cfg, body, f.x[tr], r.cs0, zero)),
                       ("after", feature_residuals(cfg, model, f.x[tr], f.cs0[tr], f.pb[tr]))):
-        out.update({f"pb.residual.{name}.{k}": v for k, v in decomposition.shares(res, f.tool[tr], f.seq[tr]).items()})
+        out.update({f"residual.{name}.{k}": v for k, v in decomposition.shares(res, f.tool[tr], f.seq[tr]).items()})
     return out
 
 
@@ -255,7 +255,7 @@ def tool_pb(f: Fitted) -> torch.Tensor:
 
 
 def forward_fidelity(cfg, model: MTRNN, f: Fitted, data: dict, reader) -> dict[str, float]:
-    """pb.fidelity.*: where the forward model, at its tool's PB, puts the object at the end of
+    """fidelity.* (logged under pb.): where the forward model, at its tool's PB, puts the object at the end of
     the trained tools' held-out sequences and of the unseen tools' (tba/model/fidelity.py), per
     role and per tool: the babbling's own check of the evaluation's fidelity link, on data no
     goal set shares."""

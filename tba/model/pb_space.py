@@ -28,25 +28,25 @@ def analyse(pb_values: np.ndarray, tool: np.ndarray, role: np.ndarray, seq: np.n
     the training rows share their tool's PB, which separates them by construction: they are
     left out of the silhouettes, distances and variances: only recognised rows are scored."""
     scored = scored_rows(role, per_tool)
-    m = {"pb.silhouette": pb_analysis.silhouette(pb_values[scored], tool[scored])}
+    m = {"silhouette": pb_analysis.silhouette(pb_values[scored], tool[scored])}
     for r in ("heldout",) if per_tool else ("train", "heldout"):
         sel = role == r
         name = "trained" if r == "train" else r
         if len(set(tool[sel])) > 1:
-            m[f"pb.silhouette.{name}"] = pb_analysis.silhouette(pb_values[sel], tool[sel])
+            m[f"silhouette.{name}"] = pb_analysis.silhouette(pb_values[sel], tool[sel])
             same, between = pb_analysis.motion_distances(pb_values[sel], tool[sel], seq[sel])
-            m[f"pb.same_motion_distance.{name}"], m[f"pb.between_motion_distance.{name}"] = same, between
-            m[f"pb.same_motion_ratio.{name}"] = same / between
+            m[f"same_motion_distance.{name}"], m[f"between_motion_distance.{name}"] = same, between
+            m[f"same_motion_ratio.{name}"] = same / between
     stats = pb_analysis.per_tool(pb_values[scored], tool[scored])
     for t, s in stats.items():
-        m[f"pb.variance.{t}"] = s["variance"]
+        m[f"variance.{t}"] = s["variance"]
     trained = [t for t in stats if (role[tool == t] != "unseen").all()]
     # a trained tool's centre: its centroid, or with per_tool the one PB its training rows share
     centre = {t: pb_values[(tool == t) & (role == "train")].mean(0) if per_tool else stats[t]["centroid"]
               for t in trained}
     for u in (t for t in stats if t not in trained):
         for t in trained:
-            m[f"pb.centroid_distance.{u}.{t}"] = float(np.linalg.norm(stats[u]["centroid"] - centre[t]))
+            m[f"centroid_distance.{u}.{t}"] = float(np.linalg.norm(stats[u]["centroid"] - centre[t]))
     return {k: v for k, v in m.items() if np.isfinite(v)}
 
 

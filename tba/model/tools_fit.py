@@ -33,7 +33,7 @@ def stored_meta(cfg, model: MTRNN) -> dict:
 
 @dataclass
 class Fitted:
-    metrics: dict  # pb.* and the selection's shares
+    metrics: dict  # its scores by name, and the selection's shares (the tools stage logs them as pb.NAME)
     arrays: dict  # what the tools stage stores: V (and the tuned body's weights), PB, Cs(0), roles, curve
     phases: pb_phases.Fitted  # every sequence PB was fitted on, with its PB and Cs(0), for `show`
 
@@ -75,7 +75,7 @@ def show(output: Callable[[str, str], Path], cfg, model: MTRNN, ex, fitted: Fitt
 
 def selection_shares(cfg, data: dict) -> dict[str, float]:
     """The share of each tool's sequences babble.select keeps."""
-    return {f"pb.selected_fraction.{t}": len(dataset.selected(r.arrays, cfg.babble)) / r.arrays["joints"].shape[0]
+    return {f"selected_fraction.{t}": len(dataset.selected(r.arrays, cfg.babble)) / r.arrays["joints"].shape[0]
             for t, r in data.items()}
 
 

@@ -9,11 +9,14 @@ image. Jobs run in babbling's spawned worker processes, one simulator per scene 
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Optional
 
 import numpy as np
 
+from tba import artifacts, cache
 from tba.sim import pool as sim_pool
 from tba.sim import physics
 from tba.sim.scene import compile_scene
@@ -78,6 +81,35 @@ def execute(cfg, jobs: list[Job], pool=None, label: str = "") -> list[dict]:
     if bar is not None:
         bar.close()
     return out
+
+
+STAGE, VERSION = "executed", 1  # the remembered outcomes' cache folder (cache/executed/KEY/)
+
+
+def outcome_key(world: dict, starts: np.ndarray, samples: np.ndarray, xy: np.ndarray) -> str:
+    """The outcome of these motions (start poses (B, J), samples (B, T, J), object starts (B, 2))
+    depends on them and on the world they run in alone."""
+    motions = hashlib.sha256(b"".join(np.ascontiguousarray(x, np.float32).tobytes()
+                                      for x in (starts, samples, xy))).hexdigest()[:20]
+    return cache.key(STAGE, VERSION, {"motions": motions, "world": world}, code=[__name__])
+
+
+def remembered(cfg, world: dict, jobs: list[Job], root: str, pool_for=lambda: None,
+               label: str = "") -> tuple[np.ndarray, bool]:
+    """((len(jobs), 2) final px of `jobs`, whether they were simulated now): the outcomes stored
+    under the cache `root` when these motions ran in this world before, else executed (as
+    `execute`, in the pool pool_for() gives: none is made for a remembered outcome) and stored.
+    For motions that no learned model chose (no motion, a replayed motion, the oracle's): they
+    are the same whichever extractor or body evaluates them."""
+    entry = cache.entry(root, STAGE, outcome_key(world, np.array([j.initial for j in jobs]),
+                                                 np.array([j.samples for j in jobs]), np.array([j.object_xy for j in jobs])))
+    path = Path(entry) / "final.npz"
+    if path.exists():
+        return artifacts.load_arrays(path, "executed outcomes")[0]["final_px"], False
+    final = np.array([o["final_px"] for o in execute(cfg, jobs, pool_for(), label)], np.float32)
+    with cache.lock(entry):
+        artifacts.save_arrays(path, {"final_px": final}, {"tool": cfg.tool.name})
+    return final, True
 
 
 def pool_on_demand(cfg):

@@ -99,7 +99,7 @@ def compute(cfg, st: Entry, ins) -> None:
     feat = ins["features"]
     reader, _ = readout.for_extractor(cfg, feat.extractor, feat.arrays)
     b = body_training.fit_body(cfg, feat.extractor, _bare(cfg, ins).arrays, selection(cfg), reader)
-    st.save_metrics(b.metrics)
+    st.save_metrics({f"body.{k}": v for k, v in b.metrics.items()})  # the run's namespace
     model_show.body_fit(st.output, b, feat.extractor, cfg.mtrnn.record_sequences, st.run.run_id)
     checkpoint.save(st.main, b.model, {"cs0": b.cs0.numpy(), "train": b.train, "heldout": b.held},
                     {"cache_key": st.key, "curve": b.curve})

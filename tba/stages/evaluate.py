@@ -63,10 +63,10 @@ def compute(cfg, st: Entry, ins) -> None:
     rungs = ladder.headline(ins["ladder"].metrics)  # the chain's link (b), rung by rung
     worlds = {t: datasets.world(gc) for t, gc in gen.goal_cfgs.items()}
     metrics, tables, outcomes = evaluation.evaluate(cfg, gen, methods, worlds, st.output)
+    st.save_metrics({**metrics, **rungs})
     record(st.output("recordings", "evaluate.rrd"), cfg, gen, outcomes, st.run.run_id)
     for name, text in tables.items():
         artifacts.write_text(st.output("tables", name), text)
-    st.save_metrics({**metrics, **rungs})
     artifacts.write_text(st.main, "done\n")
 
 

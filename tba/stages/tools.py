@@ -79,7 +79,7 @@ def compute(cfg, st: Entry, ins) -> None:
     fitted = tools_fit.fit(cfg, body, _data(cfg, ins))
     tools_fit.show(st.output, cfg, body.model, body.features.extractor, fitted, st.run.run_id)
     metrics, arrays = fitted.metrics, fitted.arrays
-    st.save_metrics(metrics)
+    st.save_metrics({f"pb.{k}": v for k, v in metrics.items()})  # the run's namespace
     meta = {"format": FORMAT, "version": VERSION, "cache_key": st.key, **tools_fit.stored_meta(cfg, body.model)}
     artifacts.write_text(st.output("tables", "pb.csv"), pb_space.pb_table(arrays).to_csv(index=False))
     artifacts.save_arrays(st.main, arrays, meta)
