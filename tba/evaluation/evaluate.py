@@ -19,6 +19,11 @@ def evaluate(cfg, gen, methods: list, worlds: dict, output) -> tuple[dict, dict[
     generate stage's result), each tool's goals run in worlds[tool] (tba/stages/data.py
     `world`: it keys outcomes shared across extractors and bodies); figures are written
     through output(folder, name) -> path."""
+    # what the chain's links are read with and set beside, from the training data alone: the
+    # pixel readout of the features, the object's usual place, the mean training sequence
+    feat = gen.tools.body.features
+    mean_training = attribution.mean_training_features(gen.tools)
+    reader, usual = readout.for_extractor(cfg, feat.extractor, feat.arrays)
     scale = visibility.cm_per_px(cfg)
     with execute.pool_on_demand(cfg) as pool_for:
         final, outcomes, simulated = execution.execute_methods(cfg, gen, methods, pool_for, worlds)
@@ -43,9 +48,6 @@ def evaluate(cfg, gen, methods: list, worlds: dict, output) -> tuple[dict, dict[
                 m.figures(cfg, gen, table, pool_for, output)
     attr, per_goal = attribution.attribution(cfg, gen, outcomes["images"])
     metrics.update(attr)
-    mean_training = attribution.mean_training_features(gen.tools)
-    feat = gen.tools.body.features
-    reader, usual = readout.for_extractor(cfg, feat.extractor, feat.arrays)
     pos, own = chain.positions(reader, gen.tools.model, gen.arrays, cfg.mtrnn.recognition_epochs, cfg.mtrnn.pb_lr)
     per_goal.update(chain.columns(pos, usual, gen.arrays["start_px"], gen.arrays["goal_px"], final["plan"]))
     per_goal.update(chain.feature_columns(own, gen.arrays["goal_teacher"], mean_training))
