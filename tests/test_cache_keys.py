@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import re
 from enum import Enum
 from pathlib import Path
 
@@ -191,6 +192,30 @@ def _check(path: str) -> None:
 @pytest.mark.parametrize("path", _one_of_each(_settings()))
 def test_a_setting_declared_in_a_key_moves_that_key_and_one_declared_in_none_moves_no_key(path):
     _check(path)
+
+
+# a setting no key hashes itself, whose reason says where it enters one: "enters the body's key ..."
+ENTERS = re.compile(r"enters (?:the )?(\w+?)(?:'s)? ")
+
+
+@pytest.mark.parametrize("path", [p for p in _settings() if (declarations()[p]["why"] or "").startswith("enters")])
+def test_a_setting_that_enters_a_key_indirectly_moves_the_key_its_reason_names(path):
+    d = declarations()[path]
+    base, before = _base(())
+    got = OmegaConf.select(base, path, throw_on_missing=False)
+    if d["type"] is str and got is None:
+        pytest.skip(f"{path}: a file's path, unset here: no simple other value")
+    # an unset count: one that differs from what the scale's babbling already gives
+    value = 16 if got is None and d["type"] is int else _changed(OmegaConf.to_container(got) if OmegaConf.is_config(got) else got)
+    edited = base.copy()
+    OmegaConf.update(edited, path, value, force_add=False)
+    after = _keys(edited)
+    moved = [k for k in after if after[k] != before[k]]
+    named = ENTERS.match(d["why"]).group(1)
+    if named in after:
+        assert named in moved, f"{path} is declared {d['why']!r} but {named}'s key ignores it (moved: {moved})"
+    else:  # "enters the keys through ...": some key
+        assert moved, f"{path} is declared {d['why']!r} but moves no key"
 
 
 @pytest.mark.slow
