@@ -45,7 +45,8 @@ bench: $(STAMP)
 compare-features: $(STAMP)
 	$(BIN)/python -m tba.bench.features
 
-# every paper experiment at paper scale for seeds 0, 1, 2, then reports/paper/ (1h35m on a 2-core AMD EPYC, at 55bbf5c)
+# every paper experiment at paper scale for seeds 0, 1, 2, then reports/paper/ (105 CPU-minutes a seed,
+# so about 2h40m cold on a 2-core AMD EPYC, at f147c90; 1h35m before the best recipe's jobs, at 55bbf5c)
 reproduce: $(STAMP)
 	$(BIN)/python -m tba.reproduce --seeds 0,1,2 --name paper
 

@@ -18,10 +18,12 @@ def test_the_readme_quotes_the_committed_reports_numbers_as_they_are_now():
     quoted = text[text.index(quote.BEGIN):text.index(quote.END) + len(quote.END)]
     assert quoted == quote.block(REPORT), "README drifted from reports/paper/: run python -m tba.report.quote"
     # and the block's rates are numbers.csv's means over seeds (the planner's at 4 px, say)
+    # (the paper's pipeline's table, then the best recipe's)
     nums = pd.read_csv(REPORT / "numbers.csv")
-    plan = nums[(nums.figure == "fig17") & (nums.quantity == "plan.success.all.r4") & (nums.features == "dnn")]
-    row = next(line for line in quoted.splitlines() if line.startswith("| the planner (plan)"))
-    assert re.split(r"\s*\|\s*", row)[3] == f"{100 * plan.value.mean():.0f} %"
+    rows = [line for line in quoted.splitlines() if line.startswith("| the planner (plan)")]
+    for row, (fig, feat) in zip(rows, [("fig17", "dnn"), ("fig17_best", "spatial")], strict=True):
+        plan = nums[(nums.figure == fig) & (nums.quantity == "plan.success.all.r4") & (nums.features == feat)]
+        assert re.split(r"\s*\|\s*", row)[3] == f"{100 * plan.value.mean():.0f} %"
 
 
 def test_a_changed_report_rewrites_the_quote_and_a_readme_without_markers_is_told_how(tmp_path):

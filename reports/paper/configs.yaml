@@ -53,7 +53,6 @@ common:
   features.hidden: '[1000, 500, 250]'
   features.init: sparse
   features.linear_code: 'True'
-  features.n_features: '25'
   features.optimizer: adam
   features.record_sequences: '2'
   features.som.cols: '5'
@@ -85,21 +84,16 @@ common:
   mtrnn.body_motions: own
   mtrnn.body_select: all
   mtrnn.body_sequences: None
-  mtrnn.cell: mtrnn
   mtrnn.cs0_encoder: 'False'
   mtrnn.cs0_penalty: '0.0'
-  mtrnn.displacement: 'False'
   mtrnn.fast: '60'
-  mtrnn.feedback: '0.5'
   mtrnn.feedback_features: '1.0'
   mtrnn.input_noise: '0.0'
-  mtrnn.joint_weight: '8.0'
   mtrnn.lr: '0.003'
   mtrnn.object_weight: '0.0'
   mtrnn.pb: '5'
   mtrnn.pb_epochs: '2000'
   mtrnn.pb_lr: '0.01'
-  mtrnn.pb_per: sequence
   mtrnn.pb_tools: '[''bare'', ''I'', ''T'']'
   mtrnn.prefix_steps: '5'
   mtrnn.recognition_epochs: '1000'
@@ -113,10 +107,8 @@ common:
   mtrnn.tau_fast: '1.0'
   mtrnn.tau_io: '1.0'
   mtrnn.tau_slow: '70.0'
-  mtrnn.tools_body: frozen
   mtrnn.tools_cs0: shared
   mtrnn.validation_fraction: '0.1'
-  mtrnn.zero_cs0: 'False'
   paths.cache: cache
   plan.batch: '100'
   plan.candidates: '64'
@@ -130,10 +122,9 @@ common:
   plan.replan_every: '5'
   plan.replan_iterations: '25'
   plan.restarts: '4'
-  plan.space: cs0
   report.allow_mixed_commits: 'False'
   report.commit: None
-  report.experiments: '[''fig10_12'', ''fig13'', ''fig14'', ''fig15_16'', ''fig17'', ''fig18_22'', ''fig23'']'
+  report.experiments: '[''fig10_12'', ''fig13'', ''fig14'', ''fig15_16'', ''fig17'', ''fig17_best'', ''fig18_22'', ''fig23'']'
   report.name: generated
   report.note: None
   report.root: reports
@@ -197,7 +188,7 @@ common:
   tracking.record_sequences: '4'
   tracking.uri: sqlite:mlflow.db
 per_run:
-  fig10_12 dnn seed 0 (6354998e628943779b4d5b106de9b0c0):
+  fig10_12 dnn seed 0 (1b3c9125e198439b97656bd782135a24):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -206,14 +197,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '0'
     ladder.seed: '0'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '0'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 dnn seed 1 (bce1bf1b3af047efbb63ac5438054156):
+  fig10_12 dnn seed 1 (dbafc2720d2a4deeb4c8f63d0b49a604):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -222,14 +222,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '1'
     ladder.seed: '1'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '1'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 dnn seed 2 (a5fb0443d1f549f7a056c4cf81f10675):
+  fig10_12 dnn seed 2 (d5fc1b4fc19f486d90378bd46fc1c86b):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -238,14 +247,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '2'
     ladder.seed: '2'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '2'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '2'
     split.seed: '2'
     stage: features
-  fig10_12 som seed 0 (1b25564efc5c46e9ba4eff5bc8553256):
+  fig10_12 som seed 0 (1c73fa0449f74595860c4722e646d238):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -254,14 +272,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: som
+    features.n_features: '25'
     features.seed: '0'
     ladder.seed: '0'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '0'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '0'
     split.seed: '0'
     stage: features
-  fig10_12 som seed 1 (356d66f96f6e4f16a737efe75580f622):
+  fig10_12 som seed 1 (566e46aa31d5460eb4f57d8f9d0991bc):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -270,14 +297,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: som
+    features.n_features: '25'
     features.seed: '1'
     ladder.seed: '1'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '1'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '1'
     split.seed: '1'
     stage: features
-  fig10_12 som seed 2 (aad88ed7c360437c83caa0bb40685f99):
+  fig10_12 som seed 2 (479ff2ccdf4441e4849d03e227ee4e5b):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -286,14 +322,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig10_12
     features.kind: som
+    features.n_features: '25'
     features.seed: '2'
     ladder.seed: '2'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '2'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '2'
     split.seed: '2'
     stage: features
-  fig13 dnn seed 0 (576e919cb79348f4b15d97dcc2f29c7d):
+  fig13 dnn seed 0 (637ffd69597f4ec888ddca43e97f1cd5):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -302,14 +347,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig13
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '0'
     ladder.seed: '0'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '0'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig13 dnn seed 1 (260cae97ca244ee88b9e9185b139e3dd):
+  fig13 dnn seed 1 (986aab22e0d943218fb47736bf49237b):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -318,14 +372,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig13
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '1'
     ladder.seed: '1'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '1'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig13 dnn seed 2 (a184bd73817b4c2c87b3fa01edaecbc1):
+  fig13 dnn seed 2 (fcf3002345fd4ef1b5925b9cd1eea68b):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -334,14 +397,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig13
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '2'
     ladder.seed: '2'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '2'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig14 dnn seed 0 (0411269e6b45456397018f3fc1a1fa5a):
+  fig14 dnn seed 0 (0a3b99c837df4fdb8bed22704cb73b0a):
     babble.select: contact
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -350,14 +422,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig14
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '0'
     ladder.seed: '0'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '0'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig14 dnn seed 1 (4fd512854f5b45a0a4ec5b4125d48ec6):
+  fig14 dnn seed 1 (3358969c35fc47c7ae2fc3b23db764a8):
     babble.select: contact
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -366,14 +447,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig14
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '1'
     ladder.seed: '1'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '1'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig14 dnn seed 2 (3f2c2b806ed94a5e96a781475443f8fa):
+  fig14 dnn seed 2 (294daba1153f4a82ae2d253435a48d13):
     babble.select: contact
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -382,14 +472,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig14
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '2'
     ladder.seed: '2'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '2'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig15_16 dnn seed 0 (411ff090770e4ede8e04a1852d2563e2):
+  fig15_16 dnn seed 0 (286684918ed24c42925738e67e259981):
     babble.select: contact
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -398,14 +497,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig15_16
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '0'
     ladder.seed: '0'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '0'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '0'
     split.seed: '0'
     stage: tools
-  fig15_16 dnn seed 1 (58f332fea98841d395cb92f705208b3a):
+  fig15_16 dnn seed 1 (504efb1586ff4ef99b6f7d1061ed215f):
     babble.select: contact
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -414,14 +522,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig15_16
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '1'
     ladder.seed: '1'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '1'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '1'
     split.seed: '1'
     stage: tools
-  fig15_16 dnn seed 2 (0fb11f09e6d444a09c01399b6fa02ccc):
+  fig15_16 dnn seed 2 (c27a84a171314282a05702115d94604f):
     babble.select: contact
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -430,14 +547,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig15_16
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '2'
     ladder.seed: '2'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '2'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '2'
     split.seed: '2'
     stage: tools
-  fig17 dnn seed 0 (5d3d6d029a5046d498fcef2782dd730b):
+  fig17 dnn seed 0 (1bf86a8f3e3a4f19aa7a11c0af11cf1c):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -446,14 +572,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '0'
     ladder.seed: '0'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '0'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 dnn seed 1 (6749554e7dae439db48161598af1aa85):
+  fig17 dnn seed 1 (ad1bee2b7d864cf396efe68aef386714):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -462,14 +597,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '1'
     ladder.seed: '1'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '1'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 dnn seed 2 (cfad903f920940fcbca8edeb02964268):
+  fig17 dnn seed 2 (cd0ca9a54851468c96ec6d44822113a1):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -478,14 +622,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '2'
     ladder.seed: '2'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '2'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig17 som seed 0 (b7f240531f9c4d4b869438ede03a3a5a):
+  fig17 som seed 0 (7e5931ccabf0464395a87b0e6c40a896):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -494,14 +647,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: som
+    features.n_features: '25'
     features.seed: '0'
     ladder.seed: '0'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '0'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig17 som seed 1 (f25026bbf4aa497fa94b7ef8306eda78):
+  fig17 som seed 1 (24c254276dd2446da307be0bbf53d110):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -510,14 +672,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: som
+    features.n_features: '25'
     features.seed: '1'
     ladder.seed: '1'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '1'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig17 som seed 2 (42bf2440a7874738a86438cf6e534bd0):
+  fig17 som seed 2 (ec811f5a67a04228b8750740a30997bf):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -526,14 +697,98 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig17
     features.kind: som
+    features.n_features: '25'
     features.seed: '2'
     ladder.seed: '2'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '2'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig18_22 dnn seed 0 (44c34ad79fa643d09fec78da9bde4e05):
+  fig17_best spatial seed 0 (147c68d66bf043809310bd4c9037c66a):
+    babble.select: all
+    eval.goal_seed: '1000003'
+    eval.methods: '[''plan'', ''none'', ''nearest'', ''outcome_gp'', ''replan'']'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17_best
+    features.kind: spatial
+    features.n_features: '24'
+    features.seed: '0'
+    ladder.seed: '0'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: gru
+    mtrnn.displacement: 'True'
+    mtrnn.feedback: '0.0'
+    mtrnn.joint_weight: '0.01'
+    mtrnn.pb_per: tool
+    mtrnn.seed: '0'
+    mtrnn.tools_body: tuned
+    mtrnn.zero_cs0: 'True'
+    plan.space: motion
+    seed: '0'
+    split.seed: '0'
+    stage: evaluate
+  fig17_best spatial seed 1 (7b60ec85bc5e42f2bc7753f2b977f77f):
+    babble.select: all
+    eval.goal_seed: '1000004'
+    eval.methods: '[''plan'', ''none'', ''nearest'', ''outcome_gp'', ''replan'']'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17_best
+    features.kind: spatial
+    features.n_features: '24'
+    features.seed: '1'
+    ladder.seed: '1'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: gru
+    mtrnn.displacement: 'True'
+    mtrnn.feedback: '0.0'
+    mtrnn.joint_weight: '0.01'
+    mtrnn.pb_per: tool
+    mtrnn.seed: '1'
+    mtrnn.tools_body: tuned
+    mtrnn.zero_cs0: 'True'
+    plan.space: motion
+    seed: '1'
+    split.seed: '1'
+    stage: evaluate
+  fig17_best spatial seed 2 (44af62d6371a47a3a20b0f6f5d9ff7c4):
+    babble.select: all
+    eval.goal_seed: '1000005'
+    eval.methods: '[''plan'', ''none'', ''nearest'', ''outcome_gp'', ''replan'']'
+    eval.object_offset: '[0.0, 0.0]'
+    eval.object_spread: None
+    eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    experiment_name: fig17_best
+    features.kind: spatial
+    features.n_features: '24'
+    features.seed: '2'
+    ladder.seed: '2'
+    ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: gru
+    mtrnn.displacement: 'True'
+    mtrnn.feedback: '0.0'
+    mtrnn.joint_weight: '0.01'
+    mtrnn.pb_per: tool
+    mtrnn.seed: '2'
+    mtrnn.tools_body: tuned
+    mtrnn.zero_cs0: 'True'
+    plan.space: motion
+    seed: '2'
+    split.seed: '2'
+    stage: evaluate
+  fig18_22 dnn seed 0 (cd0276c2d32046e1a01021683d35f638):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -542,14 +797,23 @@ per_run:
     eval.tools: '[''T'', ''L'', ''Y'']'
     experiment_name: fig18_22
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '0'
     ladder.seed: '0'
     ladder.tools: '[''T'', ''L'', ''Y'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '0'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig18_22 dnn seed 1 (2561a0323eef4d4ab834b1b4a1bfe020):
+  fig18_22 dnn seed 1 (6d8aae04872d4f0e920912b00fdc3afb):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -558,14 +822,23 @@ per_run:
     eval.tools: '[''T'', ''L'', ''Y'']'
     experiment_name: fig18_22
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '1'
     ladder.seed: '1'
     ladder.tools: '[''T'', ''L'', ''Y'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '1'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig18_22 dnn seed 2 (038d7240cae245ce8e70ee49bd592a1f):
+  fig18_22 dnn seed 2 (eeaabdbab5c64ddc923f9dcefb578e87):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'']'
@@ -574,14 +847,23 @@ per_run:
     eval.tools: '[''T'', ''L'', ''Y'']'
     experiment_name: fig18_22
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '2'
     ladder.seed: '2'
     ladder.tools: '[''T'', ''L'', ''Y'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '2'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '2'
     split.seed: '2'
     stage: evaluate
-  fig23 dnn seed 0 (dd16235fda394ee585856d1cbc80e4fe):
+  fig23 dnn seed 0 (4c2b005de7e74db58d7f523e5e00ece3):
     babble.select: all
     eval.goal_seed: '1000003'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -590,14 +872,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig23
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '0'
     ladder.seed: '0'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '0'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '0'
     split.seed: '0'
     stage: evaluate
-  fig23 dnn seed 1 (5bd5b64fa5aa4c9f8fc02ec49c66f820):
+  fig23 dnn seed 1 (d8178414f6634db3a904b0c4e5a206dc):
     babble.select: all
     eval.goal_seed: '1000004'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -606,14 +897,23 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig23
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '1'
     ladder.seed: '1'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '1'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '1'
     split.seed: '1'
     stage: evaluate
-  fig23 dnn seed 2 (f1bfdc22533f496a90ebdf5b1bbcf38a):
+  fig23 dnn seed 2 (094c36d0c73b49779e39b1f38a5bf5ca):
     babble.select: all
     eval.goal_seed: '1000005'
     eval.methods: '[''plan'', ''none'', ''shoot'', ''shoot10x'', ''nearest'', ''oracle'', ''replay'', ''outcome_gp'', ''replan'']'
@@ -622,10 +922,19 @@ per_run:
     eval.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
     experiment_name: fig23
     features.kind: dnn
+    features.n_features: '25'
     features.seed: '2'
     ladder.seed: '2'
     ladder.tools: '[''bare'', ''I'', ''T'', ''L'', ''J'', ''Y'', ''C'']'
+    mtrnn.cell: mtrnn
+    mtrnn.displacement: 'False'
+    mtrnn.feedback: '0.5'
+    mtrnn.joint_weight: '8.0'
+    mtrnn.pb_per: sequence
     mtrnn.seed: '2'
+    mtrnn.tools_body: frozen
+    mtrnn.zero_cs0: 'False'
+    plan.space: cs0
     seed: '2'
     split.seed: '2'
     stage: evaluate

@@ -43,13 +43,18 @@ def lost_link(nums: pd.DataFrame) -> str | None:
     return None
 
 
-def task_table(nums: pd.DataFrame) -> str:
-    """The planner's success within 2 and 4 px (Fig. 17, DNN, mean over seeds) beside the
-    methods beyond the paper and the baselines, and the paper's."""
+# the task's runs a summary shows: the paper's pipeline, then the best recipe beyond it
+TASK_RUNS = {("fig17", "dnn"): "Fig. 17, DNN features, the paper's pipeline",
+             ("fig17_best", "spatial"): "`fig17_best`, the best recipe: spatial features, the GRU body, motions searched"}
+
+
+def task_table(nums: pd.DataFrame, fig: str = "fig17", feat: str = "dnn") -> str:
+    """The planner's success within 2 and 4 px (mean over seeds) beside the methods beyond the
+    paper and the baselines, and the paper's, in `fig`'s runs on `feat` features."""
     r2, r4 = cl.SMALL_R, cl.LARGE_R
     rows = []
     for m in figures.lines(set(cl.METHODS)):  # the planners, then the baselines, as Fig. 17 draws them
-        a, b = mean(nums, "fig17", f"{m}.success.all.{r2}"), mean(nums, "fig17", f"{m}.success.all.{r4}")
+        a, b = mean(nums, fig, f"{m}.success.all.{r2}", feat), mean(nums, fig, f"{m}.success.all.{r4}", feat)
         if np.isfinite(b):
             about = methods.described(m)
             rows.append({"method": (about.label or m) + (" (baseline)" if about.role == methods.Role.baseline else ""),
@@ -89,9 +94,10 @@ def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list
            + ("; ".join(held.claim) or "none") + ".\n"]
     r4 = cl.LARGE_R
     plan4 = mean(nums, "fig17", f"plan.success.all.{r4}")
-    if np.isfinite(plan4):
-        out += ["**The task** (Fig. 17, DNN features, every goal, mean over seeds): the share of goals whose "
-                "executed outcome ends within R px of the goal's object position.\n", task_table(nums), ""]
+    for (fig, feat), what in TASK_RUNS.items():
+        if np.isfinite(mean(nums, fig, f"plan.success.all.{r4}", feat)):
+            out += [f"**The task** ({what}; every goal, mean over seeds): the share of goals whose executed "
+                    "outcome ends within R px of the goal's object position.\n", task_table(nums, fig, feat), ""]
     chain = []
     for link, (what, trivial) in LINKS.items():
         here, base = mean(nums, "fig17", f"chain.{link}_px.all"), mean(nums, "fig17", f"chain.{link}_baseline_px.all")
@@ -100,7 +106,7 @@ def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list
                           "trivial answer": trivial, "its error (px)": f"{base:.1f}",
                           "better than it": "yes" if here < base else "**no**"})
     if chain:
-        out += ["**Why the rest fail: the chain from goal image to outcome**, each link in pixels beside its "
+        out += ["**Why the paper's pipeline falls short: the chain from goal image to outcome** (Fig. 17, DNN features), each link in pixels beside its "
                 "trivial answer (medians over goals, mean over seeds; docs/method.md, \"Evaluation\").\n",
                 md_table(pd.DataFrame(chain)), ""]
         lost = lost_link(nums)
