@@ -36,14 +36,14 @@ def execute_methods(cfg, gen, methods: list, pool_for, worlds: dict) -> tuple[di
             jobs = [execute.Job(starts[i], s[r], xy[i], m.name == "plan" and a["goal"][r] < e.example_goals)
                     for i, r in enumerate(todo)]
             label, pool = f"evaluate {t}: {m.name}", lambda: pool_for(G * len(methods))
-            if m.uses_model:
-                outs = execute.execute(gc, jobs, pool(), label=label)
-                final[m.name][todo] = [o["final_px"] for o in outs]
-                simulated[m.name] += len(jobs)
-            else:  # the same motions whatever the model: remembered per goal set
+            if not m.uses_model:  # the same motions whatever the model: remembered per goal set
                 final[m.name][todo], now = execute.remembered(gc, worlds[t], jobs, cfg.paths.cache, pool, label)
                 simulated[m.name] += len(jobs) * now
-            if m.name == "plan":
+                continue
+            outs = execute.execute(gc, jobs, pool(), label=label)
+            final[m.name][todo] = [o["final_px"] for o in outs]
+            simulated[m.name] += len(jobs)
+            if m.name == "plan":  # its final frames and example goals' outcomes, for attribution and figures
                 images.update({int(r): o["final_image"] for r, o in zip(todo, outs)})
                 kept.update({int(r): o for r, o in zip(todo, outs) if "images" in o})
     return final, {"images": images, "kept": kept}, simulated

@@ -48,6 +48,12 @@ TASK_RUNS = {("fig17", "dnn"): "Fig. 17, DNN features, the paper's pipeline",
              ("fig17_best", "spatial"): "`fig17_best`, the best recipe: spatial features, the GRU body, motions searched"}
 
 
+def task_runs(nums: pd.DataFrame) -> dict[tuple[str, str], str]:
+    """TASK_RUNS' entries whose runs the numbers hold."""
+    return {run: what for run, what in TASK_RUNS.items()
+            if np.isfinite(mean(nums, run[0], f"plan.success.all.{cl.LARGE_R}", run[1]))}
+
+
 def task_table(nums: pd.DataFrame, fig: str = "fig17", feat: str = "dnn") -> str:
     """The planner's success within 2 and 4 px (mean over seeds) beside the methods beyond the
     paper and the baselines, and the paper's, in `fig`'s runs on `feat` features."""
@@ -94,10 +100,9 @@ def section(nums: pd.DataFrame, claims: pd.DataFrame, present: set[str]) -> list
            + ("; ".join(held.claim) or "none") + ".\n"]
     r4 = cl.LARGE_R
     plan4 = mean(nums, "fig17", f"plan.success.all.{r4}")
-    for (fig, feat), what in TASK_RUNS.items():
-        if np.isfinite(mean(nums, fig, f"plan.success.all.{r4}", feat)):
-            out += [f"**The task** ({what}; every goal, mean over seeds): the share of goals whose executed "
-                    "outcome ends within R px of the goal's object position.\n", task_table(nums, fig, feat), ""]
+    for (fig, feat), what in task_runs(nums).items():
+        out += [f"**The task** ({what}; every goal, mean over seeds): the share of goals whose executed "
+                "outcome ends within R px of the goal's object position.\n", task_table(nums, fig, feat), ""]
     chain = []
     for link, (what, trivial) in LINKS.items():
         here, base = mean(nums, "fig17", f"chain.{link}_px.all"), mean(nums, "fig17", f"chain.{link}_baseline_px.all")

@@ -12,11 +12,9 @@ import argparse
 import re
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from tba import artifacts
-from tba.report import claims as cl
 from tba.report import findings
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -45,8 +43,7 @@ def block(report: Path) -> str:
         f"Over seeds {', '.join(map(str, seeds))} at paper scale (runs of commit "
         f"{commits.group(1).strip()[:7] if commits else 'unknown'}), **{len(held)} of the paper's {len(claims)} "
         "claims hold**:", "", *[f"- {c}" for c in held.claim], "",
-        *[line for (fig, feat), what in findings.TASK_RUNS.items()
-          if np.isfinite(findings.mean(nums, fig, f"plan.success.all.{cl.LARGE_R}", feat))
+        *[line for (fig, feat), what in findings.task_runs(nums).items()
           for line in (f"Goal-image planning ({what}; mean over seeds):", "", findings.task_table(nums, fig, feat).rstrip(), "")],
         f"Why the paper's pipeline falls short: {why}",
         END])
